@@ -1,0 +1,41 @@
+# plugflow: config -> simulations -> profiles -> comparison -> report.
+# Rules are thin; the physics lives in the packages (plugflow, hydro, edmd, lammps_inputs, analysis).
+from snakemake.exceptions import WorkflowError
+from snakemake.utils import Paramspace, min_version, validate
+
+from plugflow import config as pfconfig
+
+min_version("9.0")
+
+
+configfile: "config.yaml"
+
+
+# Named, one-paragraph errors before any job starts; then snakemake's own check fills defaults.
+try:
+    pfconfig.validate(config)
+except pfconfig.ConfigError as exc:
+    raise WorkflowError(str(exc)) from None
+validate(config, pfconfig.SCHEMA_PATH)
+
+paramspace = Paramspace(pfconfig.grid_frame(config), filename_params=None, param_sep="~")
+SCENES = list(paramspace.instance_patterns)
+SCENE = paramspace.wildcard_pattern  # r~{r}/f~{f}/N~{N}/LH~{LH}
+ENGINES = config["engines"]
+
+
+wildcard_constraints:
+    r="[0-9.e+-]+",
+    f="[0-9.e+-]+",
+    N="[0-9]+",
+    LH="[0-9.e+-]+",
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/hydro.smk"
+
+
+rule all:
+    input:
+        expand("results/{scene}/scene.json", scene=SCENES),
+        hydro_targets(),

@@ -1,0 +1,19 @@
+# plugflow sweep. Every combination of the grid values is one scene; results go to
+# results/r~R/f~F/N~N/LH~L_over_H/. Check a file with `plugflow check config.yaml`;
+# the allowed keys, ranges and defaults are in workflow/schemas/config.schema.yaml.
+grid:
+  r: [0.9]                # normal restitution, (0, 1]
+  f: [0.3, 0.6]           # mean density / close packing, (0, 1)
+  N: [1155]               # disks; with f and L_over_H this fixes H and L
+  L_over_H: [1.25]        # aspect ratio of the periodic channel
+
+walls: rough              # rough (fixed wall disks) | bounce-back (EDMD only)
+closure: enskog           # enskog | gzb (MODEL.md section 3)
+
+engines:
+  hydro: true
+
+hydro:
+  gap: 0.0                # solid-phase density gap (MODEL.md "gap" option)
+  tol: 1.0e-5             # solve_bvp tolerance (see the tolerance study in hydro/README.md)
+  branch_f: [0.5]         # densities of the bifurcation diagrams w(R)

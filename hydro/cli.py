@@ -1,0 +1,163 @@
+"""``plugflow hydro ...``: steady states, phase border and bifurcation diagram.
+
+JSON keys are public interface (README.md): ``solve`` prints ``{"solutions": [...]}`` with
+``status, phases, plug_width, stable, u0, T0, P`` per state; ``border`` prints ``{"f", "R_c"}``;
+``branch`` prints ``{"R", "w", "stable", "folds"}``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+
+from plugflow.io import write_json
+
+from .closures import available
+from .solver import DEFAULT_TOL
+
+
+def _print(data):
+    json.dump(data, sys.stdout, indent=2, default=float, allow_nan=True)
+    sys.stdout.write("\n")
+
+
+def _clean(x):
+    """JSON has no NaN: report a missing number as null."""
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    if isinstance(x, dict):
+        return {k: _clean(v) for k, v in x.items()}
+    if isinstance(x, list):
+        return [_clean(v) for v in x]
+    return x
+
+
+def cmd_solve(args) -> int:
+    from .branch import solve
+    from .io import write_solutions
+
+    sols = solve(args.R, args.f, args.closure, args.gap, args.tol)
+    data = _clean({"R": args.R, "f": args.f, "closure": args.closure, "gap": args.gap,
+                   "eps": args.eps, "solutions": [s.summary(args.eps) for s in sols]})
+    if args.out:
+        write_solutions(args.out, sols, eps=args.eps,
+                        meta={"closure": args.closure, "gap": args.gap, "R": args.R, "f": args.f})
+    if args.json:
+        _print(data)
+    else:
+        if not sols:
+            print(f"no steady state found at R = {args.R:g}, f = {args.f:g}")
+        for s in sols:
+            print(f"{s.phases}-phase  w = {s.plug_width:.5f}  stable = {s.stable}  "
+                  f"status = {s.status}  n(0) = {s.summary()['n_center']:.5f}")
+    return 0 if sols and all(s.converged for s in sols) else 1
+
+
+def cmd_border(args) -> int:
+    from .solver import border
+
+    sols = border(args.f, args.closure, args.tol)
+    data = _clean({"f": list(args.f), "R_c": [s.R if s.converged else float("nan") for s in sols],
+                   "status": [s.status for s in sols], "closure": args.closure})
+    if args.out:
+        write_json(args.out, data)
+    if args.plot:
+        from .plots import phase_diagram
+
+        phase_diagram({args.closure: (args.f, [x if x is not None else float("nan")
+                                                for x in data["R_c"]])}, args.plot)
+    if args.json or not args.out:
+        _print(data)
+    return 0 if all(s.status in ("converged", "no_solution") for s in sols) else 1
+
+
+def cmd_branch(args) -> int:
+    from .branch import bistable_window, plug_branch
+    from .solver import border_point
+
+    b = plug_branch(args.f, args.closure, args.gap, R_max=args.R_max, tol=args.tol)
+    bp = border_point(args.f, args.closure, args.tol)
+    data = b.as_dict()
+    win = bistable_window(b, bp.R) if bp.converged else None
+    data.update(f=args.f, closure=args.closure, gap=args.gap,
+                R_c=bp.R if bp.converged else None,
+                bistable_window=list(win) if win else None,
+                bistable_fraction=(win[1] - win[0]) / win[1] if win else 0.0)
+    data = _clean(data)
+    if args.out:
+        write_json(args.out, data)
+    if args.plot and bp.converged:
+        from .plots import bifurcation
+
+        bifurcation(b, bp.R, args.plot, title=f"{args.closure}, f = {args.f:g}, gap = {args.gap:g}")
+    if args.json or not args.out:
+        _print(data)
+    return 0 if b.status == "converged" else 1
+
+
+def cmd_scene(args) -> int:
+    """Hydro profiles for one pipeline scene (reads the scene JSON written by `plugflow scene`)."""
+    from .branch import solve
+    from .io import write_solutions
+    from .plots import profiles
+
+    with open(args.scene) as fh:
+        scene = json.load(fh)
+    hp = scene["hydro"]
+    sols = solve(hp["R"], hp["f"], args.closure, args.gap, args.tol)
+    meta = {"closure": args.closure, "gap": args.gap, "R": hp["R"], "f": hp["f"],
+            "H": hp["H"], "wall_convention": scene["walls"]}
+    write_solutions(args.out, sols, eps=hp["eps"], meta=meta)
+    if args.plot:
+        profiles(sols, hp["eps"], args.plot,
+                 title=f"hydro: R = {hp['R']:.4g}, f = {hp['f']:.4g} ({args.closure})")
+    if args.json:
+        _print(_clean({"solutions": [s.summary(hp["eps"]) for s in sols]}))
+    return 0 if sols and all(s.converged for s in sols) else 1
+
+
+def register_cli(sub) -> None:
+    h = sub.add_parser("hydro", help="steady hydrodynamics: solve, border, branch")
+    hs = h.add_subparsers(dest="hydro_command", metavar="HYDRO_COMMAND", required=True)
+
+    def common(p):
+        p.add_argument("--closure", default="enskog", choices=available())
+        p.add_argument("--tol", type=float, default=DEFAULT_TOL,
+                       help="solve_bvp tolerance (see the tolerance study in hydro/README.md)")
+        p.add_argument("--json", action="store_true", help="print JSON")
+
+    s = hs.add_parser("solve", help="every steady state at (R, f)")
+    s.add_argument("--f", type=float, required=True, help="mean density / close packing")
+    s.add_argument("--R", type=float, required=True, help="heat-loss parameter")
+    s.add_argument("--eps", type=float, default=None, help="Knudsen parameter (for u, T, P)")
+    s.add_argument("--gap", type=float, default=0.0, help="solid-phase density gap")
+    s.add_argument("--out", help="write the solutions to this HDF5 file")
+    common(s)
+    s.set_defaults(func=cmd_solve)
+
+    b = hs.add_parser("border", help="phase border R_c(f)")
+    b.add_argument("--f", type=float, nargs="+", required=True)
+    b.add_argument("--gap", type=float, default=0.0,
+                   help="accepted for symmetry; the border is a one-phase property")
+    b.add_argument("--out", help="write the JSON here")
+    b.add_argument("--plot", help="write the phase diagram (PNG) here")
+    common(b)
+    b.set_defaults(func=cmd_border)
+
+    r = hs.add_parser("branch", help="plug branch w(R) through its folds")
+    r.add_argument("--f", type=float, required=True)
+    r.add_argument("--gap", type=float, default=0.0)
+    r.add_argument("--R-max", dest="R_max", type=float, default=1e6)
+    r.add_argument("--out", help="write the JSON here")
+    r.add_argument("--plot", help="write the bifurcation diagram (PNG) here")
+    common(r)
+    r.set_defaults(func=cmd_branch)
+
+    c = hs.add_parser("scene", help="hydro profiles for one scene JSON of the pipeline")
+    c.add_argument("scene", help="scene.json written by `plugflow scene`")
+    c.add_argument("--out", required=True, help="HDF5 output")
+    c.add_argument("--plot", help="profile figure (PNG)")
+    c.add_argument("--gap", type=float, default=0.0)
+    common(c)
+    c.set_defaults(func=cmd_scene)

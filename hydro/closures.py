@@ -1,0 +1,199 @@
+"""Constitutive relations of the steady hydrodynamics (MODEL.md section 3).
+
+Every closure is written relative to the dilute limits of 2D Enskog-Boltzmann theory,
+
+    p = n T Z(n),  eta = eta0 F_eta(n),  kappa = kappa0 F_k(n),  Gamma = Gamma0 G(n),
+
+with n the number density relative to close packing (0 < n < 1). The shear-viscosity factor
+carries the shared divergence factor D(n) = (1 - n)/(1 - n/n_eta), which moves the divergence of
+eta from close packing (n = 1) to n_eta. The solver never uses F_eta itself but the *fluidity*
+1/F_eta, which goes linearly to zero at n_eta and stays finite (MODEL.md notes), so a closure
+supplies ``F_eta_base`` (F_eta without D) and :meth:`Closure.fluidity` applies D.
+
+A closure is data for the solver: a small object with the methods below. To add one, subclass
+:class:`Closure`, implement ``Z``, ``dZ``, ``F_eta_base``, ``F_k`` and ``G`` as vectorised
+numpy functions of n, and register it with :func:`register`. No solver code changes.
+
+Example
+-------
+>>> c = get("enskog")
+>>> float(c.Z(1e-9))  # dilute limit: ideal gas
+1.0
+>>> float(c.fluidity(N_ETA))  # the shear viscosity diverges at n_eta
+0.0
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from plugflow.scene import N_ETA, NU_MAX
+
+
+class Closure:
+    """Base class; see the module docstring. All methods take and return numpy arrays."""
+
+    name = "base"
+    description = ""
+
+    def Z(self, n):
+        raise NotImplementedError
+
+    def dZ(self, n):
+        """dZ/dn; the default is a central difference (override with the exact one)."""
+        h = 1e-7
+        return (self.Z(n + h) - self.Z(n - h)) / (2 * h)
+
+    def F_eta_base(self, n):
+        raise NotImplementedError
+
+    def F_k(self, n):
+        raise NotImplementedError
+
+    def G(self, n):
+        raise NotImplementedError
+
+    # -- derived, shared by every closure ---------------------------------------------------
+    def D(self, n):
+        """Viscosity-divergence factor (1 - n)/(1 - n/n_eta)."""
+        return (1.0 - n) / (1.0 - n / N_ETA)
+
+    def F_eta(self, n):
+        return self.F_eta_base(n) * self.D(n)
+
+    def fluidity(self, n):
+        """1/F_eta = (1 - n/n_eta) / ((1 - n) F_eta_base): zero at n_eta, negative above it."""
+        return (1.0 - n / N_ETA) / ((1.0 - n) * self.F_eta_base(n))
+
+    def h(self, n):
+        """n Z(n): the pressure over T."""
+        return n * self.Z(n)
+
+    def dh(self, n):
+        return self.Z(n) + n * self.dZ(n)
+
+    def n_of_h(self, w):
+        """Invert h(n) = n Z(n) = w (h increases from 0 to infinity on 0 < n < 1).
+
+        A monotone table in (log w, logit n) gives the start, two Newton steps polish it to
+        round-off; vectorised, so the solver can use temperature as its state variable and
+        closures whose Z has kinks (``enskog`` at area fraction 0.70) stay smooth in T.
+        """
+        if getattr(self, "_table", None) is None:
+            s = np.linspace(-30.0, 25.0, 4001)  # logit n: n from 1e-13 to 1 - 1e-11
+            n = 1.0 / (1.0 + np.exp(-s))
+            self._table = (np.log(self.h(n)), s)
+        lw, s = self._table
+        w = np.asarray(w, dtype=float)
+        n = 1.0 / (1.0 + np.exp(-np.interp(np.log(np.maximum(w, 1e-300)), lw, s)))
+        for _ in range(2):
+            n = n - (self.h(n) - w) / self.dh(n)
+            n = np.clip(n, 1e-15, 1.0 - 1e-13)
+        return n
+
+    def __repr__(self):
+        return f"<closure {self.name}>"
+
+
+class Enskog(Closure):
+    """2D Enskog theory of elastic disks with Henderson's contact value, continued above
+    area fraction 0.70 by a form that diverges at close packing (MODEL.md)."""
+
+    name = "enskog"
+    description = "2D Enskog, Henderson chi (nu < 0.70), chi ~ 1/(nu_max - nu) above"
+    nu_join = 0.70
+
+    def __init__(self):
+        nu = self.nu_join
+        self._chi_join = (1 - 7 * nu / 16) / (1 - nu) ** 2
+
+    def chi(self, n):
+        nu = NU_MAX * np.asarray(n, dtype=float)
+        low = (1 - 7 * nu / 16) / (1 - nu) ** 2
+        high = self._chi_join * (NU_MAX - self.nu_join) / (NU_MAX - nu)
+        return np.where(nu < self.nu_join, low, high)
+
+    def dchi_dnu(self, n):
+        nu = NU_MAX * np.asarray(n, dtype=float)
+        low = (25 / 16 - 7 * nu / 16) / (1 - nu) ** 3
+        high = self._chi_join * (NU_MAX - self.nu_join) / (NU_MAX - nu) ** 2
+        return np.where(nu < self.nu_join, low, high)
+
+    def Z(self, n):
+        nu = NU_MAX * n
+        return 1 + 2 * nu * self.chi(n)
+
+    def dZ(self, n):
+        nu = NU_MAX * n
+        return NU_MAX * (2 * self.chi(n) + 2 * nu * self.dchi_dnu(n))
+
+    def F_eta_base(self, n):
+        nu = NU_MAX * n
+        chi = self.chi(n)
+        return 1 / chi + 2 * nu + (1 + 8 / math.pi) * nu**2 * chi
+
+    def F_k(self, n):
+        nu = NU_MAX * n
+        chi = self.chi(n)
+        return 1 / chi + 3 * nu + (9 / 4 + 4 / math.pi) * nu**2 * chi
+
+    def G(self, n):
+        return self.chi(n)
+
+
+class GZB(Closure):
+    """Free-volume interpolation in the style of Grossman, Zhou and Ben-Naim (PRE 55, 4200)."""
+
+    name = "gzb"
+    description = "free-volume interpolation (Grossman, Zhou, Ben-Naim 1997)"
+    a = 1 - math.sqrt(3 / 8)
+    b = 4 * math.sqrt(2 / 3)
+
+    def Lf(self, n):
+        return (1 - n) / (1 - self.a * n)
+
+    def Z(self, n):
+        return (1 + n) / (1 - n)
+
+    def dZ(self, n):
+        return 2 / (1 - n) ** 2
+
+    def F_k(self, n):
+        lf = self.Lf(n)
+        return (lf + self.b * n) ** 2 / lf
+
+    def F_eta_base(self, n):
+        return self.F_k(n)
+
+    def G(self, n):
+        return 1 / self.Lf(n)
+
+
+_REGISTRY: dict[str, Closure] = {}
+
+
+def register(closure: Closure) -> Closure:
+    _REGISTRY[closure.name] = closure
+    return closure
+
+
+def get(name: str | Closure) -> Closure:
+    """The closure called ``name`` (or ``name`` itself if it already is one)."""
+    if isinstance(name, Closure):
+        return name
+    try:
+        return _REGISTRY[name]
+    except KeyError:
+        raise ValueError(
+            f"unknown closure {name!r}; available: {', '.join(sorted(_REGISTRY))}"
+        ) from None
+
+
+def available() -> list[str]:
+    return sorted(_REGISTRY)
+
+
+register(Enskog())
+register(GZB())

@@ -1,0 +1,55 @@
+"""HDF5 output of hydrodynamic solutions (h5py), written atomically.
+
+Layout of a file::
+
+    /                     attrs: closure, gap, R, f, eps, plugflow version, units note
+    /solutions/0000/      attrs: status, message, phases, plug_width, stable, Pi, residual, ...
+        y                 [H]        position across the channel, -1/2 ... 1/2
+        n                 [n_max]    number density / close packing
+        u                 [sqrt(gH)] mean velocity (only if eps was given)
+        T                 [gH]       granular temperature (only if eps was given)
+        v, tau            eps-free profiles v = sqrt(eps) u, tau = eps T
+    /branch/              (optional) R, w, stable, folds
+"""
+
+from __future__ import annotations
+
+import h5py
+import numpy as np
+
+from plugflow import __version__
+from plugflow.io import atomic_path
+
+
+def _attrs(obj, d: dict):
+    for k, v in d.items():
+        if v is None:
+            v = "none"
+        obj.attrs[k] = v
+
+
+def write_solutions(path, solutions, eps: float | None = None, branch=None, meta=None) -> None:
+    """Write solutions (and optionally a branch) to ``path``; failed ones keep their status."""
+    with atomic_path(path) as tmp, h5py.File(tmp, "w") as h5:
+        _attrs(h5, {"plugflow_version": __version__, "eps": eps,
+                    "units": "y in H, n in n_max, u in sqrt(gH), T in gH, P in n_max g H"})
+        if meta:
+            _attrs(h5, meta)
+        grp = h5.create_group("solutions")
+        for i, s in enumerate(solutions):
+            g = grp.create_group(f"{i:04d}")
+            summary = {k: v for k, v in s.summary(eps).items() if not isinstance(v, dict)}
+            _attrs(g, summary)
+            for name, data, unit in (("y", s.y, "H"), ("n", s.n, "n_max"),
+                                     ("v", s.v, "sqrt(eps g H)"), ("tau", s.tau, "eps g H")):
+                g.create_dataset(name, data=data).attrs["units"] = unit
+            if eps is not None:
+                g.create_dataset("u", data=s.u(eps)).attrs["units"] = "sqrt(g H)"
+                g.create_dataset("T", data=s.T(eps)).attrs["units"] = "g H"
+        if branch is not None:
+            b = h5.create_group("branch")
+            b.create_dataset("R", data=branch.lam)
+            b.create_dataset("w", data=branch.s).attrs["units"] = "H"
+            b.create_dataset("stable", data=np.asarray(branch.stable, dtype=bool))
+            b.create_dataset("folds", data=np.array(branch.folds, dtype=float).reshape(-1, 2))
+            _attrs(b, {"status": branch.status, "message": branch.message})

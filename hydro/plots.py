@@ -1,0 +1,94 @@
+"""Figures of the hydrodynamic stage (matplotlib, Agg backend)."""
+
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from plugflow.scene import N_ETA  # noqa: E402
+
+
+def phase_diagram(curves: dict, path, points=None) -> None:
+    """curves: {label: (f, R_c)}; points: optional [(f, R, label)] scenes to place."""
+    fig, ax = plt.subplots(figsize=(5.5, 4.2))
+    for label, (f, R) in curves.items():
+        f, R = np.asarray(f), np.asarray(R)
+        ok = np.isfinite(R) & (R > 0)
+        ax.semilogy(f[ok], R[ok], "-", lw=2, label=f"$R_c(f)$, {label}")
+    if points:
+        for f, R, lab in points:
+            ax.plot(f, R, "ko", ms=5)
+            ax.annotate(lab, (f, R), textcoords="offset points", xytext=(4, 4), fontsize=7)
+    ax.axvline(N_ETA, color="0.6", ls=":", lw=1)
+    ax.text(0.97, 0.92, "A: plug (fluid-solid)", transform=ax.transAxes, ha="right")
+    ax.text(0.03, 0.06, "B: one phase", transform=ax.transAxes)
+    ax.set_xlabel("mean density $f = N/(L H n_{max})$")
+    ax.set_ylabel("heat-loss parameter $R$")
+    ax.set_xlim(0, 1)
+    ax.legend(loc="lower left", bbox_to_anchor=(0.0, 0.12), fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+
+
+def bifurcation(branch, R_c: float, path, title: str = "", md_points=None) -> None:
+    """w(R): stable solid, unstable dashed, folds marked, inset around the border."""
+    fig, ax = plt.subplots(figsize=(5.5, 4.2))
+    R, w, st = branch.lam, branch.s, np.asarray(branch.stable)
+
+    def draw(a):
+        a.plot([0, R_c], [0, 0], "k-", lw=2)  # one-phase branch, w = 0
+        for mask, ls in ((st, "-"), (~st, "--")):
+            Rm = np.where(mask, R, np.nan)
+            # include the neighbours so the two styles join
+            a.plot(Rm, np.where(mask, w, np.nan), "k" + ls, lw=1.6)
+        for i in range(len(R) - 1):
+            if st[i] != st[i + 1]:
+                a.plot(R[i:i + 2], w[i:i + 2], "k-", lw=1.6)
+        for wf, Rf in branch.folds:
+            a.plot(Rf, wf, "rv", ms=6)
+        a.plot(R_c, 0, "bo", ms=5)
+        if md_points:
+            for Rm, wm, lab in md_points:
+                a.plot(Rm, wm, "s", color="C1", ms=6, label=lab)
+
+    draw(ax)
+    ax.set_xlabel("$R$")
+    ax.set_ylabel("plug width $w/H$")
+    ax.set_xlim(0, min(np.nanmax(R), 8 * R_c) if len(R) else 2 * R_c)
+    ax.set_title(title, fontsize=9)
+    if branch.folds:
+        ins = ax.inset_axes([0.55, 0.12, 0.4, 0.38])
+        draw(ins)
+        Rf = min(r for _, r in branch.folds)
+        span = max(R_c - Rf, 1e-3 * R_c)
+        ins.set_xlim(Rf - 1.5 * span, R_c + 1.5 * span)
+        ins.set_ylim(-0.005, 3 * max(wf for wf, _ in branch.folds))
+        ins.tick_params(labelsize=6)
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+
+
+def profiles(solutions, eps, path, title: str = "") -> None:
+    """n, u, T across the channel for each steady state."""
+    fig, axs = plt.subplots(1, 3, figsize=(10, 3.4))
+    for s in solutions:
+        lab = f"{s.phases}-phase, w={s.plug_width:.3f}" + ("" if s.stable in (None, True)
+                                                            else " (unstable)")
+        ls = "-" if s.stable in (None, True) else "--"
+        axs[0].plot(s.y, s.n, ls, label=lab)
+        axs[1].plot(s.y, s.u(eps), ls)
+        axs[2].plot(s.y, s.T(eps), ls)
+    axs[0].axhline(N_ETA, color="0.6", ls=":", lw=1)
+    for a, lab in zip(axs, ("$n/n_{max}$", "$u/\\sqrt{gH}$", "$T/(gH)$"), strict=True):
+        a.set_xlabel("$y/H$")
+        a.set_ylabel(lab)
+    axs[0].legend(fontsize=7)
+    fig.suptitle(title, fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)

@@ -1,0 +1,95 @@
+"""The ``plugflow`` command line. Each stage registers its subcommands here.
+
+Run ``plugflow --help`` for the list, ``plugflow SUBCOMMAND --help`` for each.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+from . import __version__
+from .config import ConfigError, load
+from .io import write_json
+from .scene import Scene, SceneError
+
+
+def _print_json(data) -> None:
+    json.dump(data, sys.stdout, indent=2, sort_keys=True, default=float)
+    sys.stdout.write("\n")
+
+
+def cmd_scene(args) -> int:
+    scene = Scene(r=args.r, f=args.f, N=args.N, L_over_H=args.L_over_H, walls=args.walls)
+    data = scene.as_dict()
+    if args.out:
+        write_json(args.out, data)
+    if args.json or not args.out:
+        if args.json:
+            _print_json(data)
+        else:
+            for key in ("H", "L", "area_fraction", "R", "eps"):
+                print(f"{key:>14s} = {data[key]:.6g}")
+            hydro = ", ".join(f"{k}={v:.6g}" for k, v in data["hydro"].items())
+            print(f"{'hydro':>14s} : {hydro}")
+    return 0
+
+
+def cmd_check(args) -> int:
+    cfg = load(args.config)
+    from .config import scenes
+
+    print(f"{args.config}: valid, {len(scenes(cfg))} scene(s)")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="plugflow",
+        description="Dense granular Poiseuille flow: hydrodynamics, event-driven MD, LAMMPS.",
+    )
+    p.add_argument("--version", action="version", version=f"plugflow {__version__}")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND")
+
+    s = sub.add_parser("scene", help="derived geometry of one scene (H, L, R, eps, ...)")
+    s.add_argument("--r", type=float, required=True, help="restitution coefficient, (0, 1]")
+    s.add_argument("--f", type=float, required=True, help="density / close packing, (0, 1)")
+    s.add_argument("--N", type=int, required=True, help="number of disks")
+    s.add_argument("--L-over-H", dest="L_over_H", type=float, required=True, help="aspect ratio")
+    s.add_argument("--walls", default="rough", help="rough | bounce-back | flat | periodic")
+    s.add_argument("--json", action="store_true", help="print JSON")
+    s.add_argument("--out", help="also write the JSON to this file")
+    s.set_defaults(func=cmd_scene)
+
+    c = sub.add_parser("check", help="validate a sweep configuration file")
+    c.add_argument("config", help="path to a config YAML file")
+    c.set_defaults(func=cmd_check)
+
+    for register in _stage_registrars():
+        register(sub)
+    return p
+
+
+def _stage_registrars():
+    """Each stage package exposes ``register_cli(subparsers)``."""
+    from hydro.cli import register_cli as hydro_cli
+
+    return [hydro_cli]
+
+
+def main(argv=None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "func", None):
+        parser.print_help()
+        return 2
+    try:
+        return int(args.func(args) or 0)
+    except (SceneError, ConfigError, FileNotFoundError, ValueError) as exc:
+        print(f"plugflow {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

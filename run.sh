@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# One entry point for a fresh machine (Python 3.11 and gcc are all it needs):
+#   ./run.sh pipeline [snakemake args...]   set up .venv, run the default sweep, build report.html
+#   ./run.sh test [pytest args...]          set up .venv, run ruff and the test suite
+#   ./run.sh setup                          only create/refresh .venv
+# The virtual environment is rebuilt whenever pyproject.toml or setup.py changes.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")"
+PYTHON=${PYTHON:-python3.11}
+command -v "$PYTHON" >/dev/null 2>&1 || PYTHON=python3
+VENV=${PLUGFLOW_VENV:-.venv}
+
+setup() {
+    local stamp="$VENV/.plugflow-installed"
+    local want
+    want=$(cat pyproject.toml setup.py | sha256sum | cut -d' ' -f1)
+    if [[ -f "$stamp" && "$(cat "$stamp")" == "$want" ]]; then
+        # sources of the C core may have changed: rebuild the extension in place (fast)
+        "$VENV/bin/python" setup.py -q build_ext --inplace >/dev/null
+        return
+    fi
+    echo "==> creating $VENV (one minute on a fresh machine)" >&2
+    "$PYTHON" -m venv "$VENV"
+    "$VENV/bin/python" -m pip install -q --upgrade pip
+    "$VENV/bin/python" -m pip install -q -e ".[test]"
+    echo "$want" > "$stamp"
+}
+
+cmd=${1:-}
+shift || true
+case "$cmd" in
+    setup) setup ;;
+    pipeline)
+        setup
+        "$VENV/bin/snakemake" --cores 2 "$@"
+        "$VENV/bin/snakemake" --cores 2 --report report.html "$@"
+        echo "==> report: $(pwd)/report.html" >&2
+        ;;
+    test)
+        setup
+        "$VENV/bin/ruff" check .
+        "$VENV/bin/python" -m pytest "$@"
+        ;;
+    *)
+        echo "usage: ./run.sh pipeline|test|setup [args...]" >&2
+        exit 2
+        ;;
+esac

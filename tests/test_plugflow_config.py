@@ -1,0 +1,109 @@
+import copy
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+from plugflow import config as pc
+
+REPO = Path(__file__).resolve().parent.parent
+GOOD = {"grid": {"r": [0.9], "f": [0.5], "N": [1155], "L_over_H": [1.25]}}
+
+
+def with_change(path, value):
+    cfg = copy.deepcopy(GOOD)
+    node = cfg
+    for k in path[:-1]:
+        node = node.setdefault(k, {})
+    node[path[-1]] = value
+    return cfg
+
+
+@pytest.mark.parametrize("path, value, expect", [
+    (("grid", "r"), [1.2], "grid.r[0]"),
+    (("grid", "r"), [0.0], "(0, 1]"),
+    (("grid", "f"), [1.0], "grid.f[0]"),
+    (("grid", "f"), [0.3, -0.1], "grid.f[1]"),
+    (("grid", "N"), [10], "too small to form a channel"),
+    (("grid", "N"), [100.5], "wrong type"),
+    (("grid", "L_over_H"), [-1.0], "grid.L_over_H[0]"),
+    (("grid", "r"), "0.9", "wrong type"),
+    (("grid", "colour"), [1], "unknown key(s) 'colour'"),
+    (("walls",), "sticky", "choose one of rough, bounce-back"),
+    (("closure",), "magic", "choose one of enskog, gzb"),
+    (("hydro", "gap"), -0.1, "hydro.gap"),
+    (("hydro", "tol"), 0.5, "hydro.tol"),
+    (("hydro", "border_f"), [0.5, 1.5], "hydro.border_f[1]"),
+    (("engines", "hydro"), "yes", "engines.hydro"),
+    (("bogus",), 1, "unknown key(s) 'bogus'"),
+])
+def test_bad_values_named(path, value, expect):
+    with pytest.raises(pc.ConfigError) as err:
+        pc.validate(with_change(path, value))
+    msg = str(err.value)
+    assert expect in msg
+    assert "\n" not in msg  # one paragraph
+
+
+def test_all_problems_reported_at_once():
+    cfg = with_change(("grid", "r"), [2.0])
+    cfg["closure"] = "magic"
+    msg = str(pytest.raises(pc.ConfigError, pc.validate, cfg).value)
+    assert "grid.r[0]" in msg and "closure" in msg
+
+
+def test_shipped_configs_valid():
+    for path in [REPO / "config.yaml", *sorted((REPO / "workflow" / "presets").glob("*.yaml"))]:
+        cfg = pc.load(path)
+        assert pc.scenes(cfg), path
+
+
+def test_paths_are_readable():
+    df = pc.grid_frame(pc.load(REPO / "config.yaml"))
+    assert list(df.columns) == ["r", "f", "N", "LH"]
+
+
+def test_missing_file():
+    with pytest.raises(pc.ConfigError, match="does not exist"):
+        pc.load("/nonexistent/config.yaml")
+
+
+def _snakemake(tmp_path, cfg, *extra):
+    cfgfile = tmp_path / "cfg.yaml"
+    cfgfile.write_text(yaml.safe_dump(cfg))
+    exe = Path(sys.executable).parent / "snakemake"
+    env = dict(os.environ, PATH=f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}")
+    return subprocess.run([str(exe), "-n", "--cores", "2", "--configfile", str(cfgfile),
+                           "--directory", str(tmp_path), "-s", str(REPO / "Snakefile"), *extra],
+                          capture_output=True, text=True, env=env, timeout=300)
+
+
+def test_snakemake_rejects_bad_config_before_any_job(tmp_path):
+    p = _snakemake(tmp_path, with_change(("grid", "r"), [1.5]))
+    out = p.stdout + p.stderr
+    assert p.returncode != 0
+    assert "grid.r[0]" in out and "(0, 1]" in out
+    assert "Job stats" not in out  # nothing was scheduled
+    assert not (tmp_path / "results").exists()
+
+
+def test_snakemake_dry_run_lists_every_stage(tmp_path):
+    p = _snakemake(tmp_path, GOOD)
+    assert p.returncode == 0, p.stderr
+    for rule in ("scene", "hydro_scene", "hydro_border", "hydro_branch"):
+        assert rule in p.stdout
+    assert "results/r~0.9/f~0.5/N~1155/LH~1.25/scene.json" in p.stdout
+
+
+def test_cli_check(cli, tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(yaml.safe_dump(with_change(("grid", "f"), [1.5])))
+    p = cli("check", bad)
+    assert p.returncode == 2 and "grid.f[0]" in p.stderr
+    good = tmp_path / "good.yaml"
+    shutil.copy(REPO / "config.yaml", good)
+    assert cli("check", good).returncode == 0

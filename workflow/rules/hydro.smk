@@ -1,0 +1,84 @@
+# Hydrodynamic stage: per-scene steady states, the phase border, the bifurcation diagrams.
+HYDRO = config["hydro"]
+BORDER_F = " ".join(str(x) for x in HYDRO["border_f"])
+
+
+def hydro_targets():
+    if not ENGINES["hydro"]:
+        return []
+    return (
+        expand("results/{scene}/hydro.h5", scene=SCENES)
+        + [f"results/hydro/border_{config['closure']}.json"]
+        + expand(
+            "results/hydro/branch_{closure}_f~{f}_gap~{gap}.json",
+            closure=config["closure"],
+            f=HYDRO["branch_f"],
+            gap=HYDRO["gap"],
+        )
+    )
+
+
+rule hydro_scene:
+    input:
+        "results/" + SCENE + "/scene.json",
+    output:
+        h5="results/" + SCENE + "/hydro.h5",
+        png=report(
+            "results/" + SCENE + "/hydro_profiles.png",
+            caption="../report/hydro_profiles.rst",
+            category="Hydrodynamics",
+            subcategory="Profiles",
+        ),
+    params:
+        closure=config["closure"],
+        gap=HYDRO["gap"],
+        tol=HYDRO["tol"],
+    log:
+        "results/" + SCENE + "/logs/hydro.log",
+    benchmark:
+        "results/" + SCENE + "/benchmarks/hydro.tsv"
+    shell:
+        "{PLUGFLOW} hydro scene {input} --out {output.h5} --plot {output.png} "
+        "--closure {params.closure} --gap {params.gap} --tol {params.tol} --json > {log} 2>&1"
+
+
+rule hydro_border:
+    output:
+        json="results/hydro/border_{closure}.json",
+        png=report(
+            "results/hydro/phase_diagram_{closure}.png",
+            caption="../report/phase_diagram.rst",
+            category="Hydrodynamics",
+            subcategory="Phase diagram",
+        ),
+    params:
+        f=BORDER_F,
+        tol=HYDRO["tol"],
+    log:
+        "results/hydro/logs/border_{closure}.log",
+    benchmark:
+        "results/hydro/benchmarks/border_{closure}.tsv"
+    shell:
+        "{PLUGFLOW} hydro border --f {params.f} --closure {wildcards.closure} "
+        "--tol {params.tol} --out {output.json} --plot {output.png} > {log} 2>&1"
+
+
+rule hydro_branch:
+    output:
+        json="results/hydro/branch_{closure}_f~{f}_gap~{gap}.json",
+        png=report(
+            "results/hydro/bifurcation_{closure}_f~{f}_gap~{gap}.png",
+            caption="../report/bifurcation.rst",
+            category="Hydrodynamics",
+            subcategory="Bifurcation diagram",
+        ),
+    params:
+        tol=HYDRO["tol"],
+    log:
+        "results/hydro/logs/branch_{closure}_f~{f}_gap~{gap}.log",
+    benchmark:
+        "results/hydro/benchmarks/branch_{closure}_f~{f}_gap~{gap}.tsv"
+    shell:
+        "{PLUGFLOW} hydro branch --f {wildcards.f} --gap {wildcards.gap} "
+        "--closure {wildcards.closure} --tol {params.tol} --out {output.json} "
+        "--plot {output.png} > {log} 2>&1"

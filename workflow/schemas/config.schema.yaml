@@ -1,0 +1,106 @@
+$schema: "http://json-schema.org/draft-07/schema#"
+title: plugflow sweep configuration
+description: >
+  One file describes a sweep: a grid of scenes (every combination of the listed values) and the
+  settings of each stage. Defaults below are filled in by snakemake.utils.validate.
+type: object
+additionalProperties: false
+anyOf:
+  - required: [grid]
+  - required: [scenes]
+properties:
+  scenes:
+    type: array
+    minItems: 1
+    description: explicit scenes, run in addition to the grid product
+    items:
+      type: object
+      additionalProperties: false
+      required: [r, f, N, L_over_H]
+      properties:
+        r: {type: number, exclusiveMinimum: 0, maximum: 1,
+            description: "normal restitution coefficient, allowed range (0, 1]"}
+        f: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1,
+            description: "mean density relative to close packing, allowed range (0, 1)"}
+        N: {type: integer, minimum: 2, description: "number of disks, an integer >= 2"}
+        L_over_H: {type: number, exclusiveMinimum: 0,
+                   description: "channel aspect ratio L/H, allowed range (0, inf)"}
+  grid:
+    type: object
+    additionalProperties: false
+    required: [r, f, N, L_over_H]
+    description: the sweep; every combination of the values is one scene
+    properties:
+      r:
+        type: array
+        minItems: 1
+        description: normal restitution coefficient, allowed range (0, 1]
+        items: {type: number, exclusiveMinimum: 0, maximum: 1,
+                description: "normal restitution coefficient, allowed range (0, 1]"}
+      f:
+        type: array
+        minItems: 1
+        description: mean density relative to close packing, allowed range (0, 1)
+        items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1,
+                description: "mean density relative to close packing, allowed range (0, 1)"}
+      N:
+        type: array
+        minItems: 1
+        description: number of disks, an integer >= 2 (and enough to form a channel of H, L >= 8 d)
+        items: {type: integer, minimum: 2,
+                description: "number of disks, an integer >= 2"}
+      L_over_H:
+        type: array
+        minItems: 1
+        description: channel aspect ratio L/H, allowed range (0, inf)
+        items: {type: number, exclusiveMinimum: 0,
+                description: "channel aspect ratio L/H, allowed range (0, inf)"}
+  walls:
+    type: string
+    enum: [rough, bounce-back]
+    default: rough
+    description: "wall model for the MD engines: rough (fixed wall disks) or bounce-back (EDMD only)"
+  closure:
+    type: string
+    enum: [enskog, gzb]
+    default: enskog
+    description: "constitutive relations of the hydrodynamic model: enskog or gzb"
+  engines:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: which stages run
+    properties:
+      hydro: {type: boolean, default: true, description: "solve the steady hydrodynamics (true/false)"}
+  hydro:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: settings of the steady hydrodynamic solver
+    properties:
+      gap:
+        type: number
+        minimum: 0
+        maximum: 0.2
+        default: 0.0
+        description: "solid-phase density gap (relative to n_max), allowed range [0, 0.2]"
+      tol:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.01
+        default: 1.0e-5
+        description: "solve_bvp tolerance, allowed range (0, 0.01]"
+      border_f:
+        type: array
+        minItems: 2
+        default: [0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.65, 0.7, 0.75]
+        description: "densities f at which the phase border R_c(f) is computed, each in (0, 1)"
+        items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1,
+                description: "density f, allowed range (0, 1)"}
+      branch_f:
+        type: array
+        minItems: 1
+        default: [0.5]
+        description: "densities f at which the bifurcation diagram w(R) is traced, each in (0, 1)"
+        items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1,
+                description: "density f, allowed range (0, 1)"}
