@@ -20,6 +20,7 @@ time-dependent hydrodynamics.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -128,6 +129,52 @@ def find_folds(s: np.ndarray, lam: np.ndarray, width: int = 3) -> list[tuple[flo
     return folds
 
 
+def refine_fold(solve_at, s_lo: float, s_hi: float, guess, lam_of=lambda sol: sol.R,
+                xtol: float = 1e-7):
+    """Locate the extremum of lam(s) in [s_lo, s_hi] by golden-section search.
+
+    Near a fold lam is quadratic in s, so an s accurate to ``xtol`` gives lam to ~xtol^2.
+    Returns (s, lam) or None if a solve fails.
+    """
+    gr = (math.sqrt(5) - 1) / 2
+    cache = {}
+
+    def lam_at(x):
+        if x not in cache:
+            sol = solve_at(x, guess)
+            if not sol.converged:
+                raise RuntimeError(sol.message)
+            cache[x] = lam_of(sol)
+        return cache[x]
+
+    try:
+        sign = 1.0 if lam_at(0.5 * (s_lo + s_hi)) > 0.5 * (lam_at(s_lo) + lam_at(s_hi)) else -1.0
+        a, b = s_lo, s_hi
+        c, d = b - gr * (b - a), a + gr * (b - a)
+        while abs(b - a) > xtol:
+            if sign * lam_at(c) > sign * lam_at(d):
+                b, d = d, c
+                c = b - gr * (b - a)
+            else:
+                a, c = c, d
+                d = a + gr * (b - a)
+        x = 0.5 * (a + b)
+        return x, lam_at(x)
+    except RuntimeError:
+        return None
+
+
+def refined_folds(solve_at, s, lam, sols, lam_of=lambda sol: sol.R):
+    """:func:`find_folds`, then each fold polished by :func:`refine_fold` (kept if it fails)."""
+    out = []
+    for s_f, lam_f in find_folds(s, lam):
+        i = int(np.clip(np.searchsorted(s, s_f), 1, len(s) - 1))
+        lo, hi = s[max(i - 2, 0)], s[min(i + 1, len(s) - 1)]
+        r = refine_fold(solve_at, lo, hi, sols[i - 1], lam_of)
+        out.append(r if r is not None else (s_f, lam_f))
+    return out
+
+
 def plug_branch(f: float, closure="enskog", gap: float = 0.0, w_stop: float = 0.9,
                 R_max: float = 1e6, w_start: float = 2e-3, dw: float = 2e-3,
                 tol: float = DEFAULT_TOL, max_nodes: int = BRANCH_MAX_NODES) -> Branch:
@@ -138,6 +185,9 @@ def plug_branch(f: float, closure="enskog", gap: float = 0.0, w_stop: float = 0.
     (1, False, True)
     """
     c = get(closure)
+    if gap > 0:
+        # the fold sits at w ~ gap (hydro/README.md, small-w expansion): resolve it
+        w_start, dw = min(w_start, gap / 10), min(dw, gap / 10)
 
     def solve_at(w, guess):
         return plug_at_width(w, f, c, gap, tol, max_nodes, guess=guess)
@@ -162,7 +212,8 @@ def plug_branch(f: float, closure="enskog", gap: float = 0.0, w_stop: float = 0.
     for sol, st in zip(sols, stable, strict=True):
         sol.stable = bool(st)
     status = "converged" if len(s) > 1 else "failed"
-    return Branch(s=s, lam=lam, solutions=sols, stable=stable, folds=find_folds(s, lam),
+    folds = refined_folds(solve_at, s, lam, sols)
+    return Branch(s=s, lam=lam, solutions=sols, stable=stable, folds=folds,
                   status=status, message=msg)
 
 
