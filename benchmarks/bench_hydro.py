@@ -59,7 +59,8 @@ def main():
     fs = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7]
     for closure in ("enskog", "gzb"):
         sols = border(fs, closure)
-        print(f"{closure:>7}: " + "  ".join(f"f={f:.1f}: {s.R:9.2f}" for f, s in zip(fs, sols, strict=True)))
+        pairs = zip(fs, sols, strict=True)
+        print(f"{closure:>7}: " + "  ".join(f"f={f:.1f}: {s.R:9.2f}" for f, s in pairs))
 
     fig1 = Scene(r=0.95, f=0.5, N=6480, L_over_H=1.25)
     print("\n== Fig. 1 scene against the border (seed: R(Fig. 1)/R_c(0.5) = 4.34) ==")
