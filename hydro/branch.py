@@ -181,7 +181,7 @@ def plug_branch(f: float, closure="enskog", gap: float = 0.0, w_stop: float = 0.
     """The two-phase branch R(w) at density f, from w = ``w_start`` until w_stop or R_max.
 
     >>> b = plug_branch(0.5, gap=0.022, w_stop=0.1)
-    >>> len(b.folds), b.stable[0], b.stable[-1]  # a fold: unstable small plugs, then stable
+    >>> len(b.folds), bool(b.stable[0]), bool(b.stable[-1])  # unstable small plugs, then stable
     (1, False, True)
     """
     c = get(closure)

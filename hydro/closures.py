@@ -17,7 +17,7 @@ numpy functions of n, and register it with :func:`register`. No solver code chan
 Example
 -------
 >>> c = get("enskog")
->>> float(c.Z(1e-9))  # dilute limit: ideal gas
+>>> round(float(c.Z(1e-9)), 6)  # dilute limit: ideal gas
 1.0
 >>> float(c.fluidity(N_ETA))  # the shear viscosity diverges at n_eta
 0.0
