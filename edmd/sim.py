@@ -1,0 +1,346 @@
+"""Python face of the event-driven engine: scenes, initial states, runs, observables.
+
+Example
+-------
+>>> sim = Simulation.random(N=200, L=20.0, H=20.0, restitution=1.0, gravity=0.0,
+...                         walls="periodic", seed=1)
+>>> e0 = sim.kinetic_energy()
+>>> sim.run(duration=5.0)
+>>> abs(sim.kinetic_energy() / e0 - 1) < 1e-12   # elastic, no gravity: energy is conserved
+True
+
+Units: disk diameter 1, mass 1, gravity g (default 1) along +x. y is measured from the channel
+centre, y in [-H/2, H/2]; x is periodic on [0, L).
+"""
+
+from __future__ import annotations
+
+import ctypes
+import math
+import time as _time
+
+import h5py
+import numpy as np
+
+from plugflow.io import atomic_path
+
+from ._core import ERRORS, WALLS, Stats, lib
+
+
+class EDMDError(RuntimeError):
+    """The engine refused a configuration or stopped with an error."""
+
+
+def accessible_y(H: float, walls: str) -> tuple[float, float]:
+    """Range of disk centres: rough walls keep them 1 d from the wall line, flat walls d/2."""
+    if walls == "rough":
+        return -0.5 * H + 1.0, 0.5 * H - 1.0
+    if walls == "bounce-back":
+        return -0.5 * H + 0.5, 0.5 * H - 0.5
+    return -0.5 * H, 0.5 * H
+
+
+def _lattice(L, H, walls, a):
+    """Sites of a triangular lattice with nearest distance >= a filling the accessible region."""
+    y0, y1 = accessible_y(H, walls)
+    nc = int(math.floor(L / a))
+    dy = a * math.sqrt(3) / 2
+    if walls == "periodic":
+        nr = int(math.floor(H / dy))
+        nr -= nr % 2  # an even number of rows keeps the shifted pattern periodic
+        sy = H / max(nr, 1)
+        ys = y0 + sy * (np.arange(nr) + 0.5)
+    else:
+        nr = int(math.floor((y1 - y0) / dy)) + 1
+        sy = (y1 - y0) / (nr - 1) if nr > 1 else 0.0
+        ys = y0 + sy * np.arange(nr) if nr > 1 else np.array([0.5 * (y0 + y1)])
+    if nc < 1 or nr < 1:
+        return np.empty((0, 2))
+    sx = L / nc
+    cols = np.arange(nc)
+    sites = [np.column_stack([(cols + 0.5 * (r % 2)) * sx, np.full(nc, ys[r])])
+             for r in range(nr)]
+    return np.vstack(sites)
+
+
+def random_positions(N, L, H, walls, rng, weight=None, spacing=None):
+    """N non-overlapping disk centres, uniformly random or with density ~ ``weight(y)``.
+
+    Random sequential addition jams near area fraction 0.55, so the disks are put on random
+    sites of a triangular lattice with the largest spacing a >= 1 that has room for N, each
+    jittered inside a disk of radius (a - 1)/2 (which keeps every distance >= 1). This works up
+    to the lattice's close packing; the dynamics then melts the lattice. With ``weight`` the
+    lattice is nearly close-packed and sites are drawn with probability ~ weight(y).
+    """
+    if weight is not None:
+        a = spacing or 1.02
+    else:
+        lo, hi = 1.0, max(L, H)
+        for _ in range(60):  # bisect the largest spacing with room for N
+            mid = 0.5 * (lo + hi)
+            if len(_lattice(L, H, walls, mid)) >= N:
+                lo = mid
+            else:
+                hi = mid
+        a = lo * (1 - 1e-9)
+    sites = _lattice(L, H, walls, a)
+    if len(sites) < N:
+        raise EDMDError(f"{N} disks do not fit in the channel L = {L:.3f}, H = {H:.3f} "
+                        f"({walls} walls): at most {len(sites)} at spacing {a:.3f}")
+    p = None
+    if weight is not None:
+        p = np.maximum(np.asarray(weight(sites[:, 1]), dtype=float), 0.0)
+        if not np.any(p > 0):
+            raise EDMDError("the density profile is zero everywhere")
+        p = p / p.sum()
+        if np.count_nonzero(p) < N:
+            p = 0.9 * p + 0.1 / len(p)
+    pick = rng.choice(len(sites), size=N, replace=False, p=p)
+    pos = sites[pick].copy()
+    jit = 0.5 * (a - 1.0) * (1 - 1e-9)
+    if jit > 0:
+        rad = jit * np.sqrt(rng.random(N))
+        ang = 2 * np.pi * rng.random(N)
+        pos[:, 0] += rad * np.cos(ang)
+        pos[:, 1] += rad * np.sin(ang)
+        y0, y1 = accessible_y(H, walls)
+        if walls != "periodic":
+            pos[:, 1] = np.clip(pos[:, 1], y0, y1)
+    pos[:, 0] %= L
+    return pos
+
+
+class Simulation:
+    """A running event-driven simulation (wraps the C core).
+
+    Parameters
+    ----------
+    positions, velocities : (N, 2) arrays; y measured from the channel centre
+    L, H : box length (periodic, along gravity) and distance between the wall lines
+    restitution : r in (0, 1]; gravity : g along +x
+    walls : ``rough`` | ``bounce-back`` | ``periodic``
+    tc : TC-model time (a collision is elastic if either disk collided less than tc ago)
+    """
+
+    def __init__(self, positions, velocities, L, H, restitution, gravity=1.0, walls="rough",
+                 tc=0.0, time=0.0):
+        if walls not in WALLS:
+            raise EDMDError(f"walls = {walls!r} is not one of {', '.join(WALLS)}")
+        pos = np.ascontiguousarray(positions, dtype=np.float64).reshape(-1, 2)
+        vel = np.ascontiguousarray(velocities, dtype=np.float64).reshape(-1, 2)
+        if pos.shape != vel.shape:
+            raise EDMDError("positions and velocities must have the same shape (N, 2)")
+        self.N, self.L, self.H = len(pos), float(L), float(H)
+        self.restitution, self.gravity, self.walls, self.tc = (float(restitution),
+                                                              float(gravity), walls, float(tc))
+        err = ctypes.c_int(0)
+        self._h = lib.edmd_create(self.N, self.L, self.H, WALLS[walls], self.restitution,
+                                  self.gravity, self.tc, pos.ravel(), vel.ravel(), float(time),
+                                  ctypes.byref(err))
+        if not self._h:
+            raise EDMDError(f"cannot create the simulation: {ERRORS.get(err.value, err.value)}")
+        self._wall_clock = 0.0
+
+    @classmethod
+    def random(cls, N, L, H, restitution, gravity=1.0, walls="rough", tc=0.0, seed=0,
+               temperature=1.0, profile=None):
+        """Random non-overlapping disks with Maxwell velocities at ``temperature``.
+
+        ``profile``: optional (y, n, u, T) arrays in MD units; density sampled from n(y),
+        velocities from u(y) and T(y) (to start near a hydrodynamic steady state).
+        """
+        rng = np.random.default_rng(seed)
+        if profile is not None:
+            py, pn, pu, pT = (np.asarray(a, dtype=float) for a in profile)
+            pos = random_positions(N, L, H, walls, rng, weight=lambda y: np.interp(y, py, pn))
+            T = np.interp(pos[:, 1], py, pT)
+            vel = rng.standard_normal((N, 2)) * np.sqrt(T)[:, None]
+            vel[:, 0] += np.interp(pos[:, 1], py, pu)
+        else:
+            pos = random_positions(N, L, H, walls, rng)
+            vel = rng.standard_normal((N, 2)) * math.sqrt(temperature)
+            vel -= vel.mean(axis=0)
+        return cls(pos, vel, L, H, restitution, gravity, walls, tc)
+
+    def __del__(self):
+        h = getattr(self, "_h", None)
+        if h:
+            lib.edmd_destroy(h)
+            self._h = None
+
+    # -- running --------------------------------------------------------------------------
+    @property
+    def time(self) -> float:
+        return lib.edmd_time(self._h)
+
+    def run(self, t_end: float | None = None, duration: float | None = None,
+            max_events: int = 0) -> int:
+        """Advance to ``t_end`` (or by ``duration``), or until ``max_events`` events.
+
+        Returns the number of events processed. The state is then reported at ``t_end``.
+        """
+        if (t_end is None) == (duration is None):
+            if max_events <= 0:
+                raise EDMDError("give exactly one of t_end or duration (or max_events)")
+            t_end = math.inf
+        if duration is not None:
+            t_end = self.report_time + duration
+        before = self.stats()["events"]
+        t0 = _time.perf_counter()
+        rc = lib.edmd_run(self._h, float(t_end), int(max_events))
+        self._wall_clock += _time.perf_counter() - t0
+        if rc < 0:
+            raise EDMDError(f"the run stopped at t = {self.time:.6g}: {ERRORS.get(rc, rc)}")
+        self._t_report = t_end if rc == 0 and math.isfinite(t_end) else self.time
+        return int(self.stats()["events"] - before)
+
+    def run_collisions(self, n: int) -> int:
+        """Advance by (at least) ``n`` pair collisions; returns the events processed."""
+        target = self.stats()["pair_collisions"] + n
+        events = 0
+        while self.stats()["pair_collisions"] < target:
+            events += self.run(max_events=max(1000, int(2 * (target - self.stats()
+                                                              ["pair_collisions"]))))
+        return events
+
+    def synchronize(self, t: float | None = None) -> None:
+        """Move every disk to time t (default: the report time) and rebuild the event queue.
+
+        Checkpoints are taken right after this; an uninterrupted run calls it at the same
+        times, so a restored run continues bit for bit.
+        """
+        t = self.report_time if t is None else t
+        if lib.edmd_synchronize(self._h, float(t)) != 0:
+            raise EDMDError(f"cannot synchronize to t = {t} before the current time")
+        self._t_report = t
+
+    @property
+    def report_time(self) -> float:
+        """The time the state refers to: the last t_end reached (>= the last event time)."""
+        return getattr(self, "_t_report", self.time)
+
+    # -- state ----------------------------------------------------------------------------
+    def state(self, t: float | None = None):
+        """(positions, velocities) as (N, 2) arrays at time t (default: report time)."""
+        t = self.report_time if t is None else t
+        pos = np.empty(2 * self.N)
+        vel = np.empty(2 * self.N)
+        lib.edmd_state(self._h, float(t), pos, vel)
+        return pos.reshape(-1, 2), vel.reshape(-1, 2)
+
+    @property
+    def positions(self):
+        return self.state()[0]
+
+    @property
+    def velocities(self):
+        return self.state()[1]
+
+    def last_collision_times(self):
+        out = np.empty(self.N)
+        lib.edmd_get_last_collision(self._h, out)
+        return out
+
+    def set_last_collision_times(self, t):
+        lib.edmd_set_last_collision(self._h, np.ascontiguousarray(t, dtype=np.float64))
+
+    def stats(self) -> dict:
+        """Counters since creation or :meth:`reset_stats` (see edmd.h, ``edmd_stats_t``)."""
+        st = Stats()
+        lib.edmd_get_stats(self._h, st)
+        return st.as_dict()
+
+    def reset_stats(self) -> None:
+        lib.edmd_reset_stats(self._h)
+
+    def min_gap(self) -> float:
+        """Smallest surface-to-surface distance (negative: overlap), disks and wall disks."""
+        return lib.edmd_min_gap(self._h, float(self.report_time))
+
+    # -- observables ----------------------------------------------------------------------
+    def kinetic_energy(self) -> float:
+        v = self.velocities
+        return 0.5 * float(np.sum(v * v))
+
+    def momentum(self):
+        return self.velocities.sum(axis=0)
+
+    def temperature(self, bin_width: float | None = 1.0) -> float:
+        """Granular temperature T = <|v - u|^2>/2 (MODEL.md), u the mean velocity of the
+        particle's own slab of width ``bin_width`` across y (None: the global mean)."""
+        pos, vel = self.state()
+        return kinetic_temperature(pos[:, 1], vel, self.H, bin_width)
+
+    @property
+    def area(self) -> float:
+        """Area available to the disks: L times the filled width (see plugflow.scene)."""
+        if self.walls == "rough":
+            return self.L * (self.H - 1.0)
+        return self.L * self.H
+
+    def pressure(self, stats: dict, temperature: float, duration: float) -> float:
+        """Pressure (force per unit length) over an interval with the given counters.
+
+        Periodic boxes: the virial pressure (N T + sum r_ij.dp_ij / (2 dt)) / A.
+        Channels: the normal stress on the walls, sum |dp_y| / (2 L dt), which the y-momentum
+        balance makes uniform across the channel.
+        """
+        if duration <= 0:
+            return float("nan")
+        if self.walls == "periodic":
+            return (self.N * temperature + stats["virial"] / (2.0 * duration)) / (self.L * self.H)
+        return stats["wall_impulse"] / (2.0 * self.L * duration)
+
+    @property
+    def wall_clock(self) -> float:
+        """CPU seconds spent inside the C core."""
+        return self._wall_clock
+
+
+def kinetic_temperature(y, vel, H, bin_width=1.0) -> float:
+    """<|v - u(y)|^2>/2 with u averaged over slabs of ``bin_width`` (None: whole system)."""
+    if bin_width is None:
+        dv = vel - vel.mean(axis=0)
+    else:
+        nb = max(1, int(round(H / bin_width)))
+        idx = np.clip(((y + 0.5 * H) / H * nb).astype(int), 0, nb - 1)
+        cnt = np.bincount(idx, minlength=nb)
+        ux = np.bincount(idx, vel[:, 0], minlength=nb) / np.maximum(cnt, 1)
+        uy = np.bincount(idx, vel[:, 1], minlength=nb) / np.maximum(cnt, 1)
+        dv = vel - np.column_stack([ux[idx], uy[idx]])
+    return 0.5 * float(np.mean(np.sum(dv * dv, axis=1)))
+
+
+# --------------------------------------------------------------------------------------------
+# checkpoints
+# --------------------------------------------------------------------------------------------
+def save_checkpoint(sim: Simulation, path, extra: dict | None = None) -> None:
+    """Synchronize and write the full state (atomic); ``extra`` attributes go along."""
+    sim.synchronize()
+    pos, vel = sim.state()
+    with atomic_path(path) as tmp, h5py.File(tmp, "w") as h5:
+        h5["positions"] = pos
+        h5["velocities"] = vel
+        h5["last_collision"] = sim.last_collision_times()
+        for k in ("L", "H", "restitution", "gravity", "tc", "walls"):
+            h5.attrs[k] = getattr(sim, k)
+        h5.attrs["time"] = sim.report_time
+        h5.attrs["wall_clock"] = sim.wall_clock
+        for k, v in (extra or {}).items():
+            h5.attrs[k] = v
+        st = h5.create_group("stats")
+        for k, v in sim.stats().items():
+            st.attrs[k] = v
+
+
+def load_checkpoint(path) -> tuple[Simulation, dict]:
+    with h5py.File(path, "r") as h5:
+        a = dict(h5.attrs)
+        sim = Simulation(h5["positions"][()], h5["velocities"][()], a["L"], a["H"],
+                         a["restitution"], a["gravity"], str(a["walls"]), a["tc"],
+                         time=a["time"])
+        sim.set_last_collision_times(h5["last_collision"][()])
+        sim._t_report = float(a["time"])
+        sim._wall_clock = float(a.get("wall_clock", 0.0))
+        a["stats"] = dict(h5["stats"].attrs)
+    return sim, a

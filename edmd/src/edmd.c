@@ -1,0 +1,759 @@
+/* edmd.c: see edmd.h for the model and the algorithm. */
+#include "edmd.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define EDMD_PI 3.14159265358979323846
+
+enum { EV_NONE = 0, EV_PAIR, EV_WALLDISK, EV_BOUNCE };
+/* cell-crossing directions */
+enum { DIR_XM = 0, DIR_XP, DIR_YM, DIR_YP };
+
+typedef struct {
+    double t;
+    int type;
+    int partner;       /* disk index, wall-disk index (top walls offset by nw), or direction */
+    uint64_t pcount;   /* partner's collision count at prediction (pairs only) */
+} event_t;
+
+struct edmd {
+    int n;
+    double L, H, r, g, tc;
+    int walls;
+    double t; /* current simulation time */
+    /* per disk, state at its own time tl */
+    double *x, *y, *vx, *vy, *tl, *tcoll;
+    uint64_t *count;
+    int *cell, *next, *prev;
+    event_t *ev;       /* earliest predicted collision (pair or wall) */
+    double *tcross;    /* time of the next cell crossing */
+    int *dcross;       /* its direction */
+    double *key;       /* min(ev.t, tcross): the heap key */
+    /* indexed binary heap of disk indices ordered by ev[].t */
+    int *heap, *hpos;
+    /* cells */
+    int nx, ny;
+    double cw, ch, ylo; /* cell width, height, y of the lower edge of row 0 */
+    int *head;
+    /* rough wall: nw disks per wall at x = (k + 1/2) sw, y = -+H/2 */
+    int nw;
+    double sw;
+    edmd_stats_t st;
+};
+
+/* ---------------------------------------------------------------------------------------- */
+/* heap                                                                                     */
+/* ---------------------------------------------------------------------------------------- */
+static inline int ev_less(const edmd_t *s, int a, int b) {
+    double ta = s->key[a], tb = s->key[b];
+    return ta < tb || (ta == tb && a < b); /* tie-break by index: deterministic */
+}
+
+static inline void heap_swap(edmd_t *s, int i, int j) {
+    int a = s->heap[i], b = s->heap[j];
+    s->heap[i] = b;
+    s->heap[j] = a;
+    s->hpos[b] = i;
+    s->hpos[a] = j;
+}
+
+static void heap_up(edmd_t *s, int i) {
+    while (i > 0) {
+        int p = (i - 1) / 2;
+        if (!ev_less(s, s->heap[i], s->heap[p])) break;
+        heap_swap(s, i, p);
+        i = p;
+    }
+}
+
+static void heap_down(edmd_t *s, int i) {
+    int n = s->n;
+    for (;;) {
+        int l = 2 * i + 1, r = l + 1, m = i;
+        if (l < n && ev_less(s, s->heap[l], s->heap[m])) m = l;
+        if (r < n && ev_less(s, s->heap[r], s->heap[m])) m = r;
+        if (m == i) break;
+        heap_swap(s, i, m);
+        i = m;
+    }
+}
+
+static void heap_update(edmd_t *s, int k) {
+    int i = s->hpos[k];
+    heap_up(s, i);
+    heap_down(s, s->hpos[k]);
+}
+
+/* ---------------------------------------------------------------------------------------- */
+/* cells                                                                                    */
+/* ---------------------------------------------------------------------------------------- */
+static inline int cell_of(const edmd_t *s, double x, double y) {
+    int cx = (int)floor(x / s->cw);
+    int cy = (int)floor((y - s->ylo) / s->ch);
+    if (cx < 0) cx = 0;
+    if (cx >= s->nx) cx = s->nx - 1;
+    if (cy < 0) cy = 0;
+    if (cy >= s->ny) cy = s->ny - 1;
+    return cy * s->nx + cx;
+}
+
+static void cell_insert(edmd_t *s, int i, int c) {
+    s->cell[i] = c;
+    s->prev[i] = -1;
+    s->next[i] = s->head[c];
+    if (s->head[c] >= 0) s->prev[s->head[c]] = i;
+    s->head[c] = i;
+}
+
+static void cell_remove(edmd_t *s, int i) {
+    int c = s->cell[i];
+    if (s->prev[i] >= 0)
+        s->next[s->prev[i]] = s->next[i];
+    else
+        s->head[c] = s->next[i];
+    if (s->next[i] >= 0) s->prev[s->next[i]] = s->prev[i];
+}
+
+/* Wrap into the box only when outside it, so that wrapping is idempotent: a state written at a
+ * checkpoint and read back is bit-identical to the synchronized state it came from. */
+static inline double wrap_x(const edmd_t *s, double x) {
+    if (x >= 0.0 && x < s->L) return x;
+    x = fmod(x, s->L);
+    return (x < 0.0) ? x + s->L : x;
+}
+
+static inline double wrap_y(const edmd_t *s, double y) {
+    if (s->walls != EDMD_WALL_PERIODIC || (y >= -0.5 * s->H && y < 0.5 * s->H)) return y;
+    y = fmod(y + 0.5 * s->H, s->H);
+    if (y < 0.0) y += s->H;
+    return y - 0.5 * s->H;
+}
+
+/* ---------------------------------------------------------------------------------------- */
+/* free flight                                                                              */
+/* ---------------------------------------------------------------------------------------- */
+static inline void advance(edmd_t *s, int i, double t) {
+    double dt = t - s->tl[i];
+    if (dt != 0.0) {
+        s->x[i] += (s->vx[i] + 0.5 * s->g * dt) * dt;
+        s->vx[i] += s->g * dt;
+        s->y[i] += s->vy[i] * dt;
+        s->tl[i] = t;
+    }
+}
+
+/* Time to reach the upper boundary at distance D >= 0 ahead (x + v t + (a/2) t^2 = x + D),
+ * a >= 0; INFINITY if never. D is clamped by the caller so that round-off never makes a disk
+ * "cross back" into the cell it just left. */
+static double reach_up(double v, double a, double D) {
+    if (a == 0.0) return (v > 0.0) ? D / v : INFINITY;
+    double sq = sqrt(v * v + 2.0 * a * D);
+    return (v > 0.0) ? 2.0 * D / (v + sq) : (sq - v) / a; /* stable in both cases */
+}
+
+/* Time to reach the lower boundary at distance D <= 0 (behind), a >= 0; INFINITY if never. */
+static double reach_down(double v, double a, double D) {
+    if (v >= 0.0) return INFINITY;
+    double disc = v * v + 2.0 * a * D;
+    if (disc < 0.0) return INFINITY; /* turns round before reaching it */
+    return -2.0 * D / (sqrt(disc) - v);
+}
+
+/* ---------------------------------------------------------------------------------------- */
+/* prediction                                                                               */
+/* ---------------------------------------------------------------------------------------- */
+static inline double wrap_dx(const edmd_t *s, double dx) {
+    if (dx > 0.5 * s->L) return dx - s->L;
+    if (dx < -0.5 * s->L) return dx + s->L;
+    return dx;
+}
+
+static inline double wrap_dy(const edmd_t *s, double dy) {
+    if (s->walls != EDMD_WALL_PERIODIC) return dy;
+    if (dy > 0.5 * s->H) return dy - s->H;
+    if (dy < -0.5 * s->H) return dy + s->H;
+    return dy;
+}
+
+/* contact time of the pair (i, j) from time s->t; both advanced to s->t (lazily, copies) */
+static double pair_time(const edmd_t *s, int i, int j) {
+    double t = s->t;
+    double dti = t - s->tl[i], dtj = t - s->tl[j];
+    double xi = s->x[i] + (s->vx[i] + 0.5 * s->g * dti) * dti, yi = s->y[i] + s->vy[i] * dti;
+    double xj = s->x[j] + (s->vx[j] + 0.5 * s->g * dtj) * dtj, yj = s->y[j] + s->vy[j] * dtj;
+    double dx = wrap_dx(s, xi - xj), dy = wrap_dy(s, yi - yj);
+    double dvx = (s->vx[i] + s->g * dti) - (s->vx[j] + s->g * dtj), dvy = s->vy[i] - s->vy[j];
+    double b = dx * dvx + dy * dvy;
+    if (b >= 0.0) return INFINITY; /* separating */
+    double v2 = dvx * dvx + dvy * dvy;
+    double c = dx * dx + dy * dy - 1.0;
+    if (c <= 0.0) return 0.0; /* round-off overlap while approaching: collide now */
+    double disc = b * b - v2 * c;
+    if (disc <= 0.0) return INFINITY;
+    return c / (-b + sqrt(disc)); /* smaller root, stable form */
+}
+
+/* real roots of t^3 + a t^2 + b t + c; returns how many, sorted */
+static int cubic_roots(double a, double b, double c, double *r) {
+    double Q = (a * a - 3.0 * b) / 9.0, R = (2.0 * a * a * a - 9.0 * a * b + 27.0 * c) / 54.0;
+    double Q3 = Q * Q * Q;
+    int k;
+    if (R * R < Q3) {
+        double th = acos(R / sqrt(Q3)), m = -2.0 * sqrt(Q);
+        r[0] = m * cos(th / 3.0) - a / 3.0;
+        r[1] = m * cos((th + 2.0 * EDMD_PI) / 3.0) - a / 3.0;
+        r[2] = m * cos((th - 2.0 * EDMD_PI) / 3.0) - a / 3.0;
+        k = 3;
+    } else {
+        double A = -copysign(cbrt(fabs(R) + sqrt(R * R - Q3)), R);
+        double B = (A != 0.0) ? Q / A : 0.0;
+        r[0] = A + B - a / 3.0;
+        k = 1;
+    }
+    for (int i = 0; i < k; i++) /* polish */
+        for (int it = 0; it < 2; it++) {
+            double x = r[i], f = ((x + a) * x + b) * x + c, d = (3.0 * x + 2.0 * a) * x + b;
+            if (d != 0.0) r[i] = x - f / d;
+        }
+    for (int i = 0; i < k; i++)
+        for (int j = i + 1; j < k; j++)
+            if (r[j] < r[i]) {
+                double tmp = r[i];
+                r[i] = r[j];
+                r[j] = tmp;
+            }
+    return k;
+}
+
+/* f(t) = |D + v t + (g/2) t^2 e_x|^2 - 1: first root in (0, T] where f falls through 0 */
+static double quartic_first_root(double Dx, double Dy, double vx, double vy, double g, double T) {
+    double c4 = 0.25 * g * g, c3 = g * vx, c2 = vx * vx + vy * vy + g * Dx,
+           c1 = 2.0 * (Dx * vx + Dy * vy), c0 = Dx * Dx + Dy * Dy - 1.0;
+#define FQ(t) ((((c4 * (t) + c3) * (t) + c2) * (t) + c1) * (t) + c0)
+#define DQ(t) (((4.0 * c4 * (t) + 3.0 * c3) * (t) + 2.0 * c2) * (t) + c1)
+    if (c0 <= 0.0) return (c1 < 0.0) ? 0.0 : INFINITY; /* overlapping: collide if approaching */
+    double pts[5];
+    int np = 0;
+    pts[np++] = 0.0;
+    if (g != 0.0) {
+        double cr[3];
+        int k = cubic_roots(3.0 * c3 / (4.0 * c4), 2.0 * c2 / (4.0 * c4), c1 / (4.0 * c4), cr);
+        for (int i = 0; i < k; i++)
+            if (cr[i] > 0.0 && cr[i] < T) pts[np++] = cr[i];
+    } else if (c2 > 0.0) {
+        double tm = -c1 / (2.0 * c2);
+        if (tm > 0.0 && tm < T) pts[np++] = tm;
+    }
+    pts[np++] = T;
+    double fa = c0;
+    for (int i = 1; i < np; i++) {
+        double a = pts[i - 1], b = pts[i], fb = FQ(b);
+        if (fa > 0.0 && fb <= 0.0) { /* monotone decreasing bracket: safeguarded Newton */
+            double t = a;
+            for (int it = 0; it < 100; it++) {
+                double f = FQ(t), d = DQ(t);
+                double tn = (d < 0.0) ? t - f / d : 0.5 * (a + b);
+                if (!(tn > a && tn < b)) tn = 0.5 * (a + b);
+                if (FQ(tn) > 0.0)
+                    a = tn;
+                else
+                    b = tn;
+                if (fabs(tn - t) <= 1e-15 * (1.0 + fabs(tn)) || b - a <= 1e-15 * (1.0 + b)) {
+                    t = tn;
+                    break;
+                }
+                t = tn;
+            }
+            return a; /* f(a) > 0: contact not yet passed */
+        }
+        fa = fb;
+    }
+    return INFINITY;
+#undef FQ
+#undef DQ
+}
+
+/* time to the next cell crossing of disk i (advanced to s->t), and its direction */
+static double cell_time(const edmd_t *s, int i, int *dir) {
+    int c = s->cell[i], cx = c % s->nx, cy = c / s->nx;
+    double x = s->x[i], y = s->y[i], vx = s->vx[i], vy = s->vy[i];
+    double best = INFINITY, t;
+    t = reach_up(vx, s->g, fmax((cx + 1) * s->cw - x, 0.0));
+    if (t < best) {
+        best = t;
+        *dir = DIR_XP;
+    }
+    t = reach_down(vx, s->g, fmin(cx * s->cw - x, 0.0));
+    if (t < best) {
+        best = t;
+        *dir = DIR_XM;
+    }
+    if (vy > 0.0 && (s->walls == EDMD_WALL_PERIODIC || cy < s->ny - 1)) {
+        t = fmax(s->ylo + (cy + 1) * s->ch - y, 0.0) / vy;
+        if (t < best) {
+            best = t;
+            *dir = DIR_YP;
+        }
+    } else if (vy < 0.0 && (s->walls == EDMD_WALL_PERIODIC || cy > 0)) {
+        t = fmin(s->ylo + cy * s->ch - y, 0.0) / vy;
+        if (t < best) {
+            best = t;
+            *dir = DIR_YM;
+        }
+    }
+    return best;
+}
+
+/* pair events of disk i with the disks of one cell */
+static inline void scan_cell(const edmd_t *s, int i, int cell, event_t *e) {
+    for (int j = s->head[cell]; j >= 0; j = s->next[j]) {
+        if (j == i) continue;
+        double dt = pair_time(s, i, j);
+        if (s->t + dt < e->t) *e = (event_t){s->t + dt, EV_PAIR, j, s->count[j]};
+    }
+}
+
+static inline int row_index(const edmd_t *s, int cy) {
+    if (s->walls == EDMD_WALL_PERIODIC) return (cy + s->ny) % s->ny;
+    return (cy < 0 || cy >= s->ny) ? -1 : cy;
+}
+
+/* wall events of disk i: flat walls exactly; rough-wall disks up to time T ahead */
+static void scan_walls(const edmd_t *s, int i, double T, event_t *e) {
+    int c = s->cell[i], cx = c % s->nx, cy = c / s->nx;
+    if (s->walls == EDMD_WALL_BOUNCE) {
+        double half = 0.5 * s->H - 0.5, vy = s->vy[i];
+        double t = INFINITY;
+        if (vy > 0.0) t = (half - s->y[i]) / vy;
+        if (vy < 0.0) t = (-half - s->y[i]) / vy;
+        if (t < 0.0) t = 0.0;
+        if (s->t + t < e->t) *e = (event_t){s->t + t, EV_BOUNCE, vy > 0.0 ? 1 : 0, 0};
+        return;
+    }
+    if (s->walls != EDMD_WALL_ROUGH || (cy != 0 && cy != s->ny - 1)) return;
+    if (e->t - s->t < T) T = e->t - s->t;
+    double xlo = (cx - 1) * s->cw, xhi = (cx + 2) * s->cw;
+    int k0 = (int)floor(xlo / s->sw - 0.5), k1 = (int)ceil(xhi / s->sw - 0.5);
+    double reachable = sqrt(s->vx[i] * s->vx[i] + s->vy[i] * s->vy[i]) * T + 0.5 * s->g * T * T;
+    for (int side = 0; side < 2; side++) {
+        if (s->ny > 1 && side != (cy == 0 ? 0 : 1)) continue; /* one wall row per side */
+        double ywall = side ? 0.5 * s->H : -0.5 * s->H;
+        for (int k = k0; k <= k1; k++) {
+            int kk = ((k % s->nw) + s->nw) % s->nw;
+            double Dx = wrap_dx(s, s->x[i] - (kk + 0.5) * s->sw), Dy = s->y[i] - ywall;
+            if (sqrt(Dx * Dx + Dy * Dy) - 1.0 > reachable) continue;
+            double t = quartic_first_root(Dx, Dy, s->vx[i], s->vy[i], s->g, T);
+            if (s->t + t < e->t) *e = (event_t){s->t + t, EV_WALLDISK, kk + side * s->nw, 0};
+        }
+    }
+}
+
+static inline void set_key(edmd_t *s, int i) {
+    s->key[i] = (s->ev[i].t < s->tcross[i]) ? s->ev[i].t : s->tcross[i];
+    heap_update(s, i);
+}
+
+static double next_crossing(edmd_t *s, int i) {
+    int dir = -1;
+    double tcell = cell_time(s, i, &dir);
+    s->tcross[i] = s->t + tcell;
+    s->dcross[i] = dir;
+    return tcell;
+}
+
+/* full prediction: the earliest collision with every neighbour, and the next crossing */
+static void predict(edmd_t *s, int i) {
+    advance(s, i, s->t);
+    event_t e = {INFINITY, EV_NONE, -1, 0};
+    double tcell = next_crossing(s, i);
+    int c = s->cell[i], cx = c % s->nx, cy = c / s->nx;
+    int small = s->nx < 3 || s->ny < 3;
+    for (int oy = -1; oy <= 1; oy++) {
+        int ry = row_index(s, cy + oy);
+        if (ry < 0) continue;
+        for (int ox = -1; ox <= 1; ox++) {
+            scan_cell(s, i, ry * s->nx + (cx + ox + s->nx) % s->nx, &e);
+            if (small && s->nx < 3 && ox == 0) break; /* do not visit a column twice */
+        }
+        if (small && s->ny < 3 && oy == 0 && s->walls == EDMD_WALL_PERIODIC) break;
+    }
+    scan_walls(s, i, tcell, &e);
+    s->ev[i] = e;
+    set_key(s, i);
+}
+
+/* after a cell crossing: keep the collision already predicted (still exact unless its partner
+ * collided since), add the cells that just came into the 3x3 neighbourhood, and the walls */
+static void predict_after_crossing(edmd_t *s, int i, int dir) {
+    event_t e = s->ev[i];
+    if (s->nx < 3 || s->ny < 3 || e.type == EV_WALLDISK ||
+        (e.type == EV_PAIR && s->count[e.partner] != e.pcount)) {
+        predict(s, i);
+        return;
+    }
+    double tcell = next_crossing(s, i);
+    int c = s->cell[i], cx = c % s->nx, cy = c / s->nx;
+    if (dir == DIR_XP || dir == DIR_XM) {
+        int col = (cx + (dir == DIR_XP ? 1 : -1) + s->nx) % s->nx;
+        for (int oy = -1; oy <= 1; oy++) {
+            int ry = row_index(s, cy + oy);
+            if (ry >= 0) scan_cell(s, i, ry * s->nx + col, &e);
+        }
+    } else {
+        int ry = row_index(s, cy + (dir == DIR_YP ? 1 : -1));
+        if (ry >= 0)
+            for (int ox = -1; ox <= 1; ox++) scan_cell(s, i, ry * s->nx + (cx + ox + s->nx) % s->nx, &e);
+    }
+    if (s->walls == EDMD_WALL_ROUGH) scan_walls(s, i, tcell, &e);
+    s->ev[i] = e;
+    set_key(s, i);
+}
+
+/* ---------------------------------------------------------------------------------------- */
+/* event processing                                                                         */
+/* ---------------------------------------------------------------------------------------- */
+static void collide_pair(edmd_t *s, int i, int j) {
+    advance(s, i, s->t);
+    advance(s, j, s->t);
+    double dx = wrap_dx(s, s->x[i] - s->x[j]), dy = wrap_dy(s, s->y[i] - s->y[j]);
+    double d = sqrt(dx * dx + dy * dy);
+    double nx = dx / d, ny = dy / d;
+    double vn = (s->vx[i] - s->vx[j]) * nx + (s->vy[i] - s->vy[j]) * ny;
+    if (vn < 0.0) {
+        double e = s->r;
+        if (e < 1.0 && (s->t - s->tcoll[i] < s->tc || s->t - s->tcoll[j] < s->tc)) {
+            e = 1.0;
+            s->st.tc_elastic += 1.0;
+        }
+        double dp = 0.5 * (1.0 + e) * vn; /* momentum given by j to i is -dp n (m = 1) */
+        s->vx[i] -= dp * nx;
+        s->vy[i] -= dp * ny;
+        s->vx[j] += dp * nx;
+        s->vy[j] += dp * ny;
+        s->st.virial += -dp * d;                         /* r_ij . dp_i = d * (-dp) > 0 */
+        s->st.dissipated += 0.25 * (1.0 - e * e) * vn * vn; /* (m_eff/2)(1 - e^2) vn^2 */
+        s->st.pair_collisions += 1.0;
+        s->tcoll[i] = s->tcoll[j] = s->t;
+    }
+    s->count[i]++;
+    s->count[j]++;
+}
+
+static void collide_walldisk(edmd_t *s, int i, int k) {
+    advance(s, i, s->t);
+    int side = k >= s->nw;
+    double xk = ((k % s->nw) + 0.5) * s->sw, yk = side ? 0.5 * s->H : -0.5 * s->H;
+    double dx = wrap_dx(s, s->x[i] - xk), dy = s->y[i] - yk;
+    double d = sqrt(dx * dx + dy * dy), nx = dx / d, ny = dy / d;
+    double vn = s->vx[i] * nx + s->vy[i] * ny;
+    if (vn < 0.0) {
+        s->vx[i] -= 2.0 * vn * nx;
+        s->vy[i] -= 2.0 * vn * ny;
+        s->st.wall_collisions += 1.0;
+        s->st.wall_impulse += fabs(2.0 * vn * ny);
+    }
+    s->count[i]++;
+}
+
+static void bounce(edmd_t *s, int i) {
+    advance(s, i, s->t);
+    s->st.wall_collisions += 1.0;
+    s->st.wall_impulse += fabs(2.0 * s->vy[i]);
+    s->vx[i] = -s->vx[i];
+    s->vy[i] = -s->vy[i];
+    s->count[i]++;
+}
+
+static int cross_cell(edmd_t *s, int i, int dir) {
+    advance(s, i, s->t);
+    int c = s->cell[i], cx = c % s->nx, cy = c / s->nx;
+    switch (dir) {
+    case DIR_XP:
+        cx++;
+        if (cx == s->nx) {
+            cx = 0;
+            s->x[i] -= s->L;
+        }
+        break;
+    case DIR_XM:
+        cx--;
+        if (cx < 0) {
+            cx = s->nx - 1;
+            s->x[i] += s->L;
+        }
+        break;
+    case DIR_YP:
+        cy++;
+        if (cy == s->ny) {
+            if (s->walls != EDMD_WALL_PERIODIC) return EDMD_ERR_ESCAPED;
+            cy = 0;
+            s->y[i] -= s->H;
+        }
+        break;
+    default:
+        cy--;
+        if (cy < 0) {
+            if (s->walls != EDMD_WALL_PERIODIC) return EDMD_ERR_ESCAPED;
+            cy = s->ny - 1;
+            s->y[i] += s->H;
+        }
+        break;
+    }
+    cell_remove(s, i);
+    cell_insert(s, i, cy * s->nx + cx);
+    s->st.cell_crossings += 1.0;
+    return EDMD_OK;
+}
+
+int edmd_run(edmd_t *s, double t_stop, int64_t max_events) {
+    int64_t done = 0;
+    while (max_events <= 0 || done < max_events) {
+        int i = s->heap[0];
+        double t = s->key[i];
+        if (!(t <= t_stop)) break;
+        if (t > s->t) s->t = t; /* never go back in time (round-off) */
+        done++;
+        s->st.events += 1.0;
+        if (s->tcross[i] <= s->ev[i].t) {
+            int dir = s->dcross[i];
+            int rc = cross_cell(s, i, dir);
+            if (rc != EDMD_OK) return rc;
+            predict_after_crossing(s, i, dir);
+            continue;
+        }
+        event_t e = s->ev[i];
+        switch (e.type) {
+        case EV_PAIR:
+            if (s->count[e.partner] != e.pcount) {
+                s->st.stale += 1.0;
+                predict(s, i);
+                break;
+            }
+            collide_pair(s, i, e.partner);
+            predict(s, i);
+            predict(s, e.partner);
+            break;
+        case EV_WALLDISK:
+            collide_walldisk(s, i, e.partner);
+            predict(s, i);
+            break;
+        case EV_BOUNCE:
+            bounce(s, i);
+            predict(s, i);
+            break;
+        default:
+            predict(s, i);
+            break;
+        }
+        if (!isfinite(s->vx[i]) || !isfinite(s->vy[i])) return EDMD_ERR_NAN;
+    }
+    return (max_events > 0 && done >= max_events) ? EDMD_MAX_EVENTS : EDMD_OK;
+}
+
+/* ---------------------------------------------------------------------------------------- */
+/* setup                                                                                    */
+/* ---------------------------------------------------------------------------------------- */
+static void rebuild(edmd_t *s) {
+    for (int c = 0; c < s->nx * s->ny; c++) s->head[c] = -1;
+    for (int i = 0; i < s->n; i++) cell_insert(s, i, cell_of(s, s->x[i], s->y[i]));
+    for (int i = 0; i < s->n; i++) {
+        s->ev[i] = (event_t){INFINITY, EV_NONE, -1, 0};
+        s->tcross[i] = s->key[i] = INFINITY;
+        s->dcross[i] = -1;
+        s->heap[i] = i;
+        s->hpos[i] = i;
+    }
+    for (int i = 0; i < s->n; i++) predict(s, i);
+}
+
+edmd_t *edmd_create(int n, double L, double H, int walls, double restitution, double gravity,
+                    double tc, const double *pos, const double *vel, double t0, int *err) {
+    *err = EDMD_ERR_ARGS;
+    if (n < 1 || !(L >= 1.0) || !(H >= 1.0) || !(restitution > 0.0 && restitution <= 1.0) ||
+        !(tc >= 0.0) || !(gravity >= 0.0 && isfinite(gravity)) || walls < 0 || walls > 2)
+        return NULL;
+    edmd_t *s = calloc(1, sizeof *s);
+    if (!s) {
+        *err = EDMD_ERR_ALLOC;
+        return NULL;
+    }
+    s->n = n;
+    s->L = L;
+    s->H = H;
+    s->walls = walls;
+    s->r = restitution;
+    s->g = gravity;
+    s->tc = tc;
+    s->t = t0;
+    double ymin = -0.5 * H, span = H;
+    s->nx = (int)floor(L);
+    s->ny = (int)floor(span);
+    if (s->nx < 1) s->nx = 1;
+    if (s->ny < 1) s->ny = 1;
+    s->cw = L / s->nx;
+    s->ch = span / s->ny;
+    s->ylo = ymin;
+    s->nw = (int)ceil(L - 1e-9);
+    s->sw = L / s->nw;
+    size_t nd = (size_t)n;
+    s->x = malloc(nd * sizeof(double));
+    s->y = malloc(nd * sizeof(double));
+    s->vx = malloc(nd * sizeof(double));
+    s->vy = malloc(nd * sizeof(double));
+    s->tl = malloc(nd * sizeof(double));
+    s->tcoll = malloc(nd * sizeof(double));
+    s->count = calloc(nd, sizeof(uint64_t));
+    s->cell = malloc(nd * sizeof(int));
+    s->next = malloc(nd * sizeof(int));
+    s->prev = malloc(nd * sizeof(int));
+    s->ev = malloc(nd * sizeof(event_t));
+    s->tcross = malloc(nd * sizeof(double));
+    s->dcross = malloc(nd * sizeof(int));
+    s->key = malloc(nd * sizeof(double));
+    s->heap = malloc(nd * sizeof(int));
+    s->hpos = malloc(nd * sizeof(int));
+    s->head = malloc((size_t)s->nx * (size_t)s->ny * sizeof(int));
+    if (!s->x || !s->y || !s->vx || !s->vy || !s->tl || !s->tcoll || !s->count || !s->cell ||
+        !s->next || !s->prev || !s->ev || !s->tcross || !s->dcross || !s->key || !s->heap || !s->hpos || !s->head) {
+        edmd_destroy(s);
+        *err = EDMD_ERR_ALLOC;
+        return NULL;
+    }
+    for (int i = 0; i < n; i++) {
+        s->x[i] = wrap_x(s, pos[2 * i]);
+        s->y[i] = wrap_y(s, pos[2 * i + 1]);
+        s->vx[i] = vel[2 * i];
+        s->vy[i] = vel[2 * i + 1];
+        s->tl[i] = t0;
+        s->tcoll[i] = -INFINITY;
+        if (!isfinite(s->x[i]) || !isfinite(s->y[i]) || !isfinite(s->vx[i]) ||
+            !isfinite(s->vy[i]) || fabs(s->y[i]) > 0.5 * H) {
+            edmd_destroy(s);
+            *err = EDMD_ERR_ARGS;
+            return NULL;
+        }
+    }
+    s->st.since = t0;
+    rebuild(s);
+    if (edmd_min_gap(s, t0) < -1e-9) {
+        edmd_destroy(s);
+        *err = EDMD_ERR_OVERLAP;
+        return NULL;
+    }
+    *err = EDMD_OK;
+    return s;
+}
+
+void edmd_destroy(edmd_t *s) {
+    if (!s) return;
+    free(s->x);
+    free(s->y);
+    free(s->vx);
+    free(s->vy);
+    free(s->tl);
+    free(s->tcoll);
+    free(s->count);
+    free(s->cell);
+    free(s->next);
+    free(s->prev);
+    free(s->ev);
+    free(s->tcross);
+    free(s->dcross);
+    free(s->key);
+    free(s->heap);
+    free(s->hpos);
+    free(s->head);
+    free(s);
+}
+
+double edmd_time(const edmd_t *s) { return s->t; }
+int edmd_count(const edmd_t *s) { return s->n; }
+
+void edmd_state(const edmd_t *s, double t, double *pos, double *vel) {
+    for (int i = 0; i < s->n; i++) {
+        double dt = t - s->tl[i];
+        double x = s->x[i] + (s->vx[i] + 0.5 * s->g * dt) * dt;
+        double y = s->y[i] + s->vy[i] * dt;
+        x = wrap_x(s, x);
+        y = wrap_y(s, y);
+        if (pos) {
+            pos[2 * i] = x;
+            pos[2 * i + 1] = y;
+        }
+        if (vel) {
+            vel[2 * i] = s->vx[i] + s->g * dt;
+            vel[2 * i + 1] = s->vy[i];
+        }
+    }
+}
+
+int edmd_synchronize(edmd_t *s, double t) {
+    if (t < s->t) return EDMD_ERR_ARGS;
+    s->t = t;
+    for (int i = 0; i < s->n; i++) {
+        advance(s, i, t);
+        s->x[i] = wrap_x(s, s->x[i]); /* as edmd_state and edmd_create do */
+        s->y[i] = wrap_y(s, s->y[i]);
+    }
+    rebuild(s);
+    return EDMD_OK;
+}
+
+void edmd_get_last_collision(const edmd_t *s, double *t_last) {
+    memcpy(t_last, s->tcoll, (size_t)s->n * sizeof(double));
+}
+
+void edmd_set_last_collision(edmd_t *s, const double *t_last) {
+    memcpy(s->tcoll, t_last, (size_t)s->n * sizeof(double));
+}
+
+void edmd_get_stats(const edmd_t *s, edmd_stats_t *out) { *out = s->st; }
+
+void edmd_reset_stats(edmd_t *s) {
+    memset(&s->st, 0, sizeof s->st);
+    s->st.since = s->t;
+}
+
+double edmd_min_gap(const edmd_t *s, double t) {
+    double *p = malloc((size_t)s->n * 2 * sizeof(double));
+    if (!p) return NAN;
+    edmd_state(s, t, p, NULL);
+    double best = INFINITY;
+    for (int i = 0; i < s->n; i++) {
+        int c = cell_of(s, p[2 * i], p[2 * i + 1]), cx = c % s->nx, cy = c / s->nx;
+        for (int oy = -1; oy <= 1; oy++) {
+            int ny_ = cy + oy;
+            if (s->walls == EDMD_WALL_PERIODIC)
+                ny_ = (ny_ + s->ny) % s->ny;
+            else if (ny_ < 0 || ny_ >= s->ny)
+                continue;
+            for (int ox = -1; ox <= 1; ox++) {
+                int nx_ = (cx + ox + s->nx) % s->nx;
+                for (int j = s->head[ny_ * s->nx + nx_]; j >= 0; j = s->next[j]) {
+                    if (j <= i) continue;
+                    double dx = wrap_dx(s, p[2 * i] - p[2 * j]);
+                    double dy = wrap_dy(s, p[2 * i + 1] - p[2 * j + 1]);
+                    double g = sqrt(dx * dx + dy * dy) - 1.0;
+                    if (g < best) best = g;
+                }
+            }
+        }
+        if (s->walls == EDMD_WALL_ROUGH) {
+            double yw = p[2 * i + 1] > 0 ? 0.5 * s->H : -0.5 * s->H;
+            int k = (int)floor(p[2 * i] / s->sw);
+            for (int kk = k - 2; kk <= k + 2; kk++) {
+                int m = ((kk % s->nw) + s->nw) % s->nw;
+                double dx = wrap_dx(s, p[2 * i] - (m + 0.5) * s->sw), dy = p[2 * i + 1] - yw;
+                double g = sqrt(dx * dx + dy * dy) - 1.0;
+                if (g < best) best = g;
+            }
+        } else if (s->walls == EDMD_WALL_BOUNCE) {
+            double g = (0.5 * s->H - fabs(p[2 * i + 1])) - 0.5;
+            if (g < best) best = g;
+        }
+    }
+    free(p);
+    return best;
+}

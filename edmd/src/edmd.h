@@ -1,0 +1,93 @@
+/*
+ * edmd: event-driven molecular dynamics of smooth inelastic hard disks in a gravity-driven
+ * channel (MODEL.md section 6). Pure C11, no global state, no I/O: the Python binding in
+ * edmd/_core.py owns files, sampling and checkpoints.
+ *
+ * Units: disk diameter 1, mass 1. Gravity g along +x; x periodic on [0, L).
+ * y in [-H/2, H/2]: walls (EDMD_WALL_ROUGH: fixed disks of diameter 1 centred on y = +-H/2 at
+ * spacing L/ceil(L) <= 1; EDMD_WALL_BOUNCE: flat walls at y = +-H/2, v -> -v on contact) or
+ * periodic (EDMD_WALL_PERIODIC).
+ *
+ * Free flight between events is exact: x(t) = x + vx t + g t^2/2, y(t) = y + vy t.
+ * Pair collisions: relative motion is free (both disks fall alike), so the contact time is the
+ * root of a quadratic. Wall-disk collisions: the fixed disk does not fall, so the contact time is
+ * the first root of a quartic, searched only up to the particle's next cell crossing.
+ * Events: one per particle (its earliest), kept in an indexed binary heap (O(log N) updates);
+ * an event with a partner carries the partner's collision count at prediction, and is discarded
+ * as stale when popped if that count changed. Cells of side >= 1 with cell-crossing events.
+ * Inelastic collapse: TC model (a collision is elastic if either partner collided less than tc
+ * ago). Round-off overlaps: an overlapping pair that approaches collides at once.
+ */
+#ifndef EDMD_H
+#define EDMD_H
+
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+enum { EDMD_WALL_ROUGH = 0, EDMD_WALL_BOUNCE = 1, EDMD_WALL_PERIODIC = 2 };
+
+enum {
+    EDMD_OK = 0,
+    EDMD_MAX_EVENTS = 1,       /* edmd_run stopped at the event budget */
+    EDMD_ERR_ALLOC = -1,
+    EDMD_ERR_ARGS = -2,
+    EDMD_ERR_OVERLAP = -3,     /* initial configuration overlaps */
+    EDMD_ERR_ESCAPED = -4,     /* a disk left the channel (should never happen) */
+    EDMD_ERR_NAN = -5
+};
+
+/* Statistics accumulated since creation or the last edmd_reset_stats. */
+typedef struct {
+    double events;          /* all processed events, including stale ones */
+    double stale;           /* events discarded as stale */
+    double pair_collisions;
+    double wall_collisions; /* wall disks or flat walls */
+    double cell_crossings;
+    double tc_elastic;      /* pair collisions made elastic by the TC guard */
+    double virial;          /* sum over pair collisions of r_ij . dp_i  (units m d^2/t) */
+    double wall_impulse;    /* sum over wall collisions of |dp_y| (both walls) */
+    double dissipated;      /* kinetic energy lost in collisions */
+    double since;           /* simulation time when the accumulation started */
+} edmd_stats_t;
+
+typedef struct edmd edmd_t;
+
+/* Create a simulation. pos, vel: 2n doubles (x0, y0, x1, y1, ...), y measured from the
+ * channel centre. t0: initial time. gravity >= 0 (along +x). Returns NULL and sets *err on failure. */
+edmd_t *edmd_create(int n, double L, double H, int walls, double restitution, double gravity,
+                    double tc, const double *pos, const double *vel, double t0, int *err);
+void edmd_destroy(edmd_t *s);
+
+/* Process events up to time t_stop (events at t > t_stop are left) or until max_events
+ * events have been processed (max_events <= 0: no limit). */
+int edmd_run(edmd_t *s, double t_stop, int64_t max_events);
+
+double edmd_time(const edmd_t *s);
+int edmd_count(const edmd_t *s);
+
+/* Positions and velocities extrapolated to time t >= edmd_time (state is not modified).
+ * x is wrapped into [0, L). */
+void edmd_state(const edmd_t *s, double t, double *pos, double *vel);
+
+/* Move every disk to time t (>= current time), then rebuild all events from scratch. The run
+ * continues bit for bit as a run restored at t from the synchronized state would. */
+int edmd_synchronize(edmd_t *s, double t);
+
+/* Time of each disk's last collision (TC model); get/set for checkpoints. */
+void edmd_get_last_collision(const edmd_t *s, double *t_last);
+void edmd_set_last_collision(edmd_t *s, const double *t_last);
+
+void edmd_get_stats(const edmd_t *s, edmd_stats_t *out);
+void edmd_reset_stats(edmd_t *s);
+
+/* Smallest pair distance (and wall-disk distance) minus the diameter, over all neighbours, at
+ * time t >= edmd_time: negative means overlap. */
+double edmd_min_gap(const edmd_t *s, double t);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
