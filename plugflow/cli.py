@@ -73,9 +73,10 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _stage_registrars():
     """Each stage package exposes ``register_cli(subparsers)``."""
+    from edmd.cli import register_cli as edmd_cli
     from hydro.cli import register_cli as hydro_cli
 
-    return [hydro_cli]
+    return [hydro_cli, edmd_cli]
 
 
 def main(argv=None) -> int:
@@ -86,7 +87,7 @@ def main(argv=None) -> int:
         return 2
     try:
         return int(args.func(args) or 0)
-    except (SceneError, ConfigError, FileNotFoundError, ValueError) as exc:
+    except (SceneError, ConfigError, FileNotFoundError, ValueError, RuntimeError) as exc:
         print(f"plugflow {args.command}: error: {exc}", file=sys.stderr)
         return 2
 

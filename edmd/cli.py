@@ -1,0 +1,83 @@
+"""``plugflow edmd ...``: run a scene, benchmark the engine.
+
+JSON keys are public interface (README.md): ``run --json`` prints the run summary with
+``pressure, temperature, number_density, collisions, collisions_per_second`` (pressure as force
+per unit length, temperature as MODEL.md defines it, both averaged over the second half of the
+run); ``bench --json`` prints ``collisions_per_second, events_per_second, N, f``.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+
+
+def cmd_run(args) -> int:
+    from .run import run_scene
+
+    profile = None
+    if args.profile:
+        from .profiles import hydro_profile
+
+        profile = hydro_profile(args.profile, args.scene)
+    summary = run_scene(args.scene, args.out, progress=not args.quiet, force=args.force,
+                        profile=profile)
+    if args.json:
+        json.dump(summary, sys.stdout, indent=2, sort_keys=True)
+        sys.stdout.write("\n")
+    return 0
+
+
+def bench(N=6480, f=0.5, L_over_H=1.25, r=0.95, walls="rough", tc=1e-4, warmup=2.0,
+          collisions=3_000_000, seed=1) -> dict:
+    """Collisions and events per second of the channel scene (default: seed Fig. 1)."""
+    from plugflow.scene import Scene
+
+    from .sim import Simulation
+
+    geo = Scene(r=r, f=f, N=N, L_over_H=L_over_H, walls="flat" if walls != "rough" else walls)
+    sim = Simulation.random(N, geo.L, geo.H, r, 1.0, walls, tc, seed=seed)
+    sim.run(duration=warmup)  # melt the initial lattice
+    sim.reset_stats()
+    t0 = time.perf_counter()
+    sim.run_collisions(collisions)
+    dt = time.perf_counter() - t0
+    st = sim.stats()
+    return {"collisions_per_second": st["pair_collisions"] / dt,
+            "events_per_second": st["events"] / dt, "N": N, "f": f, "L_over_H": L_over_H,
+            "r": r, "walls": walls, "collisions": int(st["pair_collisions"]),
+            "seconds": dt, "stale_fraction": st["stale"] / st["events"],
+            "cell_crossing_fraction": st["cell_crossings"] / st["events"]}
+
+
+def cmd_bench(args) -> int:
+    res = bench(N=args.N, f=args.f, L_over_H=args.L_over_H, collisions=args.collisions)
+    if args.json:
+        json.dump(res, sys.stdout, indent=2, sort_keys=True)
+        sys.stdout.write("\n")
+    else:
+        print(f"N = {res['N']}, f = {res['f']}: {res['collisions_per_second']:.4g} collisions/s, "
+              f"{res['events_per_second']:.4g} events/s")
+    return 0
+
+
+def register_cli(sub) -> None:
+    e = sub.add_parser("edmd", help="event-driven MD of inelastic hard disks")
+    es = e.add_subparsers(dest="edmd_command", metavar="EDMD_COMMAND", required=True)
+    r = es.add_parser("run", help="run a scene file to an H5MD trajectory (resumable)")
+    r.add_argument("scene", help="scene YAML (keys: N f L_over_H r gravity walls t_end "
+                                 "sample_interval seed tc)")
+    r.add_argument("--out", required=True, help="trajectory file (H5MD)")
+    r.add_argument("--json", action="store_true", help="print the summary as JSON")
+    r.add_argument("--force", action="store_true", help="overwrite a completed trajectory")
+    r.add_argument("--quiet", action="store_true", help="no progress lines")
+    r.add_argument("--profile", help="hydro.h5 to start from (scene key start: hydro)")
+    r.set_defaults(func=cmd_run)
+    b = es.add_parser("bench", help="collisions per second of the channel scene")
+    b.add_argument("--N", type=int, default=6480)
+    b.add_argument("--f", type=float, default=0.5)
+    b.add_argument("--L-over-H", dest="L_over_H", type=float, default=1.25)
+    b.add_argument("--collisions", type=int, default=3_000_000)
+    b.add_argument("--json", action="store_true")
+    b.set_defaults(func=cmd_bench)

@@ -1,0 +1,333 @@
+"""Scene runner: a channel (or box) from a scene file to an H5MD trajectory, resumable.
+
+Scene file keys (YAML): ``N``, ``f``, ``L_over_H``, ``r``, ``gravity``, ``walls`` (``rough`` |
+``bounce-back`` | ``periodic``), ``t_end``, ``sample_interval``, ``seed``, ``tc``; optional
+``checkpoint_interval`` (default t_end/10), ``start`` (``random`` or ``hydro``: then
+``run_scene(..., profile=...)`` gives the initial density, velocity and temperature profiles).
+
+Output ``RUN.h5`` is H5MD 1.1 (MDAnalysis reads it with ``convert_units=False``):
+``/particles/all/{position,velocity}`` (frames, N, 3) with z = 0, ``box/edges`` = (L, H, 1);
+positions are box coordinates: x in [0, L), y + H/2 in [0, H] (so y = 0 is the lower wall
+line). ``/observables/*`` hold time series over each sample interval: temperature,
+pressure, pair and wall collisions, events per second, mean velocity. ``/parameters`` holds
+the scene, and the summary (``summary`` attribute, JSON) is written when the run completes.
+
+While running, the trajectory is ``RUN.h5.part`` and the state is checkpointed to
+``RUN.ckpt.h5`` every ``checkpoint_interval``; a rerun of the same command resumes from the
+checkpoint and ends in the same state, bit for bit, as an uninterrupted run. Only a complete
+run is renamed to ``RUN.h5``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import sys
+import time
+from pathlib import Path
+
+import h5py
+import numpy as np
+import yaml
+
+from plugflow import __version__
+from plugflow.scene import Scene, SceneError
+
+from .sim import EDMDError, Simulation, kinetic_temperature, load_checkpoint, save_checkpoint
+
+REQUIRED = ("N", "f", "L_over_H", "r", "gravity", "walls", "t_end", "sample_interval", "seed",
+            "tc")
+OPTIONAL = {"checkpoint_interval": None, "start": "random"}
+
+
+def load_scene(source) -> dict:
+    """Read and check a scene (a path to YAML, or a dict); raise EDMDError naming the key."""
+    if isinstance(source, (str, os.PathLike)):
+        path = Path(source)
+        if not path.is_file():
+            raise EDMDError(f"scene file {path} does not exist")
+        with open(path) as fh:
+            scene = yaml.safe_load(fh)
+    else:
+        scene = dict(source)
+    if not isinstance(scene, dict):
+        raise EDMDError("a scene must be a mapping of keys to values")
+    missing = [k for k in REQUIRED if k not in scene]
+    unknown = [k for k in scene if k not in REQUIRED and k not in OPTIONAL]
+    if missing:
+        raise EDMDError(f"scene is missing key(s): {', '.join(missing)}")
+    if unknown:
+        raise EDMDError(f"scene has unknown key(s): {', '.join(unknown)}; allowed: "
+                        f"{', '.join(REQUIRED + tuple(OPTIONAL))}")
+    out = {k: scene.get(k, OPTIONAL.get(k)) for k in REQUIRED + tuple(OPTIONAL)}
+    try:
+        out["N"] = int(out["N"])
+        for k in ("f", "L_over_H", "r", "gravity", "t_end", "sample_interval", "tc"):
+            out[k] = float(out[k])
+        out["seed"] = int(out["seed"])
+    except (TypeError, ValueError) as exc:
+        raise EDMDError(f"scene value has the wrong type: {exc}") from None
+    if out["walls"] not in ("rough", "bounce-back", "periodic"):
+        raise EDMDError(f"walls = {out['walls']!r}: choose rough, bounce-back or periodic")
+    for k, lo in (("t_end", 0.0), ("sample_interval", 0.0)):
+        if not out[k] > lo:
+            raise EDMDError(f"{k} = {out[k]} must be positive")
+    if out["sample_interval"] > out["t_end"]:
+        raise EDMDError(f"sample_interval = {out['sample_interval']} exceeds t_end = "
+                        f"{out['t_end']}")
+    if not (out["gravity"] >= 0 and math.isfinite(out["gravity"])):
+        raise EDMDError(f"gravity = {out['gravity']} must be >= 0 (it points along +x)")
+    if not out["tc"] >= 0:
+        raise EDMDError(f"tc = {out['tc']} must be >= 0")
+    if out["checkpoint_interval"] is None:
+        out["checkpoint_interval"] = out["t_end"] / 10
+    out["checkpoint_interval"] = float(out["checkpoint_interval"])
+    if not out["checkpoint_interval"] > 0:
+        raise EDMDError("checkpoint_interval must be positive")
+    if out["start"] not in ("random", "hydro"):
+        raise EDMDError(f"start = {out['start']!r}: choose random or hydro")
+    try:
+        geometry(out)
+    except SceneError as exc:
+        raise EDMDError(str(exc)) from None
+    return out
+
+
+def geometry(scene: dict) -> Scene:
+    walls = "flat" if scene["walls"] == "bounce-back" else scene["walls"]
+    return Scene(r=scene["r"], f=scene["f"], N=scene["N"], L_over_H=scene["L_over_H"],
+                 walls=walls)
+
+
+# --------------------------------------------------------------------------------------------
+# H5MD
+# --------------------------------------------------------------------------------------------
+OBSERVABLES = ("temperature", "pressure", "pair_collisions", "wall_collisions",
+               "events_per_second", "collisions_per_second", "mean_vx", "kinetic_energy",
+               "tc_elastic")
+
+
+def _create_h5md(path, scene, L, H, N):
+    with h5py.File(path, "w") as h5:
+        h = h5.create_group("h5md")
+        h.attrs["version"] = np.array([1, 1])
+        h.create_group("author").attrs["name"] = "plugflow"
+        c = h.create_group("creator")
+        c.attrs["name"] = "plugflow-edmd"
+        c.attrs["version"] = __version__
+        p = h5.create_group("particles/all")
+        box = p.create_group("box")
+        box.attrs["dimension"] = 3
+        box.attrs["boundary"] = np.array([b"periodic", b"periodic" if scene["walls"] ==
+                                          "periodic" else b"none", b"none"])
+        for name in ("edges", "position", "velocity"):
+            g = (box if name == "edges" else p).create_group(name)
+            shape = (0, 3) if name == "edges" else (0, N, 3)
+            g.create_dataset("value", shape=shape, maxshape=(None,) + shape[1:],
+                             dtype="f8", chunks=(1,) + shape[1:])
+            g.create_dataset("step", shape=(0,), maxshape=(None,), dtype="i8")
+            g.create_dataset("time", shape=(0,), maxshape=(None,), dtype="f8")
+        p["position"].attrs["unit"] = "d"
+        p["velocity"].attrs["unit"] = "d sqrt(g/d)"
+        obs = h5.create_group("observables")
+        for name in OBSERVABLES:
+            g = obs.create_group(name)
+            g.create_dataset("value", shape=(0,), maxshape=(None,), dtype="f8")
+            g.create_dataset("step", shape=(0,), maxshape=(None,), dtype="i8")
+            g.create_dataset("time", shape=(0,), maxshape=(None,), dtype="f8")
+        par = h5.create_group("parameters")
+        par.attrs["scene"] = json.dumps(scene, sort_keys=True)
+        par.attrs["L"] = L
+        par.attrs["H"] = H
+        par.attrs["y_origin"] = "y_box = y + H/2: the lower wall line is y_box = 0"
+
+
+def _append(group, step, t, value):
+    n = group["value"].shape[0]
+    for name, v in (("value", value), ("step", step), ("time", t)):
+        ds = group[name]
+        ds.resize(n + 1, axis=0)
+        ds[n] = v
+
+
+def _truncate(path, t_max):
+    """Drop frames and observables after t_max (a resumed run rewrites them)."""
+    with h5py.File(path, "a") as h5:
+        groups = [h5["particles/all/position"], h5["particles/all/velocity"],
+                  h5["particles/all/box/edges"]] + [h5["observables"][k] for k in OBSERVABLES]
+        for g in groups:
+            keep = int(np.searchsorted(g["time"][()], t_max, side="right"))
+            for name in ("value", "step", "time"):
+                g[name].resize(keep, axis=0)
+
+
+# --------------------------------------------------------------------------------------------
+# the run
+# --------------------------------------------------------------------------------------------
+def _fmt_eta(seconds):
+    if not math.isfinite(seconds):
+        return "--:--:--"
+    s = int(seconds)
+    return f"{s // 3600:02d}:{s % 3600 // 60:02d}:{s % 60:02d}"
+
+
+class _Abort(Exception):
+    """Raised by the test hook ``abort_after_checkpoints`` to simulate a crash."""
+
+
+def run_scene(scene, out, progress: bool = True, resume: bool = True, force: bool = False,
+              profile=None, abort_after_checkpoints: int | None = None) -> dict:
+    """Run ``scene`` (dict or YAML path) and write the trajectory ``out``; return the summary.
+
+    ``profile``: (y, n, u, T) in MD units for ``start: hydro``. ``force``: overwrite an
+    existing complete ``out``. ``abort_after_checkpoints`` is a test hook (simulated crash).
+    """
+    scene = load_scene(scene)
+    out = Path(out)
+    part = out.with_name(out.name + ".part")
+    ckpt = out.with_name(out.stem + ".ckpt.h5")
+    if out.exists() and not force:
+        raise EDMDError(f"{out} exists (a completed run); use --force to overwrite it")
+    if scene["start"] == "hydro" and profile is None:
+        raise EDMDError("start: hydro needs a hydro profile (plugflow edmd run --profile FILE)")
+    geo = geometry(scene)
+    L, H, N = geo.L, geo.H, scene["N"]
+    key = json.dumps(scene, sort_keys=True)
+
+    base_stats = {"pair_collisions": 0.0, "wall_collisions": 0.0, "events": 0.0,
+                  "tc_elastic": 0.0}
+    sim = None
+    if resume and ckpt.exists() and part.exists():
+        sim, attrs = load_checkpoint(ckpt)
+        if attrs.get("scene") != key:
+            raise EDMDError(f"checkpoint {ckpt} belongs to a different scene; delete it (and "
+                            f"{part}) to start afresh")
+        base_stats = {k: float(attrs["stats"].get(k, 0.0)) + float(attrs.get(f"base_{k}", 0.0))
+                      for k in base_stats}
+        _truncate(part, sim.report_time)
+        if progress:
+            print(f"edmd: resuming {out.name} from t = {sim.report_time:g}", file=sys.stderr)
+    if sim is None:
+        sim = Simulation.random(N, L, H, scene["r"], scene["gravity"], scene["walls"],
+                                scene["tc"], seed=scene["seed"], profile=profile)
+        _create_h5md(part, scene, L, H, N)
+        with h5py.File(part, "a") as h5:
+            _write_frame(h5, sim, 0, sim.report_time)
+
+    dt_s, dt_c, t_end = scene["sample_interval"], scene["checkpoint_interval"], scene["t_end"]
+    n_samples = int(round(t_end / dt_s))
+    k = k0 = int(math.floor(sim.report_time / dt_s + 1e-9))
+    next_ck = (math.floor(sim.report_time / dt_c + 1e-9) + 1) * dt_c
+    prev = sim.stats()
+    prev_t, prev_wall = sim.report_time, time.perf_counter()
+    t_start_wall, last_print, ck_done = time.perf_counter(), 0.0, 0
+    h5 = h5py.File(part, "a")
+    try:
+        while k < n_samples:
+            t_sample = (k + 1) * dt_s
+            while next_ck < t_sample - 1e-12:  # checkpoints between samples
+                sim.run(t_end=next_ck)
+                _checkpoint(sim, ckpt, key, base_stats, h5)
+                next_ck += dt_c
+            sim.run(t_end=t_sample)
+            k += 1
+            now = time.perf_counter()
+            cur = sim.stats()
+            d = {name: cur[name] - prev[name] for name in cur}
+            dt = sim.report_time - prev_t
+            pos, vel = sim.state()
+            T = kinetic_temperature(pos[:, 1], vel, H, None if scene["walls"] == "periodic"
+                                    else 1.0)
+            obs = {
+                "temperature": T,
+                "pressure": sim.pressure(d, T, dt),
+                "pair_collisions": base_stats["pair_collisions"] + cur["pair_collisions"],
+                "wall_collisions": base_stats["wall_collisions"] + cur["wall_collisions"],
+                "events_per_second": d["events"] / max(now - prev_wall, 1e-12),
+                "collisions_per_second": d["pair_collisions"] / max(now - prev_wall, 1e-12),
+                "mean_vx": float(vel[:, 0].mean()),
+                "kinetic_energy": 0.5 * float(np.sum(vel * vel)),
+                "tc_elastic": base_stats["tc_elastic"] + cur["tc_elastic"],
+            }
+            for name, v in obs.items():
+                _append(h5["observables"][name], k, t_sample, v)
+            _write_frame(h5, sim, k, t_sample, pos, vel)
+            prev, prev_t, prev_wall = cur, sim.report_time, now
+            if abs(t_sample - next_ck) < 1e-9 * max(1.0, t_sample):
+                _checkpoint(sim, ckpt, key, base_stats, h5)
+                prev = sim.stats()
+                next_ck += dt_c
+                ck_done += 1
+                if abort_after_checkpoints is not None and ck_done >= abort_after_checkpoints:
+                    raise _Abort(f"aborted after {ck_done} checkpoint(s)")
+            if progress and (now - last_print > 2.0 or k == n_samples):
+                last_print = now
+                el = now - t_start_wall
+                frac = sim.report_time / t_end
+                eta = el / max(k - k0, 1) * (n_samples - k)
+                print(f"edmd: t = {sim.report_time:.4g}/{t_end:g} ({100 * frac:5.1f} %)  "
+                      f"{obs['collisions_per_second']:.3g} coll/s  "
+                      f"{obs['events_per_second']:.3g} events/s  T = {T:.4g}  "
+                      f"ETA {_fmt_eta(eta)}", file=sys.stderr)
+        summary = _summary(h5, sim, scene, geo, base_stats)
+        h5["parameters"].attrs["summary"] = json.dumps(summary, sort_keys=True)
+    except BaseException:
+        h5.close()
+        raise
+    h5.close()
+    os.replace(part, out)
+    if ckpt.exists():
+        ckpt.unlink()
+    return summary
+
+
+def _write_frame(h5, sim, step, t, pos=None, vel=None):
+    if pos is None:
+        pos, vel = sim.state()
+    p3 = np.zeros((sim.N, 3))
+    p3[:, 0] = pos[:, 0]
+    p3[:, 1] = pos[:, 1] + 0.5 * sim.H
+    v3 = np.zeros((sim.N, 3))
+    v3[:, :2] = vel
+    parts = h5["particles/all"]
+    _append(parts["position"], step, t, p3)
+    _append(parts["velocity"], step, t, v3)
+    _append(parts["box/edges"], step, t, np.array([sim.L, sim.H, 1.0]))
+
+
+def _checkpoint(sim, ckpt, key, base_stats, h5):
+    h5.flush()
+    extra = {"scene": key}
+    extra.update({f"base_{k}": v for k, v in base_stats.items()})
+    save_checkpoint(sim, ckpt, extra=extra)
+
+
+def _summary(h5, sim, scene, geo, base_stats) -> dict:
+    obs = h5["observables"]
+    t = obs["temperature/time"][()]
+    half = t > 0.5 * scene["t_end"] + 1e-12
+    if not np.any(half):
+        half = np.ones_like(t, dtype=bool)
+    pair = obs["pair_collisions/value"][()]
+    st = sim.stats()
+    total_pairs = base_stats["pair_collisions"] + st["pair_collisions"]
+    total_events = base_stats["events"] + st["events"]
+    return {
+        "pressure": float(np.mean(obs["pressure/value"][()][half])),
+        "temperature": float(np.mean(obs["temperature/value"][()][half])),
+        "number_density": scene["N"] / sim.area,
+        "collisions": int(pair[-1]) if len(pair) else 0,
+        "collisions_per_second": float(total_pairs / max(sim.wall_clock, 1e-12)),
+        "events_per_second": float(total_events / max(sim.wall_clock, 1e-12)),
+        "tc": scene["tc"],
+        "tc_elastic_fraction": float((base_stats["tc_elastic"] + st["tc_elastic"])
+                                     / max(total_pairs, 1)),
+        "min_gap": float(sim.min_gap()),
+        "t_end": scene["t_end"],
+        "cpu_seconds": float(sim.wall_clock),
+        "H": geo.H,
+        "L": geo.L,
+        "walls": scene["walls"],
+        "averaged_over": [float(t[half][0]), float(t[half][-1])],
+    }

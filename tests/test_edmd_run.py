@@ -1,0 +1,106 @@
+"""The scene runner: H5MD output, checkpoints and resume, CLI."""
+
+import json
+
+import h5py
+import numpy as np
+import pytest
+import yaml
+
+from edmd import EDMDError
+from edmd.run import load_scene, run_scene
+
+SCENE = {"N": 300, "f": 0.5, "L_over_H": 1.25, "r": 0.9, "gravity": 1.0, "walls": "rough",
+         "t_end": 8.0, "sample_interval": 1.0, "seed": 4, "tc": 1e-4,
+         "checkpoint_interval": 2.0}
+
+
+def frames(path):
+    with h5py.File(path, "r") as h5:
+        return (h5["particles/all/position/value"][()], h5["particles/all/velocity/value"][()],
+                h5["particles/all/position/time"][()])
+
+
+def test_resume_after_crash_is_bit_identical(tmp_path):
+    ref = tmp_path / "ref.h5"
+    run_scene(SCENE, ref, progress=False)
+    out = tmp_path / "run.h5"
+    with pytest.raises(Exception, match="aborted after 2"):
+        run_scene(SCENE, out, progress=False, abort_after_checkpoints=2)
+    assert not out.exists()  # a crashed run leaves nothing that looks complete
+    assert (tmp_path / "run.h5.part").exists() and (tmp_path / "run.ckpt.h5").exists()
+    summary = run_scene(SCENE, out, progress=False)
+    assert not (tmp_path / "run.ckpt.h5").exists()
+    pa, va, ta = frames(ref)
+    pb, vb, tb = frames(out)
+    assert np.array_equal(ta, tb) and len(ta) == 9
+    assert np.array_equal(pa, pb) and np.array_equal(va, vb)  # bit for bit
+    ref_summary = json.loads(h5py.File(ref, "r")["parameters"].attrs["summary"])
+    assert summary["collisions"] == ref_summary["collisions"]
+
+
+def test_h5md_readable_by_mdanalysis(tmp_path):
+    import MDAnalysis as mda
+
+    out = tmp_path / "run.h5"
+    run_scene(SCENE, out, progress=False)
+    u = mda.Universe.empty(SCENE["N"], trajectory=True)
+    u.load_new(str(out), format="H5MD", convert_units=False)
+    assert len(u.trajectory) == 9
+    u.trajectory[3]
+    assert u.trajectory.ts.time == pytest.approx(3.0)
+    assert "temperature" in u.trajectory.ts.data
+    pos = u.atoms.positions
+    assert pos[:, 1].min() > 0 and pos[:, 1].max() < u.dimensions[1]  # box coordinates
+
+
+def test_existing_output_not_overwritten(tmp_path):
+    out = tmp_path / "run.h5"
+    run_scene(SCENE, out, progress=False)
+    with pytest.raises(EDMDError, match="exists"):
+        run_scene(SCENE, out, progress=False)
+
+
+@pytest.mark.parametrize("change, message", [
+    ({"r": 1.5}, "restitution"), ({"walls": "soft"}, "walls"), ({"t_end": -1}, "t_end"),
+    ({"colour": 1}, "unknown key"), ({"N": 5}, "too small"), ({"sample_interval": 20},
+                                                              "exceeds t_end"),
+    ({"gravity": -1.0}, "gravity"),
+])
+def test_bad_scene_named(change, message):
+    sc = dict(SCENE, **change)
+    with pytest.raises(EDMDError, match=message):
+        load_scene(sc)
+
+
+def test_missing_key():
+    sc = dict(SCENE)
+    del sc["tc"]
+    with pytest.raises(EDMDError, match="missing key"):
+        load_scene(sc)
+
+
+def test_cli_run_json(cli, tmp_path):
+    path = tmp_path / "scene.yaml"
+    path.write_text(yaml.safe_dump(dict(SCENE, t_end=4.0)))
+    p = cli("edmd", "run", path, "--out", tmp_path / "run.h5", "--json")
+    assert p.returncode == 0, p.stderr
+    d = json.loads(p.stdout)
+    for key in ("pressure", "temperature", "number_density", "collisions",
+                "collisions_per_second"):
+        assert key in d
+    assert d["collisions"] > 0 and d["pressure"] > 0 and d["temperature"] > 0
+    assert "edmd: t =" in p.stderr  # progress lines
+
+
+def test_cli_bench_json(cli):
+    p = cli("edmd", "bench", "--N", 500, "--f", 0.4, "--collisions", 20000, "--json")
+    assert p.returncode == 0, p.stderr
+    d = json.loads(p.stdout)
+    assert {"collisions_per_second", "events_per_second", "N", "f"} <= set(d)
+    assert d["N"] == 500 and d["f"] == 0.4
+
+
+def test_cli_bad_scene_file(cli, tmp_path):
+    p = cli("edmd", "run", tmp_path / "nope.yaml", "--out", tmp_path / "x.h5")
+    assert p.returncode == 2 and "does not exist" in p.stderr
