@@ -33,9 +33,11 @@ wildcard_constraints:
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/hydro.smk"
+include: "workflow/rules/edmd.smk"
 
 
 rule all:
     input:
         expand("results/{scene}/scene.json", scene=SCENES),
         hydro_targets(),
+        edmd_targets(),

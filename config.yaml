@@ -12,8 +12,22 @@ closure: enskog           # enskog | gzb (MODEL.md section 3)
 
 engines:
   hydro: true
+  edmd: true
 
 hydro:
   gap: 0.0                # solid-phase density gap (MODEL.md "gap" option)
   tol: 1.0e-5             # solve_bvp tolerance (see the tolerance study in hydro/README.md)
   branch_f: [0.5]         # densities of the bifurcation diagrams w(R)
+
+edmd:
+  t_end: 600.0            # simulated time, units sqrt(d/g); steady flow after ~150 here
+  sample_interval: 10.0   # time between trajectory frames
+  checkpoint_interval: 60.0
+  tc: 1.0e-4              # TC-model time of the inelastic-collapse guard
+  seed: 1
+  start: random           # random | hydro (start from the hydro profile)
+
+profiles:
+  bins: null              # null: one slab per d across the channel
+  kernel_width: null      # or a Gaussian kernel of this width (d)
+  symmetrize: true

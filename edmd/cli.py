@@ -29,6 +29,24 @@ def cmd_run(args) -> int:
     return 0
 
 
+def cmd_make_scene(args) -> int:
+    """Write a scene file from the pipeline's grid point and engine settings."""
+    import yaml
+
+    from plugflow.io import atomic_path
+
+    from .run import load_scene
+
+    scene = {"N": args.N, "f": args.f, "L_over_H": args.L_over_H, "r": args.r,
+             "gravity": args.gravity, "walls": args.walls, "t_end": args.t_end,
+             "sample_interval": args.sample_interval, "seed": args.seed, "tc": args.tc,
+             "checkpoint_interval": args.checkpoint_interval, "start": args.start}
+    scene = load_scene(scene)  # named errors before anything runs
+    with atomic_path(args.out) as tmp:
+        tmp.write_text(yaml.safe_dump(scene, sort_keys=True))
+    return 0
+
+
 def bench(N=6480, f=0.5, L_over_H=1.25, r=0.95, walls="rough", tc=1e-4, warmup=2.0,
           collisions=3_000_000, seed=1) -> dict:
     """Collisions and events per second of the channel scene (default: seed Fig. 1)."""
@@ -74,6 +92,17 @@ def register_cli(sub) -> None:
     r.add_argument("--quiet", action="store_true", help="no progress lines")
     r.add_argument("--profile", help="hydro.h5 to start from (scene key start: hydro)")
     r.set_defaults(func=cmd_run)
+    m = es.add_parser("make-scene", help="write a scene file (used by the pipeline)")
+    for name, typ in (("--r", float), ("--f", float), ("--N", int), ("--t-end", float),
+                      ("--sample-interval", float), ("--seed", int), ("--tc", float)):
+        m.add_argument(name, type=typ, required=True)
+    m.add_argument("--L-over-H", dest="L_over_H", type=float, required=True)
+    m.add_argument("--gravity", type=float, default=1.0)
+    m.add_argument("--walls", default="rough")
+    m.add_argument("--checkpoint-interval", type=float, default=None)
+    m.add_argument("--start", default="random")
+    m.add_argument("--out", required=True)
+    m.set_defaults(func=cmd_make_scene)
     b = es.add_parser("bench", help="collisions per second of the channel scene")
     b.add_argument("--N", type=int, default=6480)
     b.add_argument("--f", type=float, default=0.5)

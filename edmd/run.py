@@ -214,6 +214,17 @@ def run_scene(scene, out, progress: bool = True, resume: bool = True, force: boo
         _create_h5md(part, scene, L, H, N)
         with h5py.File(part, "a") as h5:
             _write_frame(h5, sim, 0, sim.report_time)
+            # observables are per frame (MDAnalysis reads them by frame index); at t = 0 the
+            # interval quantities are undefined
+            pos, vel = sim.state()
+            first = dict.fromkeys(OBSERVABLES, float("nan"))
+            first.update(pair_collisions=0.0, wall_collisions=0.0, tc_elastic=0.0,
+                         mean_vx=float(vel[:, 0].mean()),
+                         kinetic_energy=0.5 * float(np.sum(vel * vel)),
+                         temperature=kinetic_temperature(pos[:, 1], vel, H, None if
+                                                         scene["walls"] == "periodic" else 1.0))
+            for name, v in first.items():
+                _append(h5["observables"][name], 0, sim.report_time, v)
 
     dt_s, dt_c, t_end = scene["sample_interval"], scene["checkpoint_interval"], scene["t_end"]
     n_samples = int(round(t_end / dt_s))
@@ -306,9 +317,9 @@ def _checkpoint(sim, ckpt, key, base_stats, h5):
 def _summary(h5, sim, scene, geo, base_stats) -> dict:
     obs = h5["observables"]
     t = obs["temperature/time"][()]
-    half = t > 0.5 * scene["t_end"] + 1e-12
+    half = (t > 0.5 * scene["t_end"] + 1e-12) & (t > 0)
     if not np.any(half):
-        half = np.ones_like(t, dtype=bool)
+        half = t > 0
     pair = obs["pair_collisions/value"][()]
     st = sim.stats()
     total_pairs = base_stats["pair_collisions"] + st["pair_collisions"]

@@ -73,10 +73,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _stage_registrars():
     """Each stage package exposes ``register_cli(subparsers)``."""
+    from analysis.cli import register_cli as analysis_cli
     from edmd.cli import register_cli as edmd_cli
     from hydro.cli import register_cli as hydro_cli
 
-    return [hydro_cli, edmd_cli]
+    return [hydro_cli, edmd_cli, analysis_cli]
 
 
 def main(argv=None) -> int:

@@ -72,6 +72,35 @@ properties:
     description: which stages run
     properties:
       hydro: {type: boolean, default: true, description: "solve the steady hydrodynamics (true/false)"}
+      edmd: {type: boolean, default: true, description: "run the event-driven hard-disk MD (true/false)"}
+  edmd:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: settings of the event-driven MD runs (one per scene)
+    properties:
+      t_end: {type: number, exclusiveMinimum: 0, default: 600.0,
+              description: "simulated time per run in sqrt(d/g), > 0"}
+      sample_interval: {type: number, exclusiveMinimum: 0, default: 10.0,
+                        description: "time between trajectory frames, > 0 and <= t_end"}
+      checkpoint_interval: {type: number, exclusiveMinimum: 0, default: 60.0,
+                            description: "time between checkpoints, > 0"}
+      tc: {type: number, minimum: 0, default: 1.0e-4,
+           description: "TC-model time of the inelastic-collapse guard, >= 0"}
+      seed: {type: integer, minimum: 0, default: 1, description: "random seed, integer >= 0"}
+      start: {type: string, enum: [random, hydro], default: random,
+              description: "initial state: random, or hydro (from the scene's hydro profile)"}
+  profiles:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: coarse-graining of trajectories
+    properties:
+      bins: {type: [integer, "null"], minimum: 2, default: null,
+             description: "slabs across the channel (null: one per d), integer >= 2"}
+      kernel_width: {type: [number, "null"], exclusiveMinimum: 0, default: null,
+                     description: "Gaussian kernel width in d instead of bins, > 0"}
+      symmetrize: {type: boolean, default: true, description: "average y and -y (true/false)"}
   hydro:
     type: object
     additionalProperties: false

@@ -1,0 +1,134 @@
+"""``plugflow profiles``, ``plugflow compare``, ``plugflow summary``.
+
+``profiles`` JSON keys: ``steady_state_reached, averaging_window, plug_width`` (both MD
+estimates with errors), ``x_dependence_chi2``, ``x_dependent``, ``asymmetry``, ``frames``.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from pathlib import Path
+
+from plugflow.io import write_json
+
+#: chi^2 per cell of the density's variation along x, against its noise, above which a scene
+#: is called x-dependent (an x-independent flow gives ~1; the seed's wavy Fig. 4 is >> 1).
+X_DEPENDENT_CHI2 = 4.0
+
+
+def cmd_profiles(args) -> int:
+    from .coarse import Grid, coarse_grain, density_map, plug_widths
+    from .io import write_profiles
+    from .trajectory import open_trajectory
+
+    t0 = time.process_time()
+    traj = open_trajectory(args.trajectory)
+    H_fill = traj.H - 1.0 if traj.walls == "rough" else traj.H
+    if args.kernel_width is not None:
+        grid = Grid(traj.H, kernel_width=args.kernel_width)
+    else:
+        grid = Grid(traj.H, bins=args.bins or max(8, int(round(traj.H))))
+    p = coarse_grain(traj, grid)
+    asym = p.asymmetry()
+    if args.symmetrize:
+        p = p.symmetrized()
+    plug = plug_widths(p, H_fill)
+    nx = max(2, int(round(traj.L / 4)))
+    ny = max(2, int(round(traj.H / 4)))
+    dens, ux, chi2 = density_map(traj, nx, ny, p.t_window[0])
+    info = {
+        "steady_state_reached": p.steady, "averaging_window": list(p.t_window),
+        "frames": p.frames, "frame_interval": traj.frame_interval, "plug_width": plug,
+        "x_dependence_chi2": chi2, "x_dependent": bool(chi2 > X_DEPENDENT_CHI2),
+        "asymmetry": asym, "symmetrized": bool(args.symmetrize), "engine": traj.engine,
+        "coarse_graining": grid.label, "cpu_seconds": time.process_time() - t0,
+    }
+    prov = {"engine": traj.engine, "trajectory": str(args.trajectory), "scene": traj.scene}
+    write_profiles(args.out, p, prov, extra={"summary": info})
+    if args.snapshot:
+        from .plots import snapshot
+
+        *_, (t, pos, _) = traj.frames(start=len(traj) - 1)
+        snapshot(pos, traj.L, traj.H, args.snapshot,
+                 title=f"{traj.engine}, t = {t:g}: local area fraction and $|\\psi_6|$")
+    if args.map:
+        from .plots import density_map as plot_map
+
+        plot_map(dens, ux, traj.L, traj.H, args.map,
+                 title=f"{traj.engine}: time-averaged maps, chi2 of x-variation = {chi2:.2f}"
+                       + (" (x-dependent: 1D hydro does not apply)" if info["x_dependent"]
+                          else ""))
+    if args.json:
+        json.dump(info, sys.stdout, indent=2, default=float)
+        sys.stdout.write("\n")
+    return 0
+
+
+def cmd_compare(args) -> int:
+    from .compare import compare, load_hydro
+    from .io import read_profiles
+    from .plots import overlay
+
+    p, attrs = read_profiles(args.profiles)
+    info = json.loads(attrs["summary"])
+    scene = json.loads(Path(args.scene).read_text())
+    Hh = scene["hydro"]["H"]
+    hyd = load_hydro(args.hydro, Hh) if args.hydro else None
+    if args.run_summary:
+        run = json.loads(Path(args.run_summary).read_text())
+        info["md_cpu_seconds"] = run.get("cpu_seconds")
+        info["min_gap"] = run.get("min_gap")
+    out = {"engine": info["engine"], "md": info, "scene": scene}
+    if hyd is None:
+        out["comparison"] = None
+        out["note"] = "no converged stable hydro state to compare with"
+    elif info["x_dependent"]:
+        out["comparison"] = None
+        out["note"] = ("the MD flow varies along x beyond noise: the x-independent hydro "
+                       "does not apply; see the 2D maps")
+    else:
+        out["comparison"] = compare(p, hyd, Hh, info["plug_width"])
+    write_json(args.out, out)
+    if args.plot:
+        overlay(p, hyd if not info["x_dependent"] else None, args.plot,
+                title=f"{info['engine']} vs hydro: r = {scene['r']}, f = {scene['f']}, "
+                      f"N = {scene['N']}, L/H = {scene['L_over_H']} (R = {scene['hydro']['R']:.4g})")
+    return 0
+
+
+def cmd_summary(args) -> int:
+    from .summary import summary_table
+
+    rows = summary_table(args.compare, args.out)
+    print(f"summary of {len(rows)} run(s) written to {args.out}")
+    return 0
+
+
+def register_cli(sub) -> None:
+    p = sub.add_parser("profiles", help="coarse-grain a trajectory into n(y), u(y), T(y)")
+    p.add_argument("trajectory", help="EDMD H5MD (.h5) or LAMMPS dump (with .meta.json)")
+    p.add_argument("--out", required=True, help="profiles HDF5")
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--bins", type=int, help="number of slabs across the channel (default H/d)")
+    g.add_argument("--kernel-width", type=float, help="Gaussian kernel width in d")
+    p.add_argument("--symmetrize", action="store_true", help="average y and -y")
+    p.add_argument("--snapshot", help="PNG of the last frame (area fraction, |psi_6|)")
+    p.add_argument("--map", help="PNG of the 2D density and velocity maps")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_profiles)
+
+    c = sub.add_parser("compare", help="MD profiles against the hydro solution")
+    c.add_argument("profiles")
+    c.add_argument("--hydro", help="hydro.h5 of the same scene")
+    c.add_argument("--scene", required=True, help="scene.json")
+    c.add_argument("--run-summary", help="the run's summary JSON (cost, overlaps)")
+    c.add_argument("--out", required=True, help="comparison JSON")
+    c.add_argument("--plot", help="overlay PNG")
+    c.set_defaults(func=cmd_compare)
+
+    s = sub.add_parser("summary", help="table of every compared run (HTML)")
+    s.add_argument("compare", nargs="+", help="comparison JSON files")
+    s.add_argument("--out", required=True)
+    s.set_defaults(func=cmd_summary)

@@ -1,0 +1,276 @@
+"""Coarse-graining frames into profiles across the channel: n(y), u(y), T(y).
+
+Two estimators, one interface (:class:`Grid`):
+
+* binned: slabs of width H/B; n = count / (L dy), u = mean v_x of the slab.
+* kernel: Gaussian of width w (standard deviation, in d), the MercuryCG way: each disk
+  contributes K(y - y_i) = exp(-(y - y_i)^2 / (2 w^2)) / (sqrt(2 pi) w) per unit length, so
+  integrating n(y) L over all y gives N exactly.
+
+Temperature is T = <|v - u(y_i)|^2>/2 with u evaluated at each disk's own position by linear
+interpolation of the mean-velocity profile (Artoni & Richard, PRE 91, 032202), not the slab
+mean: with a wide slab in a sheared flow, the slab mean would add (du/dy)^2 dy^2/12 of
+spurious "temperature". That needs u first, so frames are read twice.
+
+Time averages use only the steady part (:func:`steady_start`); errors come from block
+averages over the steady frames.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+NU_ETA = 0.71
+
+
+@dataclass
+class Grid:
+    """Where profiles are evaluated, and how (bins or kernel)."""
+
+    H: float
+    bins: int | None = None
+    kernel_width: float | None = None
+    points: int = 200  # kernel evaluation points
+
+    def __post_init__(self):
+        if (self.bins is None) == (self.kernel_width is None):
+            raise ValueError("give exactly one of bins or kernel_width")
+        if self.bins is not None and self.bins < 2:
+            raise ValueError(f"bins = {self.bins} must be >= 2")
+        if self.kernel_width is not None and not self.kernel_width > 0:
+            raise ValueError(f"kernel width = {self.kernel_width} must be positive")
+
+    @property
+    def y(self) -> np.ndarray:
+        if self.bins:
+            dy = self.H / self.bins
+            return -0.5 * self.H + dy * (np.arange(self.bins) + 0.5)
+        return np.linspace(-0.5 * self.H, 0.5 * self.H, self.points)
+
+    @property
+    def label(self) -> str:
+        return f"bins={self.bins}" if self.bins else f"gaussian w={self.kernel_width:g}"
+
+    def weights(self, yi: np.ndarray):
+        """Sparse weights: (rows, cols, w) with sum over rows of w * dy = 1 per disk."""
+        if self.bins:
+            dy = self.H / self.bins
+            idx = np.clip(((yi + 0.5 * self.H) / dy).astype(int), 0, self.bins - 1)
+            return idx, np.arange(len(yi)), np.full(len(yi), 1.0 / dy)
+        w = self.kernel_width
+        y = self.y
+        d = y[:, None] - yi[None, :]
+        K = np.exp(-0.5 * (d / w) ** 2) / (math.sqrt(2 * math.pi) * w)
+        r, c = np.nonzero(K > 1e-12)
+        return r, c, K[r, c]
+
+    def density_weights(self, yi):
+        """Dense matrix-free accumulation helper: returns a function f(values) -> profile."""
+        rows, cols, w = self.weights(yi)
+        n_out = len(self.y)
+
+        def acc(values=None):
+            v = w if values is None else w * values[cols]
+            return np.bincount(rows, v, minlength=n_out)
+
+        return acc
+
+
+def frame_profiles(grid: Grid, L: float, pos, vel, u_prev=None):
+    """Per-frame density (per unit area), momentum density and (if u_prev) thermal energy."""
+    acc = grid.density_weights(pos[:, 1])
+    n = acc() / L
+    px = acc(vel[:, 0]) / L
+    out = {"n": n, "px": px}
+    if u_prev is not None:
+        ux = np.interp(pos[:, 1], grid.y, u_prev)
+        dv2 = (vel[:, 0] - ux) ** 2 + vel[:, 1] ** 2
+        out["e"] = acc(dv2) / L  # sum |v - u|^2 per unit area
+    return out
+
+
+def steady_start(t: np.ndarray, x: np.ndarray, blocks: int = 10) -> tuple[float, bool]:
+    """First time after which ``x`` stays at its late-time level.
+
+    The last half of the series defines the level m and its spread s (standard deviation);
+    the start is the beginning of the first of ``blocks`` blocks whose mean lies within
+    3 s/sqrt(block length) + 1 % of |m| of it, with every later block too. Returns
+    (t_start, reached); ``reached`` is False if only the last block qualifies.
+    """
+    t, x = np.asarray(t), np.asarray(x)
+    n = len(x)
+    if n < 2 * blocks:
+        return float(t[n // 2]), False
+    late = x[n // 2:]
+    m, s = late.mean(), late.std(ddof=1)
+    size = n // blocks
+    means = np.array([x[i * size:(i + 1) * size].mean() for i in range(blocks)])
+    tol = 3 * s / math.sqrt(size) + 0.01 * abs(m)
+    ok = np.abs(means - m) <= tol
+    first = blocks - 1
+    for i in range(blocks - 1, -1, -1):
+        if ok[i]:
+            first = i
+        else:
+            break
+    return float(t[first * size]), first < blocks - 2
+
+
+@dataclass
+class Profiles:
+    """Time-averaged profiles with block errors (MD units: d, sqrt(g d), g d)."""
+
+    y: np.ndarray
+    n: np.ndarray
+    u: np.ndarray
+    T: np.ndarray
+    n_err: np.ndarray
+    u_err: np.ndarray
+    T_err: np.ndarray
+    grid: str
+    t_window: tuple
+    steady: bool
+    frames: int
+    meta: dict = field(default_factory=dict)
+
+    @property
+    def area_fraction(self):
+        return self.n * math.pi / 4
+
+    def symmetrized(self) -> Profiles:
+        """Even part of n, u, T about y = 0 (the grid is symmetric)."""
+        def even(a):
+            return 0.5 * (a + a[::-1])
+        return Profiles(self.y, even(self.n), even(self.u), even(self.T),
+                        self.n_err / math.sqrt(2), self.u_err / math.sqrt(2),
+                        self.T_err / math.sqrt(2), self.grid, self.t_window, self.steady,
+                        self.frames, dict(self.meta))
+
+    def asymmetry(self) -> dict:
+        """rms of the odd part of each profile, in units of its statistical error."""
+        out = {}
+        for k in ("n", "u", "T"):
+            a, e = getattr(self, k), getattr(self, k + "_err")
+            odd = 0.5 * (a - a[::-1])
+            out[k] = float(np.sqrt(np.mean(odd**2)) / max(np.mean(e), 1e-300))
+        return out
+
+
+def coarse_grain(traj, grid: Grid, blocks: int = 8, t_start: float | None = None,
+                 observable=None) -> Profiles:
+    """Time-average ``traj`` over its steady part into :class:`Profiles`.
+
+    The steady part starts at ``t_start`` or, if None, where the mean velocity of the frames
+    reaches its late-time level (:func:`steady_start`).
+    """
+    times = traj.times
+    if t_start is None:
+        mean_vx = np.array([vel[:, 0].mean() for _, _, vel in traj.frames()]) \
+            if observable is None else observable
+        t_start, steady = steady_start(times, mean_vx)
+    else:
+        steady = True
+    first = int(np.searchsorted(times, t_start - 1e-9))
+    idx = np.arange(first, len(times))
+    if len(idx) < blocks:
+        blocks = max(1, len(idx))
+    # pass 1: density and momentum per block
+    nb = np.zeros((blocks, len(grid.y)))
+    pb = np.zeros_like(nb)
+    cnt = np.zeros(blocks)
+    block_of = np.minimum((np.arange(len(idx)) * blocks) // len(idx), blocks - 1)
+    for k, (_, pos, vel) in enumerate(traj.frames(start=first)):
+        fp = frame_profiles(grid, traj.L, pos, vel)
+        b = block_of[k]
+        nb[b] += fp["n"]
+        pb[b] += fp["px"]
+        cnt[b] += 1
+    nb /= cnt[:, None]
+    pb /= cnt[:, None]
+    n = nb.mean(axis=0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        u = np.where(n > 0, pb.mean(axis=0) / n, 0.0)
+    # pass 2: temperature with the local mean velocity at each disk's position
+    eb = np.zeros_like(nb)
+    for k, (_, pos, vel) in enumerate(traj.frames(start=first)):
+        eb[block_of[k]] += frame_profiles(grid, traj.L, pos, vel, u_prev=u)["e"]
+    eb /= cnt[:, None]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ub = np.where(nb > 0, pb / nb, 0.0)
+        Tb = np.where(nb > 0, 0.5 * eb / nb, 0.0)
+        T = np.where(n > 0, 0.5 * eb.mean(axis=0) / n, 0.0)
+    sq = math.sqrt(max(blocks - 1, 1) * blocks) if blocks > 1 else float("inf")
+    err = (lambda a: a.std(axis=0, ddof=1) * math.sqrt(blocks) / sq) if blocks > 1 else \
+        (lambda a: np.full(a.shape[1], np.nan))
+    return Profiles(grid.y, n, u, T, err(nb), err(ub), err(Tb), grid.label,
+                    (float(times[first]), float(times[-1])), bool(steady), len(idx),
+                    {"blocks": blocks})
+
+
+def plug_widths(p: Profiles, H_fill: float) -> dict:
+    """Plug width from MD: (a) where the area fraction >= 0.71, (b) where |du/dy| is below
+    its noise (2 sigma of the block error of the finite-difference shear rate), each the
+    contiguous region around the centre; in units of d and of the filled width H_fill."""
+    y = p.y
+    dy = y[1] - y[0]
+    nu = p.area_fraction
+    nu_err = p.n_err * math.pi / 4
+    centre = int(np.argmin(np.abs(y)))
+
+    def run_width(mask):
+        if not mask[centre]:
+            return 0.0
+        lo = hi = centre
+        while lo > 0 and mask[lo - 1]:
+            lo -= 1
+        while hi < len(mask) - 1 and mask[hi + 1]:
+            hi += 1
+        return (hi - lo + 1) * dy
+
+    w_nu = run_width(nu >= NU_ETA)
+    w_nu_lo, w_nu_hi = run_width(nu - nu_err >= NU_ETA), run_width(nu + nu_err >= NU_ETA)
+    du = np.gradient(p.u, y)
+    du_err = np.sqrt(2) * p.u_err / (2 * dy)
+    w_sh = run_width(np.abs(du) < 2 * du_err)
+    w_sh_lo, w_sh_hi = run_width(np.abs(du) < du_err), run_width(np.abs(du) < 3 * du_err)
+    return {
+        "area_fraction": w_nu, "area_fraction_err": 0.5 * (w_nu_hi - w_nu_lo) + 0.5 * dy,
+        "shear": w_sh, "shear_err": 0.5 * (w_sh_hi - w_sh_lo) + 0.5 * dy,
+        "area_fraction_over_H": w_nu / H_fill, "shear_over_H": w_sh / H_fill,
+        "bin_width": dy,
+    }
+
+
+def density_map(traj, nx: int, ny: int, t_start: float):
+    """Time-averaged 2D density n(x, y) and velocity u_x(x, y) on an nx x ny grid, and the
+    x-dependence test: chi^2 per degree of freedom of the rows' variation along x against
+    the frame-to-frame noise (x-independent flow: ~1)."""
+    first = int(np.searchsorted(traj.times, t_start - 1e-9))
+    H, L = traj.H, traj.L
+    acc_n = []
+    acc_p = np.zeros((nx, ny))
+    for _, pos, vel in traj.frames(start=first):
+        ix = np.clip((pos[:, 0] / L * nx).astype(int), 0, nx - 1)
+        iy = np.clip(((pos[:, 1] + H / 2) / H * ny).astype(int), 0, ny - 1)
+        flat = ix * ny + iy
+        c = np.bincount(flat, minlength=nx * ny).reshape(nx, ny)
+        acc_n.append(c)
+        acc_p += np.bincount(flat, vel[:, 0], minlength=nx * ny).reshape(nx, ny)
+    counts = np.array(acc_n, dtype=float)  # frames x nx x ny
+    mean = counts.mean(axis=0)
+    cell = (L / nx) * (H / ny)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ux = np.where(mean > 0, acc_p / np.maximum(counts.sum(axis=0), 1), 0.0)
+    # blocks of frames to estimate the noise of the time-averaged cell counts
+    nblk = max(2, min(8, len(counts) // 2))
+    blocks = np.array_split(counts, nblk)
+    bm = np.array([b.mean(axis=0) for b in blocks])
+    var_mean = bm.var(axis=0, ddof=1) / nblk
+    row_mean = mean.mean(axis=0, keepdims=True)
+    dev2 = (mean - row_mean) ** 2
+    good = var_mean > 0
+    chi2 = float(np.mean(dev2[good] / var_mean[good])) if np.any(good) else float("nan")
+    return mean / cell, ux, chi2

@@ -1,0 +1,105 @@
+"""Figures of the analysis stage (matplotlib, Agg)."""
+
+from __future__ import annotations
+
+import math
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from scipy.spatial import cKDTree  # noqa: E402
+
+NU_ETA = 0.71
+
+
+def overlay(p, hyd, path, title=""):
+    """MD profiles with error bands against the hydro solution."""
+    fig, axs = plt.subplots(1, 3, figsize=(11, 3.5))
+    data = (("area_fraction", p.area_fraction, p.n_err * math.pi / 4, "area fraction"),
+            ("u", p.u, p.u_err, "$u/\\sqrt{gd}$"), ("T", p.T, p.T_err, "$T/(gd)$"))
+    for ax, (k, m, e, lab) in zip(axs, data, strict=True):
+        ax.fill_between(p.y, m - 2 * e, m + 2 * e, color="C0", alpha=0.3, lw=0)
+        ax.plot(p.y, m, "C0-", lw=1.2, label="MD (2$\\sigma$ band)")
+        if hyd is not None:
+            h = hyd["n"] * math.pi / 4 if k == "area_fraction" else hyd[k]
+            ax.plot(hyd["y"], h, "k--", lw=1.2, label=f"hydro ({hyd['closure']})")
+        ax.set_xlabel("$y/d$")
+        ax.set_ylabel(lab)
+    axs[0].axhline(NU_ETA, color="0.6", ls=":", lw=1)
+    axs[0].legend(fontsize=7)
+    fig.suptitle(title, fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def psi6(pos, L, H, periodic_y=False, cutoff=1.35):
+    """|psi_6| per disk from neighbours within ``cutoff`` (bond-orientational order)."""
+    box = [L, H + 10.0] if not periodic_y else [L, H]
+    pts = pos.copy()
+    pts[:, 1] += 0.5 * H + (5.0 if not periodic_y else 0.0)
+    tree = cKDTree(pts, boxsize=box)
+    pairs = tree.query_pairs(cutoff, output_type="ndarray")
+    d = pts[pairs[:, 1]] - pts[pairs[:, 0]]
+    d[:, 0] -= L * np.round(d[:, 0] / L)
+    z = np.exp(6j * np.arctan2(d[:, 1], d[:, 0]))
+    acc = np.zeros(len(pos), complex)
+    cnt = np.zeros(len(pos))
+    np.add.at(acc, pairs[:, 0], z)
+    np.add.at(acc, pairs[:, 1], z)  # the reversed bond has the same 6-fold phase
+    np.add.at(cnt, pairs[:, 0], 1)
+    np.add.at(cnt, pairs[:, 1], 1)
+    return np.abs(acc) / np.maximum(cnt, 1)
+
+
+def local_area_fraction(pos, L, H, radius=2.5):
+    pts = pos.copy()
+    pts[:, 1] += 0.5 * H + 5.0
+    tree = cKDTree(pts, boxsize=[L, H + 10.0])
+    counts = np.array([len(x) for x in tree.query_ball_point(pts, radius)])
+    return counts * (math.pi / 4) / (math.pi * radius**2)
+
+
+def snapshot(pos, L, H, path, title=""):
+    """Disks coloured by local area fraction and by |psi_6| (seed Figs. 1 and 4)."""
+    from matplotlib.collections import EllipseCollection
+
+    nu = local_area_fraction(pos, L, H)
+    p6 = psi6(pos, L, H)
+    aspect = L / H
+    fig, axs = plt.subplots(1, 2, figsize=(2 * min(5.5, 2.2 + 3 * aspect), 4.2))
+    for ax, val, lab, cmap, vmin, vmax in ((axs[0], nu, "local area fraction", "viridis",
+                                            0.2, 0.85),
+                                           (axs[1], p6, "$|\\psi_6|$", "magma", 0, 1)):
+        ec = EllipseCollection(np.ones(len(pos)), np.ones(len(pos)), np.zeros(len(pos)),
+                               units="xy", offsets=pos, offset_transform=ax.transData,
+                               cmap=cmap)
+        ec.set_array(val)
+        ec.set_clim(vmin, vmax)
+        ax.add_collection(ec)
+        ax.set_xlim(0, L)
+        ax.set_ylim(-H / 2 - 1, H / 2 + 1)
+        ax.set_aspect("equal")
+        ax.set_xlabel("x/d (gravity along +x)")
+        fig.colorbar(ec, ax=ax, label=lab, shrink=0.8)
+    axs[0].set_ylabel("y/d")
+    fig.suptitle(title, fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def density_map(dens, ux, L, H, path, title=""):
+    fig, axs = plt.subplots(1, 2, figsize=(10, 3.8))
+    for ax, val, lab in ((axs[0], dens * math.pi / 4, "area fraction"),
+                         (axs[1], ux, "$u_x/\\sqrt{gd}$")):
+        im = ax.imshow(val.T, origin="lower", extent=[0, L, -H / 2, H / 2], aspect="auto")
+        fig.colorbar(im, ax=ax, label=lab)
+        ax.set_xlabel("x/d")
+    axs[0].set_ylabel("y/d")
+    fig.suptitle(title, fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

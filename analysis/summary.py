@@ -1,0 +1,49 @@
+"""The report's summary table: one row per (scene, engine)."""
+
+from __future__ import annotations
+
+import html
+import json
+from pathlib import Path
+
+from plugflow.io import atomic_path
+
+COLUMNS = ["engine", "r", "f", "N", "L/H", "R", "steady", "phases (hydro)", "w hydro / d",
+           "w MD (nu >= 0.71) / d", "w MD (shear) / d", "n rms rel.", "u rms rel.",
+           "T rms rel.", "Q MD", "Q hydro", "MD CPU s", "note"]
+
+
+def _fmt(x, nd=3):
+    if x is None:
+        return "-"
+    if isinstance(x, bool):
+        return "yes" if x else "NO"
+    if isinstance(x, float):
+        return f"{x:.{nd}g}"
+    return str(x)
+
+
+def summary_table(paths, out) -> list:
+    rows = []
+    for p in paths:
+        d = json.loads(Path(p).read_text())
+        sc, md, cmp_ = d["scene"], d["md"], d.get("comparison") or {}
+        pw = md["plug_width"]
+        cost = md.get("md_cpu_seconds")
+        rows.append([
+            d["engine"], sc["r"], sc["f"], sc["N"], sc["L_over_H"], sc["hydro"]["R"],
+            md["steady_state_reached"], cmp_.get("phases_hydro"), cmp_.get("plug_width_hydro"),
+            f"{pw['area_fraction']:.3g} ± {pw['area_fraction_err']:.2g}",
+            f"{pw['shear']:.3g} ± {pw['shear_err']:.2g}", cmp_.get("n_rms_relative"),
+            cmp_.get("u_rms_relative"), cmp_.get("T_rms_relative"), cmp_.get("flow_rate_md"),
+            cmp_.get("flow_rate_hydro"), cost, d.get("note", ""),
+        ])
+    head = "".join(f"<th>{html.escape(c)}</th>" for c in COLUMNS)
+    body = "".join("<tr>" + "".join(f"<td>{html.escape(_fmt(v))}</td>" for v in r) + "</tr>"
+                   for r in rows)
+    doc = (f"<html><head><meta charset='utf-8'><style>table{{border-collapse:collapse;"
+           f"font:12px sans-serif}}td,th{{border:1px solid #999;padding:3px 6px}}</style>"
+           f"</head><body><table><tr>{head}</tr>{body}</table></body></html>\n")
+    with atomic_path(out) as tmp:
+        tmp.write_text(doc)
+    return rows

@@ -1,0 +1,131 @@
+"""One reading path for every trajectory: MDAnalysis, for the EDMD's H5MD and LAMMPS dumps.
+
+Frames come out as double-precision numpy arrays with y measured from the channel centre (the
+readers put the lower box edge at y = 0; this module undoes that with the offset each engine
+records). MDAnalysis stores coordinates in float32, so positions carry ~1e-7 relative
+round-off (1e-5 d in a 100 d box), far below any bin width used here.
+
+Example
+-------
+>>> traj = open_trajectory("results/r~0.9/f~0.6/N~1155/LH~1.25/edmd/trajectory.h5")  # doctest: +SKIP
+>>> for t, pos, vel in traj.frames(): ...                                                # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+import json
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+
+import h5py
+import numpy as np
+
+
+class TrajectoryError(ValueError):
+    """A trajectory that cannot be used: missing, truncated, irregular, or of unknown kind."""
+
+
+@dataclass
+class Trajectory:
+    path: Path
+    engine: str          # "edmd" or "lammps"
+    N: int
+    L: float
+    H: float             # wall-line distance
+    walls: str
+    y_offset: float      # y_centre = y_reader + y_offset
+    times: np.ndarray
+    scene: dict
+    _universe: object = None
+
+    @property
+    def frame_interval(self) -> float:
+        return float(self.times[1] - self.times[0]) if len(self.times) > 1 else float("nan")
+
+    def frames(self, start: int = 0, stop: int | None = None, step: int = 1):
+        """Yield (time, positions (N, 2), velocities (N, 2)) as float64, y from the centre."""
+        u = self._universe
+        for ts in u.trajectory[start:stop:step]:
+            pos = ts.positions[:, :2].astype(np.float64)
+            vel = ts.velocities[:, :2].astype(np.float64)
+            pos[:, 1] += self.y_offset
+            pos[:, 0] %= self.L
+            yield float(self.times[ts.frame]), pos, vel
+
+    def __len__(self):
+        return len(self.times)
+
+
+def _check_times(path, times):
+    if len(times) < 2:
+        raise TrajectoryError(f"{path} holds {len(times)} frame(s): at least 2 are needed")
+    d = np.diff(times)
+    if np.any(d <= 0) or np.ptp(d) > 1e-6 * max(abs(d.mean()), 1e-300):
+        bad = int(np.argmax(np.abs(d - np.median(d)) > 1e-6 * abs(np.median(d)))) + 1
+        raise TrajectoryError(
+            f"{path}: frames are not evenly spaced in time (interval {np.median(d):g} expected, "
+            f"frame {bad} at t = {times[bad]:g}); the file is damaged or was cut")
+
+
+def open_trajectory(path) -> Trajectory:
+    """Open an EDMD H5MD file or a LAMMPS dump (with its ``.meta.json``) through MDAnalysis."""
+    import MDAnalysis as mda
+
+    path = Path(path)
+    if not path.is_file():
+        raise TrajectoryError(f"trajectory {path} does not exist")
+    if path.suffix in (".h5", ".h5md"):
+        try:
+            with h5py.File(path, "r") as h5:
+                par = h5["parameters"].attrs
+                scene = json.loads(par["scene"])
+                L, H = float(par["L"]), float(par["H"])
+                N = h5["particles/all/position/value"].shape[1]
+                times = h5["particles/all/position/time"][()]
+                n_vel = h5["particles/all/velocity/value"].shape[0]
+        except (OSError, KeyError) as exc:
+            raise TrajectoryError(f"{path} is not a complete plugflow H5MD trajectory "
+                                  f"(truncated or not H5MD): {exc}") from None
+        if n_vel != len(times):
+            raise TrajectoryError(f"{path} is truncated: {len(times)} position frames but "
+                                  f"{n_vel} velocity frames")
+        _check_times(path, times)
+        u = mda.Universe.empty(N, trajectory=True)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            u.load_new(str(path), format="H5MD", convert_units=False)
+        return Trajectory(path, "edmd", N, L, H, scene["walls"], -0.5 * H, times, scene, u)
+    meta_path = path.with_name(path.name + ".meta.json")
+    if not meta_path.is_file():
+        raise TrajectoryError(f"{path}: unknown trajectory kind (no {meta_path.name} beside a "
+                              "LAMMPS dump, and not an .h5 H5MD file)")
+    meta = json.loads(meta_path.read_text())
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            u = mda.Universe(str(path), format="LAMMPSDUMP", dt=meta["dump_dt"])
+            times = np.array([ts.time for ts in u.trajectory])
+    except Exception as exc:  # MDAnalysis raises several kinds on damaged dumps
+        raise TrajectoryError(f"{path} cannot be read as a LAMMPS dump (truncated?): "
+                              f"{exc}") from None
+    flowing = u.atoms[u.atoms.types == "1"]
+    if len(flowing) != meta["N"]:
+        raise TrajectoryError(f"{path}: {len(flowing)} flowing atoms, expected {meta['N']}")
+    _check_times(path, times)
+    return _LammpsTrajectory(path, "lammps", meta["N"], meta["L"], meta["H"], meta["walls"],
+                             meta["y_low"], times, meta, u, indices=flowing.indices)
+
+
+class _LammpsTrajectory(Trajectory):
+    def __init__(self, *args, indices):
+        super().__init__(*args)
+        self._idx = indices
+
+    def frames(self, start=0, stop=None, step=1):
+        for ts in self._universe.trajectory[start:stop:step]:
+            pos = ts.positions[self._idx, :2].astype(np.float64)
+            vel = ts.velocities[self._idx, :2].astype(np.float64)
+            pos[:, 1] += self.y_offset
+            pos[:, 0] %= self.L
+            yield float(self.times[ts.frame]), pos, vel

@@ -1,0 +1,121 @@
+# Event-driven MD per scene, then coarse-graining and the comparison with hydro.
+EDMD = config["edmd"]
+PROF = config["profiles"]
+
+
+def edmd_targets():
+    if not ENGINES["edmd"]:
+        return []
+    out = expand("results/{scene}/edmd/compare.json", scene=SCENES)
+    return out + ["results/summary.html"]
+
+
+def profile_args():
+    if PROF["kernel_width"] is not None:
+        a = f"--kernel-width {PROF['kernel_width']}"
+    elif PROF["bins"] is not None:
+        a = f"--bins {PROF['bins']}"
+    else:
+        a = ""
+    return a + (" --symmetrize" if PROF["symmetrize"] else "")
+
+
+rule edmd_scene:
+    output:
+        "results/" + SCENE + "/edmd/scene.yaml",
+    params:
+        args=scene_args,
+        e=EDMD,
+    log:
+        "results/" + SCENE + "/logs/edmd_scene.log",
+    shell:
+        "{PLUGFLOW} edmd make-scene {params.args} --t-end {params.e[t_end]} "
+        "--sample-interval {params.e[sample_interval]} --seed {params.e[seed]} "
+        "--tc {params.e[tc]} --checkpoint-interval {params.e[checkpoint_interval]} "
+        "--start {params.e[start]} --out {output} > {log} 2>&1"
+
+
+rule edmd_run:
+    input:
+        scene="results/" + SCENE + "/edmd/scene.yaml",
+        hydro=lambda w: (
+            f"results/{paramspace.wildcard_pattern.format(**w)}/hydro.h5"
+            if EDMD["start"] == "hydro"
+            else []
+        ),
+    output:
+        traj="results/" + SCENE + "/edmd/trajectory.h5",
+        summary="results/" + SCENE + "/edmd/run_summary.json",
+    params:
+        profile=lambda w, input: f"--profile {input.hydro}" if EDMD["start"] == "hydro" else "",
+    log:
+        "results/" + SCENE + "/logs/edmd_run.log",
+    benchmark:
+        "results/" + SCENE + "/benchmarks/edmd_run.tsv"
+    shell:
+        "{PLUGFLOW} edmd run {input.scene} --out {output.traj} --force {params.profile} "
+        "--json > {output.summary}.part 2> {log} && mv {output.summary}.part {output.summary}"
+
+
+rule edmd_profiles:
+    input:
+        "results/" + SCENE + "/edmd/trajectory.h5",
+    output:
+        h5="results/" + SCENE + "/edmd/profiles.h5",
+        snap=report(
+            "results/" + SCENE + "/edmd/snapshot.png",
+            caption="../report/snapshot.rst",
+            category="Event-driven MD",
+            subcategory="Snapshots",
+        ),
+        map=report(
+            "results/" + SCENE + "/edmd/maps.png",
+            caption="../report/maps.rst",
+            category="Event-driven MD",
+            subcategory="2D maps",
+        ),
+    params:
+        args=profile_args(),
+    log:
+        "results/" + SCENE + "/logs/edmd_profiles.log",
+    benchmark:
+        "results/" + SCENE + "/benchmarks/edmd_profiles.tsv"
+    shell:
+        "{PLUGFLOW} profiles {input} --out {output.h5} {params.args} "
+        "--snapshot {output.snap} --map {output.map} --json > {log} 2>&1"
+
+
+rule edmd_compare:
+    input:
+        prof="results/" + SCENE + "/edmd/profiles.h5",
+        hydro="results/" + SCENE + "/hydro.h5",
+        scene="results/" + SCENE + "/scene.json",
+        run="results/" + SCENE + "/edmd/run_summary.json",
+    output:
+        json="results/" + SCENE + "/edmd/compare.json",
+        png=report(
+            "results/" + SCENE + "/edmd/overlay.png",
+            caption="../report/overlay.rst",
+            category="Event-driven MD",
+            subcategory="MD vs hydro",
+        ),
+    log:
+        "results/" + SCENE + "/logs/edmd_compare.log",
+    shell:
+        "{PLUGFLOW} compare {input.prof} --hydro {input.hydro} --scene {input.scene} "
+        "--run-summary {input.run} --out {output.json} --plot {output.png} > {log} 2>&1"
+
+
+rule summary:
+    input:
+        expand("results/{scene}/edmd/compare.json", scene=SCENES) if ENGINES["edmd"] else [],
+    output:
+        report(
+            "results/summary.html",
+            caption="../report/summary.rst",
+            category="Summary",
+        ),
+    log:
+        "results/logs/summary.log",
+    shell:
+        "{PLUGFLOW} summary {input} --out {output} > {log} 2>&1"
