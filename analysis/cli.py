@@ -94,7 +94,8 @@ def cmd_compare(args) -> int:
     if args.plot:
         overlay(p, hyd if not info["x_dependent"] else None, args.plot,
                 title=f"{info['engine']} vs hydro: r = {scene['r']}, f = {scene['f']}, "
-                      f"N = {scene['N']}, L/H = {scene['L_over_H']} (R = {scene['hydro']['R']:.4g})")
+                      f"N = {scene['N']}, L/H = {scene['L_over_H']} "
+                      f"(R = {scene['hydro']['R']:.4g})")
     return 0
 
 

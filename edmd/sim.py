@@ -5,7 +5,7 @@ Example
 >>> sim = Simulation.random(N=200, L=20.0, H=20.0, restitution=1.0, gravity=0.0,
 ...                         walls="periodic", seed=1)
 >>> e0 = sim.kinetic_energy()
->>> sim.run(duration=5.0)
+>>> n_events = sim.run(duration=5.0)
 >>> abs(sim.kinetic_energy() / e0 - 1) < 1e-12   # elastic, no gravity: energy is conserved
 True
 
