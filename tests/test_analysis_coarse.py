@@ -1,0 +1,122 @@
+"""Coarse-graining recovers known profiles; steady-state detection; bad trajectories."""
+
+import math
+import shutil
+
+import numpy as np
+import pytest
+
+from analysis.coarse import Grid, coarse_grain, plug_widths, steady_start
+from analysis.trajectory import TrajectoryError, open_trajectory
+from edmd.run import run_scene
+
+
+class FakeTrajectory:
+    """Frames drawn from known n(y), u(y), T(y)."""
+
+    def __init__(self, N=800, L=50.0, H=40.0, frames=200, seed=0):
+        self.N, self.L, self.H, self.walls = N, L, H, "rough"
+        self.times = np.arange(frames, dtype=float)
+        self.rng = np.random.default_rng(seed)
+        self.T0, self.u0 = 0.5, 3.0
+
+    def n_shape(self, y):
+        return 1 + 0.5 * np.cos(np.pi * y / self.H)
+
+    def u(self, y):
+        return self.u0 * (1 - 4 * y**2 / self.H**2)
+
+    def frames(self, start=0):
+        rng = np.random.default_rng(123)
+        for t in self.times[start:]:
+            y = []
+            while len(y) < self.N:  # rejection sampling of n(y)
+                c = rng.uniform(-self.H / 2, self.H / 2, 2 * self.N)
+                keep = rng.uniform(0, 1.5, len(c)) < self.n_shape(c)
+                y.extend(c[keep])
+            y = np.array(y[: self.N])
+            x = rng.uniform(0, self.L, self.N)
+            v = rng.standard_normal((self.N, 2)) * math.sqrt(self.T0)
+            v[:, 0] += self.u(y)
+            yield t, np.column_stack([x, y]), v
+
+
+@pytest.mark.parametrize("grid", [dict(bins=20), dict(kernel_width=1.5)])
+def test_recovers_known_profiles(grid):
+    tr = FakeTrajectory()
+    g = Grid(tr.H, **grid)
+    p = coarse_grain(tr, g, t_start=0.0)
+    y = p.y
+    inside = np.abs(y) < 0.4 * tr.H  # the kernel loses its tail beyond the walls
+    n_true = tr.N * tr.n_shape(y) / (tr.L * (tr.H + tr.H / np.pi))  # int n_shape = H + H/pi
+    # each bin holds ~40 disks x 200 frames: relative noise ~1.1 %; 5 % is > 4 sigma, and the
+    # kernel's bias w^2 n''/2 is ~0.3 %
+    np.testing.assert_allclose(p.n[inside], n_true[inside], rtol=0.05)
+    np.testing.assert_allclose(p.u[inside], tr.u(y[inside]), atol=0.05)
+    # local mean velocity at each disk's own position: no shear contribution even in 2 d bins
+    # (the slab mean would add (du/dy)^2 dy^2 / 24 ~ 0.005 at the walls)
+    np.testing.assert_allclose(p.T[inside], tr.T0, rtol=0.05)
+    assert np.all(p.n_err[inside] > 0)
+
+
+def test_kernel_integrates_to_particle_count():
+    rng = np.random.default_rng(1)
+    pos = np.column_stack([rng.uniform(0, 10, 500), rng.uniform(-5, 5, 500)])
+    g = Grid(60.0, kernel_width=1.0, points=6001)  # grid far wider than the particles
+    acc = g.density_weights(pos[:, 1])
+    n = acc() / 10.0
+    total = np.trapezoid(n, g.y) * 10.0
+    assert total == pytest.approx(500, rel=1e-9)  # Gaussians sampled at 0.01 w: exact
+
+
+def test_steady_start_detects_transient():
+    t = np.arange(400.0)
+    rng = np.random.default_rng(2)
+    x = 10 * (1 - np.exp(-t / 30)) + 0.2 * rng.standard_normal(len(t))
+    t0, ok = steady_start(t, x)
+    assert ok and 80 <= t0 <= 200  # 1 % of the level is reached at t ~ 140
+
+
+def test_plug_width_from_area_fraction():
+    tr = FakeTrajectory()
+    p = coarse_grain(tr, Grid(tr.H, bins=40), t_start=0.0)
+    w = plug_widths(p, tr.H)
+    assert w["area_fraction"] == 0.0  # this fake flow is far below 0.71
+
+
+SCENE = {"N": 200, "f": 0.5, "L_over_H": 1.25, "r": 0.9, "gravity": 1.0, "walls": "rough",
+         "t_end": 4.0, "sample_interval": 0.5, "seed": 1, "tc": 1e-4}
+
+
+def test_truncated_trajectory_gives_clear_error(tmp_path):
+    good = tmp_path / "run.h5"
+    run_scene(SCENE, good, progress=False)
+    assert len(open_trajectory(good)) == 9
+    cut = tmp_path / "cut.h5"
+    shutil.copy(good, cut)
+    with open(cut, "r+b") as fh:
+        fh.truncate(good.stat().st_size // 2)
+    with pytest.raises(TrajectoryError, match="truncated|not a complete"):
+        open_trajectory(cut)
+
+
+def test_missing_and_unknown_files(tmp_path):
+    with pytest.raises(TrajectoryError, match="does not exist"):
+        open_trajectory(tmp_path / "nope.h5")
+    other = tmp_path / "data.dump"
+    other.write_text("ITEM: TIMESTEP\n0\n")
+    with pytest.raises(TrajectoryError, match="unknown trajectory kind"):
+        open_trajectory(other)
+
+
+def test_profiles_cli(cli, tmp_path):
+    traj = tmp_path / "run.h5"
+    run_scene(SCENE, traj, progress=False)
+    p = cli("profiles", traj, "--out", tmp_path / "p.h5", "--bins", 10, "--json")
+    assert p.returncode == 0, p.stderr
+    import json
+
+    d = json.loads(p.stdout)
+    assert {"steady_state_reached", "plug_width", "x_dependent", "asymmetry"} <= set(d)
+    bad = cli("profiles", traj, "--out", tmp_path / "q.h5", "--bins", 1)
+    assert bad.returncode == 2 and "bins" in bad.stderr
