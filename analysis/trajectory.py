@@ -105,7 +105,8 @@ def open_trajectory(path) -> Trajectory:
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            u = mda.Universe(str(path), format="LAMMPSDUMP", dt=meta["dump_dt"])
+            # the reader computes time = step * dt, with dt the MD time step
+            u = mda.Universe(str(path), format="LAMMPSDUMP", dt=meta["derived"]["dt"])
             times = np.array([ts.time for ts in u.trajectory])
     except Exception as exc:  # MDAnalysis raises several kinds on damaged dumps
         raise TrajectoryError(f"{path} cannot be read as a LAMMPS dump (truncated?): "

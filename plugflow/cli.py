@@ -76,8 +76,9 @@ def _stage_registrars():
     from analysis.cli import register_cli as analysis_cli
     from edmd.cli import register_cli as edmd_cli
     from hydro.cli import register_cli as hydro_cli
+    from lammps_inputs.cli import register_cli as lammps_cli
 
-    return [hydro_cli, edmd_cli, analysis_cli]
+    return [hydro_cli, edmd_cli, lammps_cli, analysis_cli]
 
 
 def main(argv=None) -> int:

@@ -1,0 +1,130 @@
+"""``plugflow lammps ...``: inputs, runs, and the restitution check.
+
+``restitution --json`` keys (public): ``target, measured_pair, measured_wall,
+max_overlap_over_d`` (plus ``target_wall``, the separate overlaps, ``k_n``).
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import yaml
+
+
+def _settings(args):
+    from .generate import LammpsSettings
+
+    kw = {}
+    if args.settings:
+        with open(args.settings) as fh:
+            kw = yaml.safe_load(fh) or {}
+    for k in ("overlap", "v_ref", "dt_factor", "t_end", "dump_interval", "walls", "seed",
+              "wall_restitution"):
+        v = getattr(args, k, None)
+        if v is not None:
+            kw[k] = v
+    try:
+        return LammpsSettings(**kw)
+    except TypeError as exc:
+        raise ValueError(f"LAMMPS settings: {exc}") from None
+
+
+def _scene(args):
+    from plugflow.scene import Scene
+
+    with open(args.scene) as fh:
+        sc = json.load(fh) if args.scene.endswith(".json") else yaml.safe_load(fh)
+    return Scene(r=sc["r"], f=sc["f"], N=sc["N"], L_over_H=sc["L_over_H"], walls="rough")
+
+
+def cmd_input(args) -> int:
+    from .generate import write_inputs
+
+    out = Path(args.o)
+    p = write_inputs(_scene(args), _settings(args), out.parent)
+    if p.name != out.name:
+        p.rename(out)
+    print(f"wrote {out} (and init.data, trajectory.dump.meta.json in {out.parent})")
+    return 0
+
+
+def cmd_run(args) -> int:
+    from .generate import write_inputs
+    from .run import finish_run, run_lammps
+
+    work = Path(args.workdir)
+    if args.extend is not None:
+        write_inputs(_scene(args), _settings(args), work, extend_to=args.extend)
+        run_lammps(work, args.ranks, args.threads, "extend.lmp", log=args.log)
+    else:
+        if (work / "trajectory.dump").exists() and not args.force:
+            raise ValueError(f"{work}/trajectory.dump exists (a completed run); use --force "
+                             "or --extend T")
+        write_inputs(_scene(args), _settings(args), work)
+        run_lammps(work, args.ranks, args.threads, log=args.log)
+    summary = finish_run(work)
+    if args.json:
+        json.dump(summary, sys.stdout, indent=2, default=float)
+        sys.stdout.write("\n")
+    return 0
+
+
+def cmd_restitution(args) -> int:
+    from .run import measure_restitution
+
+    res = measure_restitution(args.r, args.kn, args.wall, speed=args.speed,
+                              wall_restitution=args.wall_restitution)
+    if args.json:
+        json.dump(res, sys.stdout, indent=2)
+        sys.stdout.write("\n")
+    else:
+        print(f"target {res['target']}: pair {res['measured_pair']:.5f}, wall "
+              f"{res['measured_wall']:.5f} (target {res['target_wall']}), peak overlap "
+              f"{res['max_overlap_over_d']:.4g} d")
+    return 0
+
+
+def register_cli(sub) -> None:
+    lp = sub.add_parser("lammps", help="LAMMPS soft-disk stage: input, run, restitution")
+    ls = lp.add_subparsers(dest="lammps_command", metavar="LAMMPS_COMMAND", required=True)
+
+    def settings_args(p):
+        p.add_argument("scene", help="scene JSON (plugflow scene --out) or YAML with r f N "
+                                     "L_over_H")
+        p.add_argument("--settings", help="YAML of LAMMPS settings (see LammpsSettings)")
+        p.add_argument("--overlap", type=float, help="peak overlap / d at v_ref")
+        p.add_argument("--v-ref", dest="v_ref", type=float)
+        p.add_argument("--dt-factor", dest="dt_factor", type=float, help="dt = t_c / factor")
+        p.add_argument("--t-end", dest="t_end", type=float)
+        p.add_argument("--dump-interval", dest="dump_interval", type=float)
+        p.add_argument("--walls", choices=["rough", "flat"])
+        p.add_argument("--wall-restitution", dest="wall_restitution", type=float)
+        p.add_argument("--seed", type=int)
+
+    i = ls.add_parser("input", help="write a LAMMPS input for a scene")
+    settings_args(i)
+    i.add_argument("-o", required=True, help="input file to write (in.lmp)")
+    i.set_defaults(func=cmd_input)
+
+    r = ls.add_parser("run", help="generate and run a scene in WORKDIR (or extend it)")
+    settings_args(r)
+    r.add_argument("--workdir", required=True)
+    r.add_argument("--ranks", type=int, default=1, help="MPI ranks (mpiexec of the mpich wheel)")
+    r.add_argument("--threads", type=int, default=1, help="OpenMP threads (-sf omp)")
+    r.add_argument("--extend", type=float, help="continue a finished run to this time")
+    r.add_argument("--force", action="store_true")
+    r.add_argument("--log", help="copy LAMMPS' screen output and log here")
+    r.add_argument("--json", action="store_true")
+    r.set_defaults(func=cmd_run)
+
+    t = ls.add_parser("restitution", help="measure restitution of a head-on collision")
+    t.add_argument("--r", type=float, required=True)
+    t.add_argument("--kn", type=float, required=True)
+    t.add_argument("--wall", choices=["rough", "flat"], default="rough")
+    t.add_argument("--speed", type=float, default=1.0)
+    t.add_argument("--wall-restitution", type=float, default=None,
+                   help="restitution of the wall contact (default: r)")
+    t.add_argument("--json", action="store_true")
+    t.set_defaults(func=cmd_restitution)
