@@ -29,15 +29,17 @@ wildcard_constraints:
     f="[0-9.e+-]+",
     N="[0-9]+",
     LH="[0-9.e+-]+",
+    engine="edmd|lammps",
 
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/hydro.smk"
 include: "workflow/rules/edmd.smk"
+include: "workflow/rules/lammps.smk"
 
 
 rule all:
     input:
         expand("results/{scene}/scene.json", scene=SCENES),
         hydro_targets(),
-        edmd_targets(),
+        md_targets(),

@@ -13,6 +13,7 @@ closure: enskog           # enskog | gzb (MODEL.md section 3)
 engines:
   hydro: true
   edmd: true
+  lammps: true
 
 hydro:
   gap: 0.0                # solid-phase density gap (MODEL.md "gap" option)
@@ -31,3 +32,14 @@ profiles:
   bins: null              # null: one slab per d across the channel
   kernel_width: null      # or a Gaussian kernel of this width (d)
   symmetrize: true
+
+lammps:
+  overlap: 0.02           # peak overlap / d at v_ref: the hardness knob (sets k_n)
+  v_ref: 10.0             # reference normal speed, sqrt(g d)
+  dt_factor: 50           # dt = t_c / dt_factor
+  t_end: 300.0            # simulated time (the flow is steady after ~150)
+  dump_interval: 10.0
+  walls: rough            # rough (frozen wall disks, as in the EDMD) | flat (wall/gran)
+  seed: 1
+  ranks: 1                # MPI ranks per run (mpiexec from the mpich wheel)
+  threads: 1              # OpenMP threads per rank

@@ -80,6 +80,10 @@ def cmd_compare(args) -> int:
         run = json.loads(Path(args.run_summary).read_text())
         info["md_cpu_seconds"] = run.get("cpu_seconds")
         info["min_gap"] = run.get("min_gap")
+        info["max_overlap_over_d"] = run.get("max_overlap_over_d")
+        if "steady_state_reached" in run:  # the engine's own criterion must agree too
+            info["steady_state_reached"] = bool(info["steady_state_reached"]
+                                                and run["steady_state_reached"])
     out = {"engine": info["engine"], "md": info, "scene": scene}
     if hyd is None:
         out["comparison"] = None

@@ -1,13 +1,15 @@
-# Event-driven MD per scene, then coarse-graining and the comparison with hydro.
+# Event-driven MD per scene; coarse-graining and the comparison with hydro for every MD engine.
 EDMD = config["edmd"]
 PROF = config["profiles"]
 
 
-def edmd_targets():
-    if not ENGINES["edmd"]:
-        return []
-    out = expand("results/{scene}/edmd/compare.json", scene=SCENES)
-    return out + ["results/summary.html"]
+def md_engines():
+    return [e for e in ("edmd", "lammps") if ENGINES[e]]
+
+
+def md_targets():
+    out = expand("results/{scene}/{engine}/compare.json", scene=SCENES, engine=md_engines())
+    return out + (["results/summary.html"] if md_engines() else [])
 
 
 def profile_args():
@@ -57,50 +59,54 @@ rule edmd_run:
         "--json > {output.summary}.part 2> {log} && mv {output.summary}.part {output.summary}"
 
 
-rule edmd_profiles:
+TRAJECTORY = {"edmd": "trajectory.h5", "lammps": "trajectory.dump"}
+
+
+rule profiles:
     input:
-        "results/" + SCENE + "/edmd/trajectory.h5",
+        lambda w: f"results/{paramspace.wildcard_pattern.format(**w)}/{w.engine}/"
+        + TRAJECTORY[w.engine],
     output:
-        h5="results/" + SCENE + "/edmd/profiles.h5",
+        h5="results/" + SCENE + "/{engine}/profiles.h5",
         snap=report(
-            "results/" + SCENE + "/edmd/snapshot.png",
+            "results/" + SCENE + "/{engine}/snapshot.png",
             caption="../report/snapshot.rst",
-            category="Event-driven MD",
+            category="MD",
             subcategory="Snapshots",
         ),
         map=report(
-            "results/" + SCENE + "/edmd/maps.png",
+            "results/" + SCENE + "/{engine}/maps.png",
             caption="../report/maps.rst",
-            category="Event-driven MD",
+            category="MD",
             subcategory="2D maps",
         ),
     params:
         args=profile_args(),
     log:
-        "results/" + SCENE + "/logs/edmd_profiles.log",
+        "results/" + SCENE + "/logs/{engine}_profiles.log",
     benchmark:
-        "results/" + SCENE + "/benchmarks/edmd_profiles.tsv"
+        "results/" + SCENE + "/benchmarks/{engine}_profiles.tsv"
     shell:
         "{PLUGFLOW} profiles {input} --out {output.h5} {params.args} "
         "--snapshot {output.snap} --map {output.map} --json > {log} 2>&1"
 
 
-rule edmd_compare:
+rule compare:
     input:
-        prof="results/" + SCENE + "/edmd/profiles.h5",
+        prof="results/" + SCENE + "/{engine}/profiles.h5",
         hydro="results/" + SCENE + "/hydro.h5",
         scene="results/" + SCENE + "/scene.json",
-        run="results/" + SCENE + "/edmd/run_summary.json",
+        run="results/" + SCENE + "/{engine}/run_summary.json",
     output:
-        json="results/" + SCENE + "/edmd/compare.json",
+        json="results/" + SCENE + "/{engine}/compare.json",
         png=report(
-            "results/" + SCENE + "/edmd/overlay.png",
+            "results/" + SCENE + "/{engine}/overlay.png",
             caption="../report/overlay.rst",
-            category="Event-driven MD",
+            category="MD",
             subcategory="MD vs hydro",
         ),
     log:
-        "results/" + SCENE + "/logs/edmd_compare.log",
+        "results/" + SCENE + "/logs/{engine}_compare.log",
     shell:
         "{PLUGFLOW} compare {input.prof} --hydro {input.hydro} --scene {input.scene} "
         "--run-summary {input.run} --out {output.json} --plot {output.png} > {log} 2>&1"
@@ -108,7 +114,7 @@ rule edmd_compare:
 
 rule summary:
     input:
-        expand("results/{scene}/edmd/compare.json", scene=SCENES) if ENGINES["edmd"] else [],
+        expand("results/{scene}/{engine}/compare.json", scene=SCENES, engine=md_engines()),
     output:
         report(
             "results/summary.html",

@@ -73,6 +73,29 @@ properties:
     properties:
       hydro: {type: boolean, default: true, description: "solve the steady hydrodynamics (true/false)"}
       edmd: {type: boolean, default: true, description: "run the event-driven hard-disk MD (true/false)"}
+      lammps: {type: boolean, default: true, description: "run LAMMPS soft disks (true/false)"}
+  lammps:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: settings of the LAMMPS soft-disk runs (one per scene)
+    properties:
+      overlap: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.5, default: 0.02,
+                description: "peak overlap / d at v_ref (sets k_n), allowed range (0, 0.5)"}
+      v_ref: {type: number, exclusiveMinimum: 0, default: 10.0,
+              description: "reference normal speed for the overlap, > 0"}
+      dt_factor: {type: number, minimum: 10, default: 50.0,
+                  description: "time step dt = t_c / dt_factor, dt_factor >= 10"}
+      t_end: {type: number, exclusiveMinimum: 0, default: 300.0,
+              description: "simulated time per run in sqrt(d/g), > 0"}
+      dump_interval: {type: number, exclusiveMinimum: 0, default: 10.0,
+                      description: "time between trajectory frames, > 0"}
+      walls: {type: string, enum: [rough, flat], default: rough,
+              description: "rough (frozen wall disks) or flat (fix wall/gran)"}
+      seed: {type: integer, minimum: 0, default: 1, description: "random seed, integer >= 0"}
+      ranks: {type: integer, minimum: 1, default: 1, description: "MPI ranks per run, >= 1"}
+      threads: {type: integer, minimum: 1, default: 1,
+                description: "OpenMP threads per rank, >= 1"}
   edmd:
     type: object
     additionalProperties: false

@@ -1,0 +1,83 @@
+"""LAMMPS stage: restitution of the soft contact, generated inputs, runs and their errors."""
+
+import json
+
+import pytest
+
+from lammps_inputs.generate import LammpsSettings, derived, write_inputs
+from lammps_inputs.run import LammpsError, finish_run, measure_restitution, run_lammps
+from lammps_inputs.soft import Contact
+from plugflow.scene import Scene
+
+
+@pytest.mark.parametrize("r", [0.5, 0.9, 0.95, 0.99])
+@pytest.mark.parametrize("wall", ["rough", "flat"])
+def test_restitution_within_half_percent(r, wall):
+    # dt = t_c/200: the integration error of the restitution is << 0.1 %; the spring-dashpot
+    # formula of MODEL.md is exact for a linear contact, so 0.5 % is the issue's bound
+    m = measure_restitution(r, 1e4, wall)
+    assert m["measured_pair"] == pytest.approx(r, rel=0.005)
+    assert m["measured_wall"] == pytest.approx(r, rel=0.005)
+    # peak overlap v sqrt(m_eff/k) (undamped estimate; damping lowers it by up to ~30 %)
+    est = Contact(r, 1e4).overlap_at(1.0)
+    assert 0.6 * est < m["pair_overlap_over_d"] <= est * 1.01
+    assert m["wall_overlap_over_d"] == pytest.approx(m["pair_overlap_over_d"], rel=0.02)
+
+
+def test_elastic_wall_by_default_in_channel_inputs():
+    m = measure_restitution(0.9, 1e4, "rough", wall_restitution=1.0)
+    assert m["measured_wall"] == pytest.approx(1.0, abs=1e-4)
+
+
+def test_cli_restitution_json(cli):
+    p = cli("lammps", "restitution", "--r", 0.9, "--kn", 1e4, "--wall", "flat", "--json")
+    assert p.returncode == 0, p.stderr
+    d = json.loads(p.stdout)
+    assert {"target", "measured_pair", "measured_wall", "max_overlap_over_d"} <= set(d)
+
+
+def test_input_lists_every_derived_number(tmp_path):
+    sc = Scene(r=0.9, f=0.5, N=300, L_over_H=1.25)
+    s = LammpsSettings(t_end=2.0, dump_interval=0.5)
+    text = write_inputs(sc, s, tmp_path).read_text()
+    d = derived(sc, s)
+    for key in ("k_n (pair)", "gamma_n (pair)", "t_c (pair)", "dt = t_c/factor",
+                "overlap/d at v_ref"):
+        assert key in text
+    assert f"{d['k_n']:.8g}" in text
+    assert "dimension       2" in text and "enforce2d" in text and "comm_modify     vel yes" in text
+    assert "dump" in text and "x y z vx vy vz" in text
+    meta = json.loads((tmp_path / "trajectory.dump.meta.json").read_text())
+    assert meta["N"] == 300
+
+
+def test_short_run_end_to_end_and_profiles(tmp_path, cli):
+    sc = Scene(r=0.9, f=0.5, N=300, L_over_H=1.25)
+    s = LammpsSettings(t_end=4.0, dump_interval=0.5, overlap=0.05)
+    write_inputs(sc, s, tmp_path)
+    run_lammps(tmp_path)
+    summary = finish_run(tmp_path)
+    assert (tmp_path / "trajectory.dump").exists()
+    assert not (tmp_path / "trajectory.dump.part").exists()
+    assert 0 < summary["max_overlap_over_d"] < 0.2
+    assert summary["steady_state_reached"] in (True, False)
+    p = cli("profiles", tmp_path / "trajectory.dump", "--out", tmp_path / "p.h5", "--json")
+    assert p.returncode == 0, p.stderr
+    assert json.loads(p.stdout)["frames"] >= 2
+
+
+def test_lammps_error_is_reported(tmp_path):
+    sc = Scene(r=0.9, f=0.5, N=300, L_over_H=1.25)
+    write_inputs(sc, LammpsSettings(t_end=1.0, dump_interval=0.5), tmp_path)
+    inp = tmp_path / "in.lmp"
+    inp.write_text(inp.read_text().replace("pair_style      granular", "pair_style      nosuch"))
+    with pytest.raises(LammpsError, match="ERROR"):
+        run_lammps(tmp_path)
+    assert not (tmp_path / "trajectory.dump").exists()
+
+
+@pytest.mark.parametrize("kw, msg", [(dict(walls="soft"), "walls"), (dict(dt_factor=2), "dt"),
+                                     (dict(t_end=-1), "t_end")])
+def test_bad_settings(kw, msg):
+    with pytest.raises(ValueError, match=msg):
+        LammpsSettings(**kw)

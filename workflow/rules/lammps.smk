@@ -1,0 +1,26 @@
+# LAMMPS soft disks per scene (MODEL.md section 7); profiles and comparison in edmd.smk.
+LMP = config["lammps"]
+
+
+rule lammps_run:
+    input:
+        "results/" + SCENE + "/scene.json",
+    output:
+        traj="results/" + SCENE + "/lammps/trajectory.dump",
+        summary="results/" + SCENE + "/lammps/run_summary.json",
+        meta="results/" + SCENE + "/lammps/trajectory.dump.meta.json",
+    params:
+        workdir=lambda w: f"results/{paramspace.wildcard_pattern.format(**w)}/lammps",
+        s=LMP,
+    threads: LMP["ranks"] * LMP["threads"]
+    log:
+        "results/" + SCENE + "/logs/lammps_run.log",
+    benchmark:
+        "results/" + SCENE + "/benchmarks/lammps_run.tsv"
+    shell:
+        "{PLUGFLOW} lammps run {input} --workdir {params.workdir} --force "
+        "--overlap {params.s[overlap]} --v-ref {params.s[v_ref]} "
+        "--dt-factor {params.s[dt_factor]} --t-end {params.s[t_end]} "
+        "--dump-interval {params.s[dump_interval]} --walls {params.s[walls]} "
+        "--seed {params.s[seed]} --ranks {params.s[ranks]} --threads {params.s[threads]} "
+        "--log {log}.lammps > {log} 2>&1"
