@@ -35,9 +35,9 @@ profiles:
 
 lammps:
   overlap: 0.02           # peak overlap / d at v_ref: the hardness knob (sets k_n)
-  v_ref: 10.0             # reference normal speed, sqrt(g d)
+  v_ref: 40.0             # reference normal speed, sqrt(g d); 10 is too soft here (README)
   dt_factor: 50           # dt = t_c / dt_factor
-  t_end: 300.0            # simulated time (the flow is steady after ~150)
+  t_end: 200.0            # simulated time (the stiff run is steady after ~90)
   dump_interval: 10.0
   walls: rough            # rough (frozen wall disks, as in the EDMD) | flat (wall/gran)
   seed: 1

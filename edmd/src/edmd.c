@@ -12,6 +12,11 @@ enum { EV_NONE = 0, EV_PAIR, EV_WALLDISK, EV_BOUNCE };
 enum { DIR_XM = 0, DIR_XP, DIR_YM, DIR_YP };
 
 typedef struct {
+    double t; /* heap key */
+    int i;    /* disk */
+} hent_t;
+
+typedef struct {
     double t;
     int type;
     int partner;       /* disk index, wall-disk index (top walls offset by nw), or direction */
@@ -31,8 +36,9 @@ struct edmd {
     double *tcross;    /* time of the next cell crossing */
     int *dcross;       /* its direction */
     double *key;       /* min(ev.t, tcross): the heap key */
-    /* indexed binary heap of disk indices ordered by ev[].t */
-    int *heap, *hpos;
+    /* indexed 4-ary heap of (key, disk) entries; hpos[disk] = its position */
+    hent_t *heap;
+    int *hpos;
     /* cells */
     int nx, ny;
     double cw, ch, ylo; /* cell width, height, y of the lower edge of row 0 */
@@ -44,46 +50,53 @@ struct edmd {
 };
 
 /* ---------------------------------------------------------------------------------------- */
-/* heap                                                                                     */
+/* heap: 4-ary, keys stored in the heap entries so that the four children of a node share one
+ * cache line (16-byte entries); at N = 10^6 this halves the depth and the cache misses of the
+ * binary heap. Ties are broken by disk index, so event order is deterministic.               */
 /* ---------------------------------------------------------------------------------------- */
-static inline int ev_less(const edmd_t *s, int a, int b) {
-    double ta = s->key[a], tb = s->key[b];
-    return ta < tb || (ta == tb && a < b); /* tie-break by index: deterministic */
+static inline int hent_less(const hent_t *a, const hent_t *b) {
+    return a->t < b->t || (a->t == b->t && a->i < b->i);
 }
 
-static inline void heap_swap(edmd_t *s, int i, int j) {
-    int a = s->heap[i], b = s->heap[j];
-    s->heap[i] = b;
-    s->heap[j] = a;
-    s->hpos[b] = i;
-    s->hpos[a] = j;
-}
-
-static void heap_up(edmd_t *s, int i) {
-    while (i > 0) {
-        int p = (i - 1) / 2;
-        if (!ev_less(s, s->heap[i], s->heap[p])) break;
-        heap_swap(s, i, p);
-        i = p;
+static void heap_up(edmd_t *s, int pos) {
+    hent_t e = s->heap[pos];
+    while (pos > 0) {
+        int p = (pos - 1) >> 2;
+        if (!hent_less(&e, &s->heap[p])) break;
+        s->heap[pos] = s->heap[p];
+        s->hpos[s->heap[pos].i] = pos;
+        pos = p;
     }
+    s->heap[pos] = e;
+    s->hpos[e.i] = pos;
 }
 
-static void heap_down(edmd_t *s, int i) {
+static void heap_down(edmd_t *s, int pos) {
     int n = s->n;
+    hent_t e = s->heap[pos];
     for (;;) {
-        int l = 2 * i + 1, r = l + 1, m = i;
-        if (l < n && ev_less(s, s->heap[l], s->heap[m])) m = l;
-        if (r < n && ev_less(s, s->heap[r], s->heap[m])) m = r;
-        if (m == i) break;
-        heap_swap(s, i, m);
-        i = m;
+        int c = 4 * pos + 1;
+        if (c >= n) break;
+        int m = c, end = c + 4 < n ? c + 4 : n;
+        for (int k = c + 1; k < end; k++)
+            if (hent_less(&s->heap[k], &s->heap[m])) m = k;
+        if (!hent_less(&s->heap[m], &e)) break;
+        s->heap[pos] = s->heap[m];
+        s->hpos[s->heap[pos].i] = pos;
+        pos = m;
     }
+    s->heap[pos] = e;
+    s->hpos[e.i] = pos;
 }
 
 static void heap_update(edmd_t *s, int k) {
-    int i = s->hpos[k];
-    heap_up(s, i);
-    heap_down(s, s->hpos[k]);
+    int pos = s->hpos[k];
+    double old = s->heap[pos].t;
+    s->heap[pos].t = s->key[k];
+    if (s->key[k] < old)
+        heap_up(s, pos);
+    else
+        heap_down(s, pos);
 }
 
 /* ---------------------------------------------------------------------------------------- */
@@ -510,8 +523,8 @@ static int cross_cell(edmd_t *s, int i, int dir) {
 int edmd_run(edmd_t *s, double t_stop, int64_t max_events) {
     int64_t done = 0;
     while (max_events <= 0 || done < max_events) {
-        int i = s->heap[0];
-        double t = s->key[i];
+        int i = s->heap[0].i;
+        double t = s->heap[0].t;
         if (!(t <= t_stop)) break;
         if (t > s->t) s->t = t; /* never go back in time (round-off) */
         done++;
@@ -562,7 +575,7 @@ static void rebuild(edmd_t *s) {
         s->ev[i] = (event_t){INFINITY, EV_NONE, -1, 0};
         s->tcross[i] = s->key[i] = INFINITY;
         s->dcross[i] = -1;
-        s->heap[i] = i;
+        s->heap[i] = (hent_t){INFINITY, i};
         s->hpos[i] = i;
     }
     for (int i = 0; i < s->n; i++) predict(s, i);
@@ -612,7 +625,7 @@ edmd_t *edmd_create(int n, double L, double H, int walls, double restitution, do
     s->tcross = malloc(nd * sizeof(double));
     s->dcross = malloc(nd * sizeof(int));
     s->key = malloc(nd * sizeof(double));
-    s->heap = malloc(nd * sizeof(int));
+    s->heap = malloc(nd * sizeof(hent_t));
     s->hpos = malloc(nd * sizeof(int));
     s->head = malloc((size_t)s->nx * (size_t)s->ny * sizeof(int));
     if (!s->x || !s->y || !s->vx || !s->vy || !s->tl || !s->tcoll || !s->count || !s->cell ||
