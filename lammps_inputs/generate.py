@@ -33,9 +33,9 @@ class LammpsSettings:
     """Numerical settings of a LAMMPS run (MODEL.md section 7)."""
 
     overlap: float = 0.02        # peak overlap / d at v_ref: the hardness knob
-    v_ref: float = 10.0          # reference normal speed (sqrt(g d)) for the overlap
+    v_ref: float = 40.0          # reference normal speed (sqrt(g d)) for the overlap
     dt_factor: float = 50.0      # dt = t_c / dt_factor
-    t_end: float = 300.0         # simulated time (sqrt(d/g))
+    t_end: float = 200.0         # simulated time (sqrt(d/g))
     dump_interval: float = 10.0  # time between trajectory frames
     walls: str = "rough"         # rough | flat
     gravity: float = 1.0

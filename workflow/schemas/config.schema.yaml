@@ -82,11 +82,11 @@ properties:
     properties:
       overlap: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.5, default: 0.02,
                 description: "peak overlap / d at v_ref (sets k_n), allowed range (0, 0.5)"}
-      v_ref: {type: number, exclusiveMinimum: 0, default: 10.0,
+      v_ref: {type: number, exclusiveMinimum: 0, default: 40.0,
               description: "reference normal speed for the overlap, > 0"}
       dt_factor: {type: number, minimum: 10, default: 50.0,
                   description: "time step dt = t_c / dt_factor, dt_factor >= 10"}
-      t_end: {type: number, exclusiveMinimum: 0, default: 300.0,
+      t_end: {type: number, exclusiveMinimum: 0, default: 200.0,
               description: "simulated time per run in sqrt(d/g), > 0"}
       dump_interval: {type: number, exclusiveMinimum: 0, default: 10.0,
                       description: "time between trajectory frames, > 0"}
