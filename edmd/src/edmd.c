@@ -737,14 +737,11 @@ double edmd_min_gap(const edmd_t *s, double t) {
     for (int i = 0; i < s->n; i++) {
         int c = cell_of(s, p[2 * i], p[2 * i + 1]), cx = c % s->nx, cy = c / s->nx;
         for (int oy = -1; oy <= 1; oy++) {
-            int ny_ = cy + oy;
-            if (s->walls == EDMD_WALL_PERIODIC)
-                ny_ = (ny_ + s->ny) % s->ny;
-            else if (ny_ < 0 || ny_ >= s->ny)
-                continue;
+            int ry = row_index(s, cy + oy);
+            if (ry < 0) continue;
             for (int ox = -1; ox <= 1; ox++) {
                 int nx_ = (cx + ox + s->nx) % s->nx;
-                for (int j = s->head[ny_ * s->nx + nx_]; j >= 0; j = s->next[j]) {
+                for (int j = s->head[ry * s->nx + nx_]; j >= 0; j = s->next[j]) {
                     if (j <= i) continue;
                     double dx = wrap_dx(s, p[2 * i] - p[2 * j]);
                     double dy = wrap_dy(s, p[2 * i + 1] - p[2 * j + 1]);
