@@ -21,7 +21,8 @@ setup() {
     fi
     echo "==> creating $VENV (one minute on a fresh machine)" >&2
     "$PYTHON" -m venv "$VENV"
-    "$VENV/bin/python" -m pip install -q --upgrade pip
+    # the same setuptools as the isolated build (pyproject.toml), for the in-place rebuilds
+    "$VENV/bin/python" -m pip install -q --upgrade pip setuptools==80.9.0 wheel==0.45.1
     "$VENV/bin/python" -m pip install -q -e ".[test]"
     echo "$want" > "$stamp"
 }
