@@ -111,6 +111,33 @@ def cmd_summary(args) -> int:
     return 0
 
 
+def cmd_figures(args) -> int:
+    """MD scenes in the phase diagram, and MD plug widths on the hydro branch w(R)."""
+    from .plots import md_in_phase_diagram, md_on_branch
+
+    runs = [json.loads(Path(p).read_text()) for p in args.compare]
+    border = json.loads(Path(args.border).read_text())
+    scenes = []
+    for d in runs:
+        pw = d["md"]["plug_width"]
+        Hh = d["scene"]["hydro"]["H"]
+        scenes.append({"engine": d["engine"], "f": d["scene"]["hydro"]["f"],
+                       "R": d["scene"]["hydro"]["R"], "w_md": pw["area_fraction"],
+                       "w_nu": pw["area_fraction"] / Hh, "w_nu_err": pw["area_fraction_err"] / Hh,
+                       "w_shear": pw["shear"] / Hh, "w_shear_err": pw["shear_err"] / Hh})
+    md_in_phase_diagram(border["f"], [x if x is not None else float("nan")
+                                      for x in border["R_c"]], scenes, args.phase_plot,
+                        closure=border.get("closure", ""))
+    for bpath in args.branch or []:
+        b = json.loads(Path(bpath).read_text())
+        near = [s for s in scenes if abs(s["f"] - b["f"]) <= args.f_tolerance]
+        out = Path(args.branch_plot_dir) / f"{Path(bpath).stem}_with_md.png"
+        md_on_branch(b, b["R_c"] or 0.0, near, out,
+                     title=f"f = {b['f']:g} ({b['closure']}, gap {b['gap']:g}); MD scenes with "
+                           f"|f - {b['f']:g}| <= {args.f_tolerance:g}")
+    return 0
+
+
 def register_cli(sub) -> None:
     p = sub.add_parser("profiles", help="coarse-grain a trajectory into n(y), u(y), T(y)")
     p.add_argument("trajectory", help="EDMD H5MD (.h5) or LAMMPS dump (with .meta.json)")
@@ -132,6 +159,16 @@ def register_cli(sub) -> None:
     c.add_argument("--out", required=True, help="comparison JSON")
     c.add_argument("--plot", help="overlay PNG")
     c.set_defaults(func=cmd_compare)
+
+    fg = sub.add_parser("figures", help="MD scenes in the phase diagram and on w(R)")
+    fg.add_argument("compare", nargs="+", help="comparison JSON files")
+    fg.add_argument("--border", required=True, help="border JSON (plugflow hydro border)")
+    fg.add_argument("--branch", nargs="*", help="branch JSON files (plugflow hydro branch)")
+    fg.add_argument("--phase-plot", required=True)
+    fg.add_argument("--branch-plot-dir", default=".")
+    fg.add_argument("--f-tolerance", type=float, default=0.05,
+                    help="MD scenes within this f of a branch are drawn on it")
+    fg.set_defaults(func=cmd_figures)
 
     s = sub.add_parser("summary", help="table of every compared run (HTML)")
     s.add_argument("compare", nargs="+", help="comparison JSON files")

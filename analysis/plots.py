@@ -103,3 +103,52 @@ def density_map(dens, ux, L, H, path, title=""):
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def md_in_phase_diagram(border_f, border_R, scenes, path, closure=""):
+    """The hydro phase border with the MD scenes placed in it (filled: the MD shows a plug)."""
+    fig, ax = plt.subplots(figsize=(5.5, 4.2))
+    f, R = np.asarray(border_f, float), np.asarray(border_R, float)
+    ok = np.isfinite(R) & (R > 0)
+    ax.semilogy(f[ok], R[ok], "k-", lw=2, label=f"$R_c(f)$ ({closure})")
+    for sc in scenes:
+        plug = sc["w_md"] > 0
+        mk = {"edmd": "o", "lammps": "s"}.get(sc["engine"], "^")
+        ax.plot(sc["f"], sc["R"], mk, ms=7, mfc="C3" if plug else "white", mec="C3",
+                label=f"{sc['engine']} ({'plug' if plug else 'no plug'})")
+    h, lab = ax.get_legend_handles_labels()
+    uniq = dict(zip(lab, h, strict=True))
+    ax.legend(uniq.values(), uniq.keys(), fontsize=7, loc="lower left")
+    ax.set_xlabel("mean density $f$ (filled width)")
+    ax.set_ylabel("$R$ (filled width)")
+    ax.text(0.97, 0.92, "A: plug", transform=ax.transAxes, ha="right")
+    ax.text(0.55, 0.06, "B: one phase", transform=ax.transAxes)
+    ax.set_xlim(0, 1)
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+
+
+def md_on_branch(branch, R_c, points, path, title=""):
+    """w(R) of the hydro branch with the MD plug widths (both estimates), as seed Fig. 3."""
+    fig, ax = plt.subplots(figsize=(5.5, 4.2))
+    R, w, st = np.asarray(branch["R"]), np.asarray(branch["w"]), np.asarray(branch["stable"])
+    ax.plot([0, R_c], [0, 0], "k-", lw=2)
+    ax.plot(np.where(st, R, np.nan), np.where(st, w, np.nan), "k-", lw=1.6, label="hydro")
+    ax.plot(np.where(~st, R, np.nan), np.where(~st, w, np.nan), "k--", lw=1.6)
+    for p in points:
+        ax.errorbar(p["R"], p["w_nu"], yerr=p["w_nu_err"], fmt="s", color="C1", ms=6,
+                    label=f"{p['engine']}: area fraction >= 0.71")
+        ax.errorbar(p["R"], p["w_shear"], yerr=p["w_shear_err"], fmt="o", mfc="white",
+                    color="C0", ms=6, label=f"{p['engine']}: shear below noise")
+    h, lab = ax.get_legend_handles_labels()
+    uniq = dict(zip(lab, h, strict=True))
+    ax.legend(uniq.values(), uniq.keys(), fontsize=7, loc="lower right")
+    ax.set_xlabel("$R$")
+    ax.set_ylabel("plug width $w/H$")
+    if len(R):
+        ax.set_xlim(0, min(np.nanmax(R), 6 * R_c))
+    ax.set_title(title, fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)

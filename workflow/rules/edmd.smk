@@ -9,7 +9,11 @@ def md_engines():
 
 def md_targets():
     out = expand("results/{scene}/{engine}/compare.json", scene=SCENES, engine=md_engines())
-    return out + (["results/summary.html"] if md_engines() else [])
+    if md_engines():
+        out.append("results/summary.html")
+        if ENGINES["hydro"]:
+            out.append("results/md_phase_diagram.png")
+    return out
 
 
 def profile_args():
@@ -125,3 +129,36 @@ rule summary:
         "results/logs/summary.log",
     shell:
         "{PLUGFLOW} summary {input} --out {output} > {log} 2>&1"
+
+
+rule md_figures:
+    input:
+        cmp=expand("results/{scene}/{engine}/compare.json", scene=SCENES, engine=md_engines()),
+        border=f"results/hydro/border_{config['closure']}.json",
+        branch=expand(
+            "results/hydro/branch_{closure}_f~{f}_gap~{gap}.json",
+            closure=config["closure"],
+            f=config["hydro"]["branch_f"],
+            gap=config["hydro"]["gap"],
+        ),
+    output:
+        phase=report(
+            "results/md_phase_diagram.png",
+            caption="../report/md_phase_diagram.rst",
+            category="Summary",
+        ),
+        branch=report(
+            expand(
+                "results/hydro/branch_{closure}_f~{f}_gap~{gap}_with_md.png",
+                closure=config["closure"],
+                f=config["hydro"]["branch_f"],
+                gap=config["hydro"]["gap"],
+            ),
+            caption="../report/md_on_branch.rst",
+            category="Summary",
+        ),
+    log:
+        "results/logs/md_figures.log",
+    shell:
+        "{PLUGFLOW} figures {input.cmp} --border {input.border} --branch {input.branch} "
+        "--phase-plot {output.phase} --branch-plot-dir results/hydro > {log} 2>&1"
