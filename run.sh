@@ -29,6 +29,7 @@ setup() {
 
 cmd=${1:-}
 shift || true
+export PATH="$PWD/$VENV/bin:$PATH"
 case "$cmd" in
     setup) setup ;;
     pipeline)

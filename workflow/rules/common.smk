@@ -1,5 +1,12 @@
 # Scene geometry, written once per grid point; every later stage reads it.
-PLUGFLOW = "plugflow"
+import os
+import shutil
+import sys
+
+# The plugflow console script of the environment running Snakemake, so that the rules work
+# whether or not that environment is on PATH (e.g. `.venv/bin/snakemake`).
+_beside = os.path.join(os.path.dirname(sys.executable), "plugflow")
+PLUGFLOW = _beside if os.path.exists(_beside) else (shutil.which("plugflow") or "plugflow")
 
 
 def scene_args(wildcards):
