@@ -43,3 +43,4 @@ lammps:
   seed: 1
   ranks: 1                # MPI ranks per run (mpiexec from the mpich wheel)
   threads: 1              # OpenMP threads per rank
+  start: random           # random | hydro (start from the hydro profile)

@@ -67,7 +67,7 @@ def cmd_profiles(args) -> int:
 
 
 def cmd_compare(args) -> int:
-    from .compare import compare, load_hydro
+    from .compare import compare, insitu_crosscheck, load_hydro
     from .io import read_profiles
     from .plots import overlay
 
@@ -84,6 +84,9 @@ def cmd_compare(args) -> int:
         if "steady_state_reached" in run:  # the engine's own criterion must agree too
             info["steady_state_reached"] = bool(info["steady_state_reached"]
                                                 and run["steady_state_reached"])
+    if args.insitu:
+        meta = json.loads(Path(args.insitu).with_name("trajectory.dump.meta.json").read_text())
+        info["insitu"] = insitu_crosscheck(p, args.insitu, meta["derived"]["dt"])
     out = {"engine": info["engine"], "md": info, "scene": scene}
     if hyd is None:
         out["comparison"] = None
@@ -156,6 +159,7 @@ def register_cli(sub) -> None:
     c.add_argument("--hydro", help="hydro.h5 of the same scene")
     c.add_argument("--scene", required=True, help="scene.json")
     c.add_argument("--run-summary", help="the run's summary JSON (cost, overlaps)")
+    c.add_argument("--insitu", help="LAMMPS fix ave/chunk file to cross-check the profiles")
     c.add_argument("--out", required=True, help="comparison JSON")
     c.add_argument("--plot", help="overlay PNG")
     c.set_defaults(func=cmd_compare)

@@ -8,35 +8,11 @@ compared.
 
 from __future__ import annotations
 
-import math
-
-import h5py
 import numpy as np
 
+from hydro.io import load_hydro  # noqa: F401  (re-exported: the comparison's input)
+
 from .coarse import Profiles
-
-N_MAX = 2 / math.sqrt(3)
-
-
-def load_hydro(path, H_hydro: float, g: float = 1.0):
-    """The stable hydro state with the widest plug, in MD units; None if none converged."""
-    with h5py.File(path, "r") as h5:
-        best = None
-        for name, grp in h5["solutions"].items():
-            a = grp.attrs
-            if a["status"] != "converged" or str(a.get("stable")) in ("False", "false"):
-                continue
-            if best is None or a["plug_width"] > best[0]:
-                best = (float(a["plug_width"]), name)
-        if best is None:
-            return None
-        grp = h5["solutions"][best[1]]
-        return {
-            "y": grp["y"][()] * H_hydro, "n": grp["n"][()] * N_MAX,
-            "u": grp["u"][()] * math.sqrt(g * H_hydro), "T": grp["T"][()] * g * H_hydro,
-            "plug_width": best[0] * H_hydro, "phases": int(grp.attrs["phases"]),
-            "closure": str(h5.attrs.get("closure", "")),
-        }
 
 
 def compare(p: Profiles, hyd: dict, H_hydro: float, plug: dict) -> dict:
@@ -60,3 +36,43 @@ def compare(p: Profiles, hyd: dict, H_hydro: float, plug: dict) -> dict:
     out["T_center_md"] = float(np.interp(0.0, p.y, p.T))
     out["T_center_hydro"] = float(np.interp(0.0, hyd["y"], hyd["T"]))
     return out
+
+
+def read_insitu(path, dt: float):
+    """Blocks of a LAMMPS ``fix ave/chunk`` file: (times, coords, columns per block)."""
+    times, blocks, coord = [], [], None
+    lines = [ln for ln in open(path) if not ln.startswith("#")]
+    i = 0
+    while i < len(lines):
+        head = lines[i].split()
+        if len(head) < 2:
+            i += 1
+            continue
+        step, nchunk = int(head[0]), int(head[1])
+        rows = np.array([[float(x) for x in ln.split()] for ln in lines[i + 1:i + 1 + nchunk]])
+        i += 1 + nchunk
+        if rows.shape[0] != nchunk:
+            break  # a cut last block
+        times.append(step * dt)
+        coord = rows[:, 1]
+        blocks.append(rows[:, 3:])
+    return np.array(times), coord, np.array(blocks)
+
+
+def insitu_crosscheck(p: Profiles, path, dt: float) -> dict:
+    """LAMMPS' in-situ slab profiles (1 d bins, bin-mean velocity subtracted) against the
+    post-hoc coarse-graining, over the same steady window: rms differences of n and u."""
+    t, y, blk = read_insitu(path, dt)
+    sel = (t >= p.t_window[0] - 1e-9) & (t <= p.t_window[1] + 1e-9)
+    if not np.any(sel):
+        return {"insitu_blocks": 0}
+    m = blk[sel].mean(axis=0)  # columns: density/number, vx, vx^2, vy^2
+    n_in, u_in = m[:, 0], m[:, 1]
+    inside = (p.y >= y.min()) & (p.y <= y.max())
+    n_i = np.interp(p.y[inside], y, n_in)
+    u_i = np.interp(p.y[inside], y, u_in)
+    return {"insitu_blocks": int(sel.sum()),
+            "insitu_n_rms_relative": float(np.sqrt(np.mean((n_i - p.n[inside]) ** 2))
+                                           / max(p.n.max(), 1e-300)),
+            "insitu_u_rms_relative": float(np.sqrt(np.mean((u_i - p.u[inside]) ** 2))
+                                           / max(np.abs(p.u).max(), 1e-300))}

@@ -2,35 +2,20 @@
 
 from __future__ import annotations
 
-import math
-
-import h5py
 import numpy as np
+
+from hydro.io import load_hydro
 
 from .run import geometry, load_scene
 from .sim import EDMDError
 
 
 def hydro_profile(hydro_h5, scene) -> tuple:
-    """(y, n, u, T) in MD units (d, 1/d^2, sqrt(g d), g d) from ``plugflow hydro scene``
-    output, using its stable state with the widest plug. y is measured from the centre."""
+    """(y, n, u, T) in MD units from ``plugflow hydro scene`` output (its stable state with the
+    widest plug), for the EDMD scene ``scene``; y is measured from the centre."""
     scene = load_scene(scene)
     geo = geometry(scene)
-    H = geo.H_hydro
-    g = scene["gravity"]
-    with h5py.File(hydro_h5, "r") as h5:
-        best = None
-        for name, grp in h5["solutions"].items():
-            a = grp.attrs
-            if a["status"] != "converged" or "u" not in grp:
-                continue
-            if str(a.get("stable")) in ("False", "false"):
-                continue
-            if best is None or a["plug_width"] > best[0]:
-                best = (a["plug_width"], name)
-        if best is None:
-            raise EDMDError(f"{hydro_h5} holds no converged stable state with u and T")
-        grp = h5["solutions"][best[1]]
-        y, n, u, T = (grp[k][()] for k in ("y", "n", "u", "T"))
-    n_max = 2 / math.sqrt(3)
-    return (y * H, n * n_max, u * math.sqrt(g * H), np.maximum(T * g * H, 1e-12))
+    hyd = load_hydro(hydro_h5, geo.H_hydro, scene["gravity"])
+    if hyd is None:
+        raise EDMDError(f"{hydro_h5} holds no converged stable state with u and T")
+    return hyd["y"], hyd["n"], hyd["u"], np.maximum(hyd["T"], 1e-12)

@@ -14,6 +14,8 @@ Layout of a file::
 
 from __future__ import annotations
 
+import math
+
 import h5py
 import numpy as np
 
@@ -53,3 +55,29 @@ def write_solutions(path, solutions, eps: float | None = None, branch=None, meta
             b.create_dataset("stable", data=np.asarray(branch.stable, dtype=bool))
             b.create_dataset("folds", data=np.array(branch.folds, dtype=float).reshape(-1, 2))
             _attrs(b, {"status": branch.status, "message": branch.message})
+
+
+def load_hydro(path, H_hydro: float, g: float = 1.0):
+    """The stable state with the widest plug from ``path``, in MD units (d, 1/d^2, sqrt(g d),
+    g d; y from the centre), scaled with the filled width ``H_hydro``; None if none converged.
+    """
+    n_max = 2 / math.sqrt(3)
+    with h5py.File(path, "r") as h5:
+        best = None
+        for name, grp in h5["solutions"].items():
+            a = grp.attrs
+            if a["status"] != "converged" or str(a.get("stable")) in ("False", "false"):
+                continue
+            if "u" not in grp:
+                continue
+            if best is None or a["plug_width"] > best[0]:
+                best = (float(a["plug_width"]), name)
+        if best is None:
+            return None
+        grp = h5["solutions"][best[1]]
+        return {
+            "y": grp["y"][()] * H_hydro, "n": grp["n"][()] * n_max,
+            "u": grp["u"][()] * math.sqrt(g * H_hydro), "T": grp["T"][()] * g * H_hydro,
+            "plug_width": best[0] * H_hydro, "phases": int(grp.attrs["phases"]),
+            "closure": str(h5.attrs.get("closure", "")),
+        }

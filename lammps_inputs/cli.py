@@ -36,14 +36,27 @@ def _scene(args):
 
     with open(args.scene) as fh:
         sc = json.load(fh) if args.scene.endswith(".json") else yaml.safe_load(fh)
-    return Scene(r=sc["r"], f=sc["f"], N=sc["N"], L_over_H=sc["L_over_H"], walls="rough")
+    walls = "flat" if getattr(args, "walls", None) == "flat" else "rough"
+    return Scene(r=sc["r"], f=sc["f"], N=sc["N"], L_over_H=sc["L_over_H"], walls=walls)
+
+
+def _profile(args, scene):
+    if not getattr(args, "profile", None):
+        return None
+    from hydro.io import load_hydro
+
+    hyd = load_hydro(args.profile, scene.H_hydro)
+    if hyd is None:
+        raise ValueError(f"{args.profile} holds no converged stable hydro state with u and T")
+    return hyd["y"], hyd["n"], hyd["u"], hyd["T"]
 
 
 def cmd_input(args) -> int:
     from .generate import write_inputs
 
     out = Path(args.o)
-    p = write_inputs(_scene(args), _settings(args), out.parent)
+    sc = _scene(args)
+    p = write_inputs(sc, _settings(args), out.parent, profile=_profile(args, sc))
     if p.name != out.name:
         p.rename(out)
     print(f"wrote {out} (and init.data, trajectory.dump.meta.json in {out.parent})")
@@ -62,7 +75,8 @@ def cmd_run(args) -> int:
         if (work / "trajectory.dump").exists() and not args.force:
             raise ValueError(f"{work}/trajectory.dump exists (a completed run); use --force "
                              "or --extend T")
-        write_inputs(_scene(args), _settings(args), work)
+        sc = _scene(args)
+        write_inputs(sc, _settings(args), work, profile=_profile(args, sc))
         run_lammps(work, args.ranks, args.threads, log=args.log)
     summary = finish_run(work)
     if args.json:
@@ -102,6 +116,7 @@ def register_cli(sub) -> None:
         p.add_argument("--walls", choices=["rough", "flat"])
         p.add_argument("--wall-restitution", dest="wall_restitution", type=float)
         p.add_argument("--seed", type=int)
+        p.add_argument("--profile", help="hydro.h5 of the scene: start near its steady state")
 
     i = ls.add_parser("input", help="write a LAMMPS input for a scene")
     settings_args(i)

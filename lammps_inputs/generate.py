@@ -76,12 +76,15 @@ def derived(scene: Scene, s: LammpsSettings) -> dict:
             "omega0": c.omega0}
 
 
-def write_inputs(scene: Scene, s: LammpsSettings, workdir, extend_to: float | None = None
-                 ) -> Path:
+def write_inputs(scene: Scene, s: LammpsSettings, workdir, extend_to: float | None = None,
+                 profile=None) -> Path:
     """Write ``in.lmp``, ``init.data`` and ``trajectory.dump.meta.json`` into ``workdir``.
 
     ``extend_to``: instead, write ``extend.lmp`` that reads ``final.restart`` of a finished
     run and continues it to time ``extend_to`` (appending to the trajectory).
+    ``profile``: (y, n, u, T) in MD units (e.g. from :func:`hydro.io.load_hydro`): the disks
+    are placed with density ~ n(y) and given velocities u(y) + sqrt(T(y)) * normal noise, so the
+    run starts near the hydrodynamic steady state.
     """
     from edmd.sim import random_positions
 
@@ -91,9 +94,17 @@ def write_inputs(scene: Scene, s: LammpsSettings, workdir, extend_to: float | No
     d = derived(scene, s)
     rng = np.random.default_rng(s.seed)
     walls_for_placement = "rough" if s.walls == "rough" else "bounce-back"
-    pos = random_positions(N, L, H, walls_for_placement, rng)
-    vel = rng.standard_normal((N, 2))
-    vel -= vel.mean(axis=0)
+    if profile is None:
+        pos = random_positions(N, L, H, walls_for_placement, rng)
+        vel = rng.standard_normal((N, 2))
+        vel -= vel.mean(axis=0)
+    else:
+        py, pn, pu, pT = (np.asarray(a, dtype=float) for a in profile)
+        pos = random_positions(N, L, H, walls_for_placement, rng,
+                               weight=lambda y: np.interp(y, py, pn))
+        vel = rng.standard_normal((N, 2)) * np.sqrt(np.maximum(np.interp(pos[:, 1], py, pT),
+                                                               1e-12))[:, None]
+        vel[:, 0] += np.interp(pos[:, 1], py, pu)
     ylo, yhi = -H / 2 - 1.0, H / 2 + 1.0
     atoms = [(pos, vel, 1)]
     if s.walls == "rough":

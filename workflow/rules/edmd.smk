@@ -109,11 +109,18 @@ rule compare:
             category="MD",
             subcategory="MD vs hydro",
         ),
+    params:
+        insitu=lambda w, input: (
+            f"--insitu {os.path.dirname(input.prof)}/profiles_insitu.txt"
+            if w.engine == "lammps"
+            else ""
+        ),
     log:
         "results/" + SCENE + "/logs/{engine}_compare.log",
     shell:
         "{PLUGFLOW} compare {input.prof} --hydro {input.hydro} --scene {input.scene} "
-        "--run-summary {input.run} --out {output.json} --plot {output.png} > {log} 2>&1"
+        "--run-summary {input.run} {params.insitu} --out {output.json} --plot {output.png} "
+        "> {log} 2>&1"
 
 
 rule summary:

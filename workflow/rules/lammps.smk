@@ -4,7 +4,12 @@ LMP = config["lammps"]
 
 rule lammps_run:
     input:
-        "results/" + SCENE + "/scene.json",
+        scene="results/" + SCENE + "/scene.json",
+        hydro=lambda w: (
+            f"results/{paramspace.wildcard_pattern.format(**w)}/hydro.h5"
+            if LMP["start"] == "hydro"
+            else []
+        ),
     output:
         traj="results/" + SCENE + "/lammps/trajectory.dump",
         summary="results/" + SCENE + "/lammps/run_summary.json",
@@ -12,13 +17,14 @@ rule lammps_run:
     params:
         workdir=lambda w: f"results/{paramspace.wildcard_pattern.format(**w)}/lammps",
         s=LMP,
+        profile=lambda w, input: f"--profile {input.hydro}" if LMP["start"] == "hydro" else "",
     threads: LMP["ranks"] * LMP["threads"]
     log:
         "results/" + SCENE + "/logs/lammps_run.log",
     benchmark:
         "results/" + SCENE + "/benchmarks/lammps_run.tsv"
     shell:
-        "{PLUGFLOW} lammps run {input} --workdir {params.workdir} --force "
+        "{PLUGFLOW} lammps run {input.scene} {params.profile} --workdir {params.workdir} --force "
         "--overlap {params.s[overlap]} --v-ref {params.s[v_ref]} "
         "--dt-factor {params.s[dt_factor]} --t-end {params.s[t_end]} "
         "--dump-interval {params.s[dump_interval]} --walls {params.s[walls]} "

@@ -96,6 +96,8 @@ properties:
       ranks: {type: integer, minimum: 1, default: 1, description: "MPI ranks per run, >= 1"}
       threads: {type: integer, minimum: 1, default: 1,
                 description: "OpenMP threads per rank, >= 1"}
+      start: {type: string, enum: [random, hydro], default: random,
+              description: "initial state: random, or hydro (from the scene's hydro profile)"}
   edmd:
     type: object
     additionalProperties: false
