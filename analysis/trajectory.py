@@ -114,20 +114,25 @@ def open_trajectory(path) -> Trajectory:
     flowing = u.atoms[u.atoms.types == "1"]
     if len(flowing) != meta["N"]:
         raise TrajectoryError(f"{path}: {len(flowing)} flowing atoms, expected {meta['N']}")
-    _check_times(path, times)
+    # a run extended from its restart writes the seam frame twice: keep the first
+    keep = np.concatenate([[0], np.nonzero(np.diff(times) > 0)[0] + 1])
+    _check_times(path, times[keep])
     return _LammpsTrajectory(path, "lammps", meta["N"], meta["L"], meta["H"], meta["walls"],
-                             meta["y_low"], times, meta, u, indices=flowing.indices)
+                             meta["y_low"], times[keep], meta, u, indices=flowing.indices,
+                             frame_index=keep)
 
 
 class _LammpsTrajectory(Trajectory):
-    def __init__(self, *args, indices):
+    def __init__(self, *args, indices, frame_index):
         super().__init__(*args)
         self._idx = indices
+        self._frames = frame_index
 
     def frames(self, start=0, stop=None, step=1):
-        for ts in self._universe.trajectory[start:stop:step]:
+        for j in range(len(self._frames))[start:stop:step]:
+            ts = self._universe.trajectory[int(self._frames[j])]
             pos = ts.positions[self._idx, :2].astype(np.float64)
             vel = ts.velocities[self._idx, :2].astype(np.float64)
             pos[:, 1] += self.y_offset
             pos[:, 0] %= self.L
-            yield float(self.times[ts.frame]), pos, vel
+            yield float(self.times[j]), pos, vel

@@ -70,6 +70,9 @@ def cmd_run(args) -> int:
     work = Path(args.workdir)
     if args.extend is not None:
         write_inputs(_scene(args), _settings(args), work, extend_to=args.extend)
+        done = work / "trajectory.dump"
+        if done.exists():  # LAMMPS appends the new frames to it, then it is renamed back
+            done.rename(work / "trajectory.dump.part")
         run_lammps(work, args.ranks, args.threads, "extend.lmp", log=args.log)
     else:
         if (work / "trajectory.dump").exists() and not args.force:

@@ -120,3 +120,24 @@ def test_profiles_cli(cli, tmp_path):
     assert {"steady_state_reached", "plug_width", "x_dependent", "asymmetry"} <= set(d)
     bad = cli("profiles", traj, "--out", tmp_path / "q.h5", "--bins", 1)
     assert bad.returncode == 2 and "bins" in bad.stderr
+
+
+def test_figures_cli(cli, tmp_path):
+    import json
+
+    cmp_ = {"engine": "edmd", "scene": {"hydro": {"H": 30.0, "f": 0.6, "R": 500.0}},
+            "md": {"plug_width": {"area_fraction": 9.0, "area_fraction_err": 0.5, "shear": 8.0,
+                                  "shear_err": 0.5}}}
+    (tmp_path / "c.json").write_text(json.dumps(cmp_))
+    (tmp_path / "border.json").write_text(json.dumps({"f": [0.3, 0.6], "R_c": [1700.0, 180.0],
+                                                      "closure": "enskog"}))
+    (tmp_path / "b.json").write_text(json.dumps({"f": 0.6, "R": [180.0, 300.0, 600.0],
+                                                 "w": [0.0, 0.2, 0.3],
+                                                 "stable": [True, True, True], "R_c": 180.0,
+                                                 "closure": "enskog", "gap": 0.0}))
+    p = cli("figures", tmp_path / "c.json", "--border", tmp_path / "border.json", "--branch",
+            tmp_path / "b.json", "--phase-plot", tmp_path / "pd.png", "--branch-plot-dir",
+            tmp_path)
+    assert p.returncode == 0, p.stderr
+    assert (tmp_path / "pd.png").stat().st_size > 1000
+    assert (tmp_path / "b_with_md.png").stat().st_size > 1000

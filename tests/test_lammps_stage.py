@@ -81,3 +81,40 @@ def test_lammps_error_is_reported(tmp_path):
 def test_bad_settings(kw, msg):
     with pytest.raises(ValueError, match=msg):
         LammpsSettings(**kw)
+
+
+def test_extend_continues_a_finished_run(tmp_path, cli):
+    import yaml
+
+    scene = tmp_path / "scene.yaml"
+    scene.write_text(yaml.safe_dump({"r": 0.9, "f": 0.5, "N": 200, "L_over_H": 1.25}))
+    work = tmp_path / "w"
+    common = ["--workdir", work, "--t-end", 1.0, "--dump-interval", 0.5, "--overlap", 0.05]
+    p = cli("lammps", "run", scene, *common, "--json")
+    assert p.returncode == 0, p.stderr
+    assert json.loads(p.stdout)["t_end"] == pytest.approx(1.0, abs=1e-3)
+    again = cli("lammps", "run", scene, *common)
+    assert again.returncode == 2 and "exists" in again.stderr  # nothing overwritten
+    p = cli("lammps", "run", scene, *common, "--extend", 2.0, "--json")
+    assert p.returncode == 0, p.stderr
+    assert json.loads(p.stdout)["t_end"] == pytest.approx(2.0, abs=1e-3)
+    from analysis.trajectory import open_trajectory
+
+    tr = open_trajectory(work / "trajectory.dump")
+    assert tr.times[-1] == pytest.approx(2.0, abs=1e-3) and len(tr) == 5
+
+
+def test_start_from_hydro_profile(tmp_path):
+    import numpy as np
+
+    sc = Scene(r=0.9, f=0.5, N=300, L_over_H=1.25)
+    y = np.linspace(-sc.H_hydro / 2, sc.H_hydro / 2, 51)
+    n = 0.3 + 0.5 * (np.abs(y) < 3)  # a dense slab in the middle
+    prof = (y, n, 5.0 * (1 - (2 * y / sc.H_hydro) ** 2), 0.2 + 0 * y)
+    write_inputs(sc, LammpsSettings(t_end=1.0, dump_interval=0.5), tmp_path, profile=prof)
+    rows = [ln.split() for ln in (tmp_path / "init.data").read_text().splitlines()]
+    atoms = [r for r in rows if len(r) == 7 and r[1] == "1"]
+    ys = np.array([float(r[5]) for r in atoms])
+    # the middle 6 d hold clearly more than their uniform share (6/H of the disks): sampling
+    # without replacement on a nearly full lattice caps the contrast (expected ~50 %, not 59 %)
+    assert np.mean(np.abs(ys) < 3) > 1.4 * 6 / sc.H
