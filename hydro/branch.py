@@ -200,8 +200,8 @@ def plug_branch(f: float, closure="enskog", gap: float = 0.0, w_stop: float = 0.
         msg = f"reached R_max = {R_max:g} at w = {s[-1]:.4g}"
     elif sols and sols[-1].n_max_profile > 1.0 - CLOSE_PACKED:
         msg = (f"the plug centre reached close packing (n = {sols[-1].n_max_profile:.7f}) at "
-               f"w = {s[-1]:.4g}, R = {lam[-1]:.6g}: T -> 0 there and no wider plug exists in "
-               "this closure")
+               f"w = {s[-1]:.4g}, R = {lam[-1]:.6g}: T -> 0 there, and the solver finds no "
+               "wider plug in this closure")
     elif msg and sols:
         msg += (f"; last state: plug centre at n = {sols[-1].n_max_profile:.4f}, "
                 f"w = {s[-1]:.4g}, R = {lam[-1]:.6g}")
@@ -230,7 +230,11 @@ def solve(R: float, f: float, closure="enskog", gap: float = 0.0, tol: float = D
     where the plug branch R(w) crosses R (found on the traced branch, then solved at fixed R).
 
     Returns a list of :class:`HydroSolution` ordered by plug width. A state the solver found on
-    the branch but could not polish at fixed R is returned with status ``failed``.
+    the branch but could not polish at fixed R is returned with status ``failed``. Where no
+    state is found the list holds one entry with status ``no_solution`` and the reason: for
+    f >= n_eta there is no one-phase state and the plug branch, which this solver traces from
+    the phase border, does not exist (plug states there are not computed); above the end of
+    the branch the plug centre has reached close packing.
 
     >>> [s.phases for s in solve(300.0, 0.5)]
     [1]
@@ -238,7 +242,12 @@ def solve(R: float, f: float, closure="enskog", gap: float = 0.0, tol: float = D
     c = get(closure)
     out: list[HydroSolution] = []
     b = border_point(f, c, tol, max_nodes)
-    R_c = b.R if b.converged else (0.0 if b.status == "no_solution" else float("nan"))
+    if b.status == "no_solution":
+        b.message += ("; plug states at f >= n_eta are not computed (the plug branch is traced "
+                      "from the phase border, which does not exist here)")
+        b.R = R
+        return [b]
+    R_c = b.R if b.converged else float("nan")
     if b.converged and R <= R_c:
         s = one_phase(R, f, c, tol, max_nodes, gap=gap)
         if not s.converged and R > 0.5 * R_c:
@@ -259,6 +268,12 @@ def solve(R: float, f: float, closure="enskog", gap: float = 0.0, tol: float = D
                 continue
             s.stable = bool(branch.stable[i] if t < 0.5 else branch.stable[i + 1])
             out.append(s)
+    if not out:
+        y = np.linspace(-0.5, 0.5, 3)
+        why = (f"R = {R:g} is above R_c = {R_c:.6g} and beyond the traced plug branch "
+               f"(R up to {lam.max() if len(lam) else float('nan'):.6g}): {branch.message}")
+        out.append(HydroSolution("no_solution", why, 2, R, f, c.name, gap, y, y * 0 + f,
+                                 y * 0, y * 0, float("nan")))
     return sorted(out, key=lambda x: x.plug_width)
 
 

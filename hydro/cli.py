@@ -114,7 +114,8 @@ def cmd_scene(args) -> int:
                  title=f"hydro: R = {hp['R']:.4g}, f = {hp['f']:.4g} ({args.closure})")
     if args.json:
         _print(_clean({"solutions": [s.summary(hp["eps"]) for s in sols]}))
-    return 0 if sols and all(s.converged for s in sols) else 1
+    # "no_solution" is a result (written, with its reason); only a failed solve fails the job
+    return 0 if sols and not any(s.status == "failed" for s in sols) else 1
 
 
 def register_cli(sub) -> None:

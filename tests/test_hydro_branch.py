@@ -89,3 +89,12 @@ def test_solve_far_above_border_gives_one_plug():
 def test_branch_end_is_explained():
     b = plug_branch(0.5, "gzb", gap=0.0)
     assert b.status == "converged" and "close packing" in b.message
+
+
+def test_no_solution_is_said():
+    # f >= n_eta: no one-phase state, and no border to trace the plug branch from
+    [s] = solve(100.0, 0.8)
+    assert s.status == "no_solution" and "n_eta" in s.message and not s.converged
+    # far beyond the branch end (plug centre at close packing)
+    [s] = solve(1e5, 0.5)
+    assert s.status == "no_solution" and "close packing" in s.message
