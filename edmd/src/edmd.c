@@ -12,11 +12,6 @@ enum { EV_NONE = 0, EV_PAIR, EV_WALLDISK, EV_BOUNCE };
 enum { DIR_XM = 0, DIR_XP, DIR_YM, DIR_YP };
 
 typedef struct {
-    double t; /* heap key */
-    int i;    /* disk */
-} hent_t;
-
-typedef struct {
     double t;
     int type;
     int partner;       /* disk index, wall-disk index (top walls offset by nw), or direction */
@@ -36,9 +31,11 @@ struct edmd {
     double *tcross;    /* time of the next cell crossing */
     int *dcross;       /* its direction */
     double *key;       /* min(ev.t, tcross): the heap key */
-    /* indexed 4-ary heap of (key, disk) entries; hpos[disk] = its position */
-    hent_t *heap;
-    int *hpos;
+    /* calendar queue of the disks by key */
+    int nb, qcur;
+    int64_t qpops;
+    double qw, qbase;
+    int *bhead, *qnext, *qprev, *qb;
     /* cells */
     int nx, ny;
     double cw, ch, ylo; /* cell width, height, y of the lower edge of row 0 */
@@ -50,53 +47,109 @@ struct edmd {
 };
 
 /* ---------------------------------------------------------------------------------------- */
-/* heap: 4-ary, keys stored in the heap entries so that the four children of a node share one
- * cache line (16-byte entries); at N = 10^6 this halves the depth and the cache misses of the
- * binary heap. Ties are broken by disk index, so event order is deterministic.               */
+/* event queue: a calendar queue (R. Brown, CACM 31, 1220, 1988) over the one key per disk.
+ * nb buckets of width qw cover [qbase, qbase + nb qw); later keys wait in an overflow list.
+ * Updates are O(1) (unlink, link); the earliest key is found by scanning the first non-empty
+ * bucket, which holds ~2 keys because qw is re-estimated from the event rate whenever the
+ * window advances. The minimum is taken over (key, disk index), exactly as a heap would, so
+ * the event order, and the trajectory, do not depend on the bucket width.                  */
 /* ---------------------------------------------------------------------------------------- */
-static inline int hent_less(const hent_t *a, const hent_t *b) {
-    return a->t < b->t || (a->t == b->t && a->i < b->i);
+static inline int key_less(const edmd_t *s, int a, int b) {
+    return s->key[a] < s->key[b] || (s->key[a] == s->key[b] && a < b);
 }
 
-static void heap_up(edmd_t *s, int pos) {
-    hent_t e = s->heap[pos];
-    while (pos > 0) {
-        int p = (pos - 1) >> 2;
-        if (!hent_less(&e, &s->heap[p])) break;
-        s->heap[pos] = s->heap[p];
-        s->hpos[s->heap[pos].i] = pos;
-        pos = p;
-    }
-    s->heap[pos] = e;
-    s->hpos[e.i] = pos;
+static inline int bucket_of(const edmd_t *s, double t) {
+    double end = s->qbase + s->nb * s->qw;
+    if (!(t < end)) return s->nb; /* overflow (also INFINITY) */
+    double x = (t - s->qbase) / s->qw;
+    int b = (x <= (double)s->qcur) ? s->qcur : (int)x;
+    return b < s->nb ? b : s->nb - 1;
 }
 
-static void heap_down(edmd_t *s, int pos) {
-    int n = s->n;
-    hent_t e = s->heap[pos];
-    for (;;) {
-        int c = 4 * pos + 1;
-        if (c >= n) break;
-        int m = c, end = c + 4 < n ? c + 4 : n;
-        for (int k = c + 1; k < end; k++)
-            if (hent_less(&s->heap[k], &s->heap[m])) m = k;
-        if (!hent_less(&s->heap[m], &e)) break;
-        s->heap[pos] = s->heap[m];
-        s->hpos[s->heap[pos].i] = pos;
-        pos = m;
-    }
-    s->heap[pos] = e;
-    s->hpos[e.i] = pos;
-}
-
-static void heap_update(edmd_t *s, int k) {
-    int pos = s->hpos[k];
-    double old = s->heap[pos].t;
-    s->heap[pos].t = s->key[k];
-    if (s->key[k] < old)
-        heap_up(s, pos);
+static inline void q_unlink(edmd_t *s, int i) {
+    int b = s->qb[i];
+    if (b < 0) return;
+    if (s->qprev[i] >= 0)
+        s->qnext[s->qprev[i]] = s->qnext[i];
     else
-        heap_down(s, pos);
+        s->bhead[b] = s->qnext[i];
+    if (s->qnext[i] >= 0) s->qprev[s->qnext[i]] = s->qprev[i];
+    s->qb[i] = -1;
+}
+
+static inline void q_link(edmd_t *s, int i) {
+    int b = bucket_of(s, s->key[i]);
+    s->qb[i] = b;
+    s->qprev[i] = -1;
+    s->qnext[i] = s->bhead[b];
+    if (s->bhead[b] >= 0) s->qprev[s->bhead[b]] = i;
+    s->bhead[b] = i;
+}
+
+static void heap_update(edmd_t *s, int i) {
+    q_unlink(s, i);
+    q_link(s, i);
+}
+
+/* Start a new window at the earliest overflow key, with the bucket width re-estimated from the
+ * events popped in the last window (aim: 2 keys per bucket). */
+static void q_advance(edmd_t *s) {
+    double tmin = INFINITY;
+    for (int i = s->bhead[s->nb]; i >= 0; i = s->qnext[i])
+        if (s->key[i] < tmin) tmin = s->key[i];
+    double span = s->nb * s->qw;
+    if (s->qpops > 0)
+        s->qw = 2.0 * span / (double)s->qpops;
+    else
+        s->qw *= 4.0;
+    if (!(s->qw > 0.0) || !isfinite(s->qw)) s->qw = 1.0;
+    s->qpops = 0;
+    s->qcur = 0;
+    s->qbase = isfinite(tmin) ? tmin : s->qbase + span;
+    int i = s->bhead[s->nb];
+    s->bhead[s->nb] = -1;
+    while (i >= 0) {
+        int nx = s->qnext[i];
+        s->qb[i] = -1;
+        q_link(s, i);
+        i = nx;
+    }
+}
+
+/* the disk with the earliest (key, index); -1 if every key is infinite */
+static int q_top(edmd_t *s) {
+    for (int guard = 0; guard < 64; guard++) {
+        while (s->qcur < s->nb && s->bhead[s->qcur] < 0) s->qcur++;
+        if (s->qcur < s->nb) {
+            int best = s->bhead[s->qcur];
+            for (int i = s->qnext[best]; i >= 0; i = s->qnext[i])
+                if (key_less(s, i, best)) best = i;
+            return best;
+        }
+        if (s->bhead[s->nb] < 0) return -1;
+        q_advance(s);
+    }
+    return -1;
+}
+
+static void q_init(edmd_t *s) {
+    double sum = 0.0;
+    int cnt = 0;
+    for (int i = 0; i < s->n; i++)
+        if (isfinite(s->key[i])) {
+            sum += s->key[i] - s->t;
+            cnt++;
+        }
+    /* one event per disk every mean(d): the total rate is n / mean(d) */
+    s->qw = (cnt > 0 && sum > 0.0) ? 2.0 * (sum / cnt) / s->n : 1.0;
+    s->qbase = s->t;
+    s->qcur = 0;
+    s->qpops = 0;
+    for (int b = 0; b <= s->nb; b++) s->bhead[b] = -1;
+    for (int i = 0; i < s->n; i++) {
+        s->qb[i] = -1;
+        q_link(s, i);
+    }
 }
 
 /* ---------------------------------------------------------------------------------------- */
@@ -523,9 +576,11 @@ static int cross_cell(edmd_t *s, int i, int dir) {
 int edmd_run(edmd_t *s, double t_stop, int64_t max_events) {
     int64_t done = 0;
     while (max_events <= 0 || done < max_events) {
-        int i = s->heap[0].i;
-        double t = s->heap[0].t;
+        int i = q_top(s);
+        if (i < 0) break;
+        double t = s->key[i];
         if (!(t <= t_stop)) break;
+        s->qpops++;
         if (t > s->t) s->t = t; /* never go back in time (round-off) */
         done++;
         s->st.events += 1.0;
@@ -575,10 +630,14 @@ static void rebuild(edmd_t *s) {
         s->ev[i] = (event_t){INFINITY, EV_NONE, -1, 0};
         s->tcross[i] = s->key[i] = INFINITY;
         s->dcross[i] = -1;
-        s->heap[i] = (hent_t){INFINITY, i};
-        s->hpos[i] = i;
+        s->qb[i] = -1;
     }
+    for (int b = 0; b <= s->nb; b++) s->bhead[b] = -1;
+    s->qbase = s->t; /* provisional window; q_init sets the real one from the keys */
+    s->qw = 1.0;
+    s->qcur = 0;
     for (int i = 0; i < s->n; i++) predict(s, i);
+    q_init(s);
 }
 
 edmd_t *edmd_create(int n, double L, double H, int walls, double restitution, double gravity,
@@ -625,11 +684,14 @@ edmd_t *edmd_create(int n, double L, double H, int walls, double restitution, do
     s->tcross = malloc(nd * sizeof(double));
     s->dcross = malloc(nd * sizeof(int));
     s->key = malloc(nd * sizeof(double));
-    s->heap = malloc(nd * sizeof(hent_t));
-    s->hpos = malloc(nd * sizeof(int));
+    s->nb = n > 16 ? n : 16;
+    s->bhead = malloc(((size_t)s->nb + 1) * sizeof(int));
+    s->qnext = malloc(nd * sizeof(int));
+    s->qprev = malloc(nd * sizeof(int));
+    s->qb = malloc(nd * sizeof(int));
     s->head = malloc((size_t)s->nx * (size_t)s->ny * sizeof(int));
     if (!s->x || !s->y || !s->vx || !s->vy || !s->tl || !s->tcoll || !s->count || !s->cell ||
-        !s->next || !s->prev || !s->ev || !s->tcross || !s->dcross || !s->key || !s->heap || !s->hpos || !s->head) {
+        !s->next || !s->prev || !s->ev || !s->tcross || !s->dcross || !s->key || !s->bhead || !s->qnext || !s->qprev || !s->qb || !s->head) {
         edmd_destroy(s);
         *err = EDMD_ERR_ALLOC;
         return NULL;
@@ -675,8 +737,10 @@ void edmd_destroy(edmd_t *s) {
     free(s->tcross);
     free(s->dcross);
     free(s->key);
-    free(s->heap);
-    free(s->hpos);
+    free(s->bhead);
+    free(s->qnext);
+    free(s->qprev);
+    free(s->qb);
     free(s->head);
     free(s);
 }
