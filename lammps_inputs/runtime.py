@@ -68,23 +68,22 @@ def lammps(**kwargs):
     return _lmp.lammps(**kwargs)
 
 
-def executable() -> str:
-    """Path of the ``lmp`` wrapper installed by the wheel (it sets up libmpi itself)."""
-    exe = Path(sys.prefix) / "bin" / "lmp"
+def _program(name: str, wheel: str) -> str:
+    """A program of this environment's wheels, else from PATH."""
+    exe = Path(sys.prefix) / "bin" / name
     if exe.is_file():
         return str(exe)
-    found = shutil.which("lmp")
+    found = shutil.which(name)
     if not found:
-        raise LammpsUnavailable("the 'lmp' executable of the lammps wheel was not found")
+        raise LammpsUnavailable(f"the '{name}' executable of the {wheel} wheel was not found")
     return found
+
+
+def executable() -> str:
+    """Path of the ``lmp`` wrapper installed by the wheel (it sets up libmpi itself)."""
+    return _program("lmp", "lammps")
 
 
 def mpiexec() -> str:
     """Path of ``mpiexec`` from the mpich wheel."""
-    exe = Path(sys.prefix) / "bin" / "mpiexec"
-    if exe.is_file():
-        return str(exe)
-    found = shutil.which("mpiexec")
-    if not found:
-        raise LammpsUnavailable("'mpiexec' (mpich wheel) was not found")
-    return found
+    return _program("mpiexec", "mpich")

@@ -30,7 +30,7 @@ struct edmd {
     event_t *ev;       /* earliest predicted collision (pair or wall) */
     double *tcross;    /* time of the next cell crossing */
     int *dcross;       /* its direction */
-    double *key;       /* min(ev.t, tcross): the heap key */
+    double *key;       /* min(ev.t, tcross): the queue key */
     /* calendar queue of the disks by key */
     int nb, qcur;
     int64_t qpops;
@@ -45,6 +45,22 @@ struct edmd {
     double sw;
     edmd_stats_t st;
 };
+
+/* Intrusive doubly linked lists over disk indices (cells and queue buckets both use them). */
+static inline void list_push(int *head, int *next, int *prev, int h, int i) {
+    prev[i] = -1;
+    next[i] = head[h];
+    if (head[h] >= 0) prev[head[h]] = i;
+    head[h] = i;
+}
+
+static inline void list_remove(int *head, int *next, int *prev, int h, int i) {
+    if (prev[i] >= 0)
+        next[prev[i]] = next[i];
+    else
+        head[h] = next[i];
+    if (next[i] >= 0) prev[next[i]] = prev[i];
+}
 
 /* ---------------------------------------------------------------------------------------- */
 /* event queue: a calendar queue (R. Brown, CACM 31, 1220, 1988) over the one key per disk.
@@ -67,26 +83,17 @@ static inline int bucket_of(const edmd_t *s, double t) {
 }
 
 static inline void q_unlink(edmd_t *s, int i) {
-    int b = s->qb[i];
-    if (b < 0) return;
-    if (s->qprev[i] >= 0)
-        s->qnext[s->qprev[i]] = s->qnext[i];
-    else
-        s->bhead[b] = s->qnext[i];
-    if (s->qnext[i] >= 0) s->qprev[s->qnext[i]] = s->qprev[i];
+    if (s->qb[i] < 0) return;
+    list_remove(s->bhead, s->qnext, s->qprev, s->qb[i], i);
     s->qb[i] = -1;
 }
 
 static inline void q_link(edmd_t *s, int i) {
-    int b = bucket_of(s, s->key[i]);
-    s->qb[i] = b;
-    s->qprev[i] = -1;
-    s->qnext[i] = s->bhead[b];
-    if (s->bhead[b] >= 0) s->qprev[s->bhead[b]] = i;
-    s->bhead[b] = i;
+    s->qb[i] = bucket_of(s, s->key[i]);
+    list_push(s->bhead, s->qnext, s->qprev, s->qb[i], i);
 }
 
-static void heap_update(edmd_t *s, int i) {
+static void queue_update(edmd_t *s, int i) {
     q_unlink(s, i);
     q_link(s, i);
 }
@@ -167,20 +174,10 @@ static inline int cell_of(const edmd_t *s, double x, double y) {
 
 static void cell_insert(edmd_t *s, int i, int c) {
     s->cell[i] = c;
-    s->prev[i] = -1;
-    s->next[i] = s->head[c];
-    if (s->head[c] >= 0) s->prev[s->head[c]] = i;
-    s->head[c] = i;
+    list_push(s->head, s->next, s->prev, c, i);
 }
 
-static void cell_remove(edmd_t *s, int i) {
-    int c = s->cell[i];
-    if (s->prev[i] >= 0)
-        s->next[s->prev[i]] = s->next[i];
-    else
-        s->head[c] = s->next[i];
-    if (s->next[i] >= 0) s->prev[s->next[i]] = s->prev[i];
-}
+static void cell_remove(edmd_t *s, int i) { list_remove(s->head, s->next, s->prev, s->cell[i], i); }
 
 /* Wrap into the box only when outside it, so that wrapping is idempotent: a state written at a
  * checkpoint and read back is bit-identical to the synchronized state it came from. */
@@ -418,7 +415,7 @@ static void scan_walls(const edmd_t *s, int i, double T, event_t *e) {
 
 static inline void set_key(edmd_t *s, int i) {
     s->key[i] = (s->ev[i].t < s->tcross[i]) ? s->ev[i].t : s->tcross[i];
-    heap_update(s, i);
+    queue_update(s, i);
 }
 
 static double next_crossing(edmd_t *s, int i) {
