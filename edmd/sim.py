@@ -70,7 +70,9 @@ def random_positions(N, L, H, walls, rng, weight=None, spacing=None):
     sites of a triangular lattice with the largest spacing a >= 1 that has room for N, each
     jittered inside a disk of radius (a - 1)/2 (which keeps every distance >= 1). This works up
     to the lattice's close packing; the dynamics then melts the lattice. With ``weight`` the
-    lattice is nearly close-packed and sites are drawn with probability ~ weight(y).
+    lattice is nearly close-packed and sites are drawn with probability ~ weight(y): the
+    density follows weight(y) only as far as free sites allow, so in dense scenes the start is
+    closer to uniform than the profile.
     """
     if weight is not None:
         a = spacing or 1.02

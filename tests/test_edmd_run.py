@@ -104,3 +104,35 @@ def test_cli_bench_json(cli):
 def test_cli_bad_scene_file(cli, tmp_path):
     p = cli("edmd", "run", tmp_path / "nope.yaml", "--out", tmp_path / "x.h5")
     assert p.returncode == 2 and "does not exist" in p.stderr
+
+
+def test_start_from_hydro_profile(tmp_path):
+    import numpy as np
+
+    from edmd.profiles import hydro_profile
+    from hydro import solve
+    from hydro.io import write_solutions
+    from plugflow.scene import Scene
+
+    sc = dict(SCENE, f=0.3, N=600, t_end=1.0, sample_interval=0.5, start="hydro")
+    geo = Scene(r=0.9, f=0.3, N=600, L_over_H=1.25)
+    hp = geo.hydro()
+    sols = solve(hp["R"], hp["f"])
+    write_solutions(tmp_path / "hydro.h5", sols, eps=hp["eps"])
+    prof = hydro_profile(tmp_path / "hydro.h5", sc)
+    y, n, u, T = prof
+    assert np.all(np.diff(y) > 0) and n.max() > n.min() and T.min() > 0
+    out = tmp_path / "run.h5"
+    run_scene(sc, out, progress=False, profile=prof)
+    with h5py.File(out, "r") as h5:
+        p0 = h5["particles/all/position/value"][0]
+        v0 = h5["particles/all/velocity/value"][0]
+    yc = p0[:, 1] - geo.H / 2
+    centre = np.abs(yc) < 0.15 * geo.H
+    # denser and faster in the middle, as the hydro profile is (the lattice placement follows
+    # n(y) only as far as free sites allow, so only a clear excess over the uniform 30 % is
+    # required)
+    assert np.mean(centre) > 0.3 * 1.15
+    assert v0[centre, 0].mean() > v0[~centre, 0].mean()
+    with pytest.raises(EDMDError, match="needs a hydro profile"):
+        run_scene(sc, tmp_path / "other.h5", progress=False)

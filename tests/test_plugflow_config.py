@@ -107,3 +107,11 @@ def test_cli_check(cli, tmp_path):
     good = tmp_path / "good.yaml"
     shutil.copy(REPO / "config.yaml", good)
     assert cli("check", good).returncode == 0
+
+
+def test_engines_can_be_switched_off(tmp_path):
+    cfg = dict(GOOD, engines={"hydro": True, "edmd": False, "lammps": False})
+    p = _snakemake(tmp_path, cfg)
+    assert p.returncode == 0, p.stderr
+    assert "hydro_scene" in p.stdout and "edmd_run" not in p.stdout
+    assert "lammps_run" not in p.stdout
