@@ -36,6 +36,7 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/hydro.smk"
 include: "workflow/rules/edmd.smk"
 include: "workflow/rules/lammps.smk"
+include: "workflow/rules/accuracy.smk"
 
 
 rule all:

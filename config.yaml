@@ -44,3 +44,17 @@ lammps:
   ranks: 1                # MPI ranks per run (mpiexec from the mpich wheel)
   threads: 1              # OpenMP threads per rank
   start: random           # random | hydro (start from the hydro profile)
+
+# `snakemake accuracy --cores 2`: error against cost of each knob (about 6 minutes)
+accuracy:
+  scene: {r: 0.9, f: 0.6, N: 400, L_over_H: 1.25}
+  reference_t_end: 1000.0   # long EDMD reference of true hard disks
+  reference_tc: 1.0e-5
+  edmd_t_end: [100.0, 200.0, 400.0, 600.0]
+  edmd_tc: [1.0e-5, 1.0e-4, 1.0e-3]
+  edmd_tc_t_end: 400.0
+  lammps_overlap: [0.08, 0.04, 0.02, 0.01]
+  lammps_dt_factor: [20.0, 50.0, 100.0]
+  lammps_t_end: 200.0
+  bins: [5, 10, 20, 40]
+  kernel_width: [0.5, 1.0, 2.0, 4.0]

@@ -141,6 +141,27 @@ def cmd_figures(args) -> int:
     return 0
 
 
+def cmd_accuracy(args) -> int:
+    import h5py
+
+    from .accuracy import collect, recommendations, write_report
+
+    runs = []
+    for knob, value, default, prof, costfile in args.run:
+        if costfile.endswith(".json"):
+            cost = json.loads(Path(costfile).read_text())["cpu_seconds"]
+        else:
+            with h5py.File(costfile, "r") as h5:
+                cost = json.loads(h5.attrs["summary"])["cpu_seconds"]
+        runs.append({"knob": knob, "value": float(value), "default": default == "1",
+                     "profiles": prof, "cost": float(cost)})
+    H_fill = json.loads(Path(args.scene).read_text())["hydro"]["H"]
+    rows = collect(runs, args.reference, H_fill)
+    write_report(rows, args.out_json, args.out_png, args.out_md)
+    print(recommendations(rows))
+    return 0
+
+
 def register_cli(sub) -> None:
     p = sub.add_parser("profiles", help="coarse-grain a trajectory into n(y), u(y), T(y)")
     p.add_argument("trajectory", help="EDMD H5MD (.h5) or LAMMPS dump (with .meta.json)")
@@ -173,6 +194,18 @@ def register_cli(sub) -> None:
     fg.add_argument("--f-tolerance", type=float, default=0.05,
                     help="MD scenes within this f of a branch are drawn on it")
     fg.set_defaults(func=cmd_figures)
+
+    a = sub.add_parser("accuracy", help="errors of knob settings against a reference run")
+    a.add_argument("--reference", required=True, help="profiles HDF5 of the reference run")
+    a.add_argument("--scene", required=True, help="scene.json of the accuracy scene")
+    a.add_argument("--run", nargs=5, action="append", required=True,
+                   metavar=("KNOB", "VALUE", "DEFAULT", "PROFILES", "COST"),
+                   help="one run: knob name, value, 1 if default, profiles.h5, and the file "
+                        "holding its cost (run_summary.json or profiles.h5)")
+    a.add_argument("--out-json", required=True)
+    a.add_argument("--out-png", required=True)
+    a.add_argument("--out-md", required=True)
+    a.set_defaults(func=cmd_accuracy)
 
     s = sub.add_parser("summary", help="table of every compared run (HTML)")
     s.add_argument("compare", nargs="+", help="comparison JSON files")

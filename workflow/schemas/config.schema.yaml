@@ -158,3 +158,61 @@ properties:
         description: "densities f at which the bifurcation diagram w(R) is traced, each in (0, 1)"
         items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1,
                 description: "density f, allowed range (0, 1)"}
+  accuracy:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: the speed-against-accuracy study (snakemake accuracy)
+    properties:
+      scene:
+        type: object
+        additionalProperties: false
+        default: {r: 0.9, f: 0.6, N: 400, L_over_H: 1.25}
+        description: "the scene of the study (keys r, f, N, L_over_H)"
+        properties:
+          r: {type: number, exclusiveMinimum: 0, maximum: 1,
+              description: "normal restitution coefficient, allowed range (0, 1]"}
+          f: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1,
+              description: "mean density relative to close packing, allowed range (0, 1)"}
+          N: {type: integer, minimum: 2, description: "number of disks, an integer >= 2"}
+          L_over_H: {type: number, exclusiveMinimum: 0,
+                     description: "channel aspect ratio L/H, allowed range (0, inf)"}
+      reference_t_end: {type: number, exclusiveMinimum: 0, default: 1000.0,
+                        description: "length of the EDMD reference run, > 0"}
+      reference_tc: {type: number, minimum: 0, default: 1.0e-5,
+                     description: "TC time of the reference run, >= 0"}
+      edmd_t_end:
+        type: array
+        default: [100.0, 200.0, 400.0, 600.0]
+        items: {type: number, exclusiveMinimum: 0, description: "EDMD run length, > 0"}
+        description: "EDMD run lengths to test"
+      edmd_tc:
+        type: array
+        default: [1.0e-5, 1.0e-4, 1.0e-3]
+        items: {type: number, minimum: 0, description: "TC time, >= 0"}
+        description: "TC-model times to test"
+      edmd_tc_t_end: {type: number, exclusiveMinimum: 0, default: 400.0,
+                      description: "run length of the tc runs, > 0"}
+      lammps_overlap:
+        type: array
+        default: [0.08, 0.04, 0.02, 0.01]
+        items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.5,
+                description: "peak overlap / d at v_ref, (0, 0.5)"}
+        description: "LAMMPS stiffness settings to test (as peak overlaps)"
+      lammps_dt_factor:
+        type: array
+        default: [20.0, 50.0, 100.0]
+        items: {type: number, minimum: 10, description: "t_c / dt, >= 10"}
+        description: "LAMMPS time steps to test (as t_c / dt)"
+      lammps_t_end: {type: number, exclusiveMinimum: 0, default: 200.0,
+                     description: "LAMMPS run length, > 0"}
+      bins:
+        type: array
+        default: [5, 10, 20, 40]
+        items: {type: integer, minimum: 2, description: "slabs across the channel, >= 2"}
+        description: "coarse-graining bins to test"
+      kernel_width:
+        type: array
+        default: [0.5, 1.0, 2.0, 4.0]
+        items: {type: number, exclusiveMinimum: 0, description: "kernel width in d, > 0"}
+        description: "Gaussian kernel widths to test"

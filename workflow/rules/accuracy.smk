@@ -1,0 +1,157 @@
+# Speed against accuracy (`snakemake accuracy --cores 2`): each knob's runs on one scene,
+# against a long EDMD reference of true hard disks. Not part of `all`.
+ACC = config["accuracy"]
+ACC_SCENE = ACC["scene"]
+ACC_DIR = "results/accuracy"
+ACC_EDMD_ARGS = (
+    f"--r {ACC_SCENE['r']} --f {ACC_SCENE['f']} --N {ACC_SCENE['N']} "
+    f"--L-over-H {ACC_SCENE['L_over_H']} --walls rough --sample-interval 5.0 --seed 2"
+)
+ACC_RUNS = (
+    [("edmd_t_end", v, v == config["edmd"]["t_end"], f"edmd_tend~{v}") for v in ACC["edmd_t_end"]]
+    + [("edmd_tc", v, v == config["edmd"]["tc"], f"edmd_tc~{v}") for v in ACC["edmd_tc"]]
+    + [
+        ("lammps_overlap", v, v == config["lammps"]["overlap"], f"lammps_overlap~{v}")
+        for v in ACC["lammps_overlap"]
+    ]
+    + [
+        ("lammps_dt_factor", v, v == config["lammps"]["dt_factor"], f"lammps_dt~{v}")
+        for v in ACC["lammps_dt_factor"]
+    ]
+)
+ACC_CG = [("bins", v, f"bins~{v}") for v in ACC["bins"]] + [
+    ("kernel_width", v, f"kernel~{v}") for v in ACC["kernel_width"]
+]
+
+
+rule accuracy:
+    input:
+        f"{ACC_DIR}/error_vs_cost.png",
+        f"{ACC_DIR}/recommendations.md",
+
+
+rule accuracy_scene:
+    output:
+        f"{ACC_DIR}/scene.json",
+    shell:
+        "{PLUGFLOW} scene --r {ACC_SCENE[r]} --f {ACC_SCENE[f]} --N {ACC_SCENE[N]} "
+        "--L-over-H {ACC_SCENE[L_over_H]} --out {output}"
+
+
+def acc_edmd_params(w):
+    kind, value = w.run.split("~")
+    t_end = ACC["reference_t_end"] if kind == "ref" else ACC["edmd_tc_t_end"]
+    tc = ACC["reference_tc"] if kind == "ref" else config["edmd"]["tc"]
+    if kind == "edmd_tend":
+        t_end = float(value)
+    if kind == "edmd_tc":
+        tc = float(value)
+    return f"--t-end {t_end} --tc {tc}"
+
+
+rule accuracy_edmd:
+    output:
+        traj=f"{ACC_DIR}/{{run}}/trajectory.h5",
+        summary=f"{ACC_DIR}/{{run}}/run_summary.json",
+    wildcard_constraints:
+        run="ref~edmd|edmd_tend~[0-9.e+-]+|edmd_tc~[0-9.e+-]+",
+    params:
+        args=acc_edmd_params,
+    log:
+        f"{ACC_DIR}/logs/{{run}}.log",
+    shell:
+        "{PLUGFLOW} edmd make-scene {ACC_EDMD_ARGS} {params.args} "
+        "--out {ACC_DIR}/{wildcards.run}/scene.yaml > {log} 2>&1 && "
+        "{PLUGFLOW} edmd run {ACC_DIR}/{wildcards.run}/scene.yaml --out {output.traj} --force "
+        "--quiet --json > {output.summary}.part 2>> {log} && "
+        "mv {output.summary}.part {output.summary}"
+
+
+def acc_lammps_params(w):
+    kind, value = w.run.split("~")
+    overlap, dtf = config["lammps"]["overlap"], config["lammps"]["dt_factor"]
+    if kind == "lammps_overlap":
+        overlap = float(value)
+    else:
+        dtf = float(value)
+    return f"--overlap {overlap} --dt-factor {dtf}"
+
+
+rule accuracy_lammps:
+    input:
+        f"{ACC_DIR}/scene.json",
+    output:
+        traj=f"{ACC_DIR}/{{run}}/trajectory.dump",
+        summary=f"{ACC_DIR}/{{run}}/run_summary.json",
+    wildcard_constraints:
+        run="lammps_(overlap|dt)~[0-9.e+-]+",
+    params:
+        args=acc_lammps_params,
+    log:
+        f"{ACC_DIR}/logs/{{run}}.log",
+    shell:
+        "{PLUGFLOW} lammps run {input} --workdir {ACC_DIR}/{wildcards.run} --force "
+        "{params.args} --v-ref {config[lammps][v_ref]} --t-end {ACC[lammps_t_end]} "
+        "--dump-interval 5.0 --seed 2 > {log} 2>&1"
+
+
+def acc_traj(w):
+    ext = "dump" if w.run.startswith("lammps") else "h5"
+    return f"{ACC_DIR}/{w.run}/trajectory.{ext}"
+
+
+rule accuracy_profiles:
+    input:
+        acc_traj,
+    output:
+        f"{ACC_DIR}/{{run}}/profiles_{{cg}}.h5",
+    wildcard_constraints:
+        cg="default|bins~[0-9]+|kernel~[0-9.e+-]+",
+    params:
+        args=lambda w: (
+            ""
+            if w.cg == "default"
+            else (
+                f"--bins {w.cg.split('~')[1]}"
+                if w.cg.startswith("bins")
+                else f"--kernel-width {w.cg.split('~')[1]}"
+            )
+        ),
+    log:
+        f"{ACC_DIR}/logs/{{run}}_profiles_{{cg}}.log",
+    shell:
+        "{PLUGFLOW} profiles {input} --out {output} {params.args} --symmetrize > {log} 2>&1"
+
+
+rule accuracy_collect:
+    input:
+        ref=f"{ACC_DIR}/ref~edmd/profiles_default.h5",
+        scene=f"{ACC_DIR}/scene.json",
+        runs=[f"{ACC_DIR}/{d}/profiles_default.h5" for _, _, _, d in ACC_RUNS],
+        costs=[f"{ACC_DIR}/{d}/run_summary.json" for _, _, _, d in ACC_RUNS],
+        cg=[f"{ACC_DIR}/ref~edmd/profiles_{d}.h5" for _, _, d in ACC_CG],
+    output:
+        json=f"{ACC_DIR}/errors.json",
+        png=report(
+            f"{ACC_DIR}/error_vs_cost.png",
+            caption="../report/accuracy.rst",
+            category="Speed against accuracy",
+        ),
+        md=f"{ACC_DIR}/recommendations.md",
+    params:
+        runs=" ".join(
+            f"--run {k} {v} {int(bool(dflt))} {ACC_DIR}/{d}/profiles_default.h5 "
+            f"{ACC_DIR}/{d}/run_summary.json"
+            for k, v, dflt, d in ACC_RUNS
+        )
+        + " "
+        + " ".join(
+            f"--run {k} {v} 0 {ACC_DIR}/ref~edmd/profiles_{d}.h5 "
+            f"{ACC_DIR}/ref~edmd/profiles_{d}.h5"
+            for k, v, d in ACC_CG
+        ),
+    log:
+        f"{ACC_DIR}/logs/collect.log",
+    shell:
+        "{PLUGFLOW} accuracy --reference {input.ref} --scene {input.scene} {params.runs} "
+        "--out-json {output.json} --out-png {output.png} --out-md {output.md} > {log} 2>&1"
