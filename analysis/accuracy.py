@@ -29,16 +29,23 @@ def errors(p: Profiles, ref: Profiles, H_fill: float) -> dict:
     y = ref.y
     inside = np.abs(y) <= 0.5 * H_fill
     out = {}
+    noise = []
     for k in ("n", "u", "T"):
         a = np.interp(y[inside], p.y, getattr(p, k))
         b = getattr(ref, k)[inside]
-        out[f"{k}_rms_relative"] = float(np.sqrt(np.mean((a - b) ** 2)) / np.max(np.abs(b)))
+        scale = np.max(np.abs(b))
+        out[f"{k}_rms_relative"] = float(np.sqrt(np.mean((a - b) ** 2)) / scale)
+        # the statistical error of that difference, from both runs' block errors
+        ea = np.interp(y[inside], p.y, getattr(p, k + "_err"))
+        eb = getattr(ref, k + "_err")[inside]
+        noise.append(float(np.sqrt(np.nanmean(ea**2 + eb**2)) / scale))
     wp, wr = plug_widths(p, H_fill), plug_widths(ref, H_fill)
     out["plug_width_error"] = abs(wp["area_fraction"] - wr["area_fraction"]) / H_fill
     q = np.trapezoid(np.interp(y[inside], p.y, p.n * p.u), y[inside])
     qr = np.trapezoid((ref.n * ref.u)[inside], y[inside])
     out["flow_rate_relative"] = float(abs(q - qr) / abs(qr))
     out["error"] = max(out["n_rms_relative"], out["u_rms_relative"], out["T_rms_relative"])
+    out["noise"] = max(noise)  # differences below ~2x this are not resolved
     return out
 
 
@@ -74,6 +81,9 @@ def figures(rows: list[dict], path) -> None:
                         textcoords="offset points", xytext=(3, 3))
             if r.get("default"):
                 ax.plot(cc, max(r["error"], 1e-5), "r*", ms=12, zorder=5)
+        nz = np.nanmedian([r["noise"] for r in rs])
+        if np.isfinite(nz) and nz > 0:
+            ax.axhspan(1e-5, 2 * nz, color="0.85", zorder=0, label="2x statistical noise")
         ax.set_title(knob, fontsize=9)
         ax.set_xlabel("cost (CPU s)")
         ax.set_ylabel("relative error vs reference")
@@ -88,7 +98,9 @@ def figures(rows: list[dict], path) -> None:
 
 def recommendations(rows: list[dict]) -> str:
     """Markdown: per knob and accuracy target, the cheapest setting whose max profile error
-    is below the target (``-`` if none of the measured settings reaches it)."""
+    is below the target (``-`` if none of the measured settings reaches it). A cell marked
+    ``*`` is noise-limited: the target is below twice the statistical error of the comparison,
+    so the runs cannot tell the settings apart there."""
     knobs = sorted({r["knob"] for r in rows})
     head = "| knob | " + " | ".join(f"error <= {t:g}" for t in TARGETS) + " |"
     lines = [head, "|---|" + "---|" * len(TARGETS)]
@@ -98,8 +110,12 @@ def recommendations(rows: list[dict]) -> str:
         for t in TARGETS:
             ok = [r for r in rs if r["error"] <= t]
             best = min(ok, key=lambda r: r["cost"]) if ok else None
-            cells.append(f"{best['value']:g} ({best['cost']:.3g} s)" if best else "-")
+            noisy = any(t < 2 * r.get("noise", 0.0) for r in rs)
+            cell = f"{best['value']:g} ({best['cost']:.3g} s)" if best else "-"
+            cells.append(cell + (" *" if noisy else ""))
         lines.append(f"| {knob} | " + " | ".join(cells) + " |")
+    lines.append("")
+    lines.append("`*`: below twice the statistical error of the comparison (noise-limited).")
     return "\n".join(lines) + "\n"
 
 
