@@ -112,6 +112,26 @@ def random_positions(N, L, H, walls, rng, weight=None, spacing=None):
     return pos
 
 
+def initial_state(N, L, H, walls, rng, temperature=1.0, profile=None):
+    """Positions and velocities for a new run (shared by the EDMD and the LAMMPS inputs).
+
+    Without ``profile``: uniform random placement (:func:`random_positions`) and Maxwell
+    velocities at ``temperature`` with zero total momentum. With ``profile`` = (y, n, u, T) in
+    MD units: density ~ n(y) (as far as free lattice sites allow), velocities u(y) plus
+    sqrt(T(y)) times normal noise.
+    """
+    if profile is None:
+        pos = random_positions(N, L, H, walls, rng)
+        vel = rng.standard_normal((N, 2)) * math.sqrt(temperature)
+        return pos, vel - vel.mean(axis=0)
+    py, pn, pu, pT = (np.asarray(a, dtype=float) for a in profile)
+    pos = random_positions(N, L, H, walls, rng, weight=lambda y: np.interp(y, py, pn))
+    T = np.maximum(np.interp(pos[:, 1], py, pT), 1e-12)
+    vel = rng.standard_normal((N, 2)) * np.sqrt(T)[:, None]
+    vel[:, 0] += np.interp(pos[:, 1], py, pu)
+    return pos, vel
+
+
 class Simulation:
     """A running event-driven simulation (wraps the C core).
 
@@ -151,17 +171,8 @@ class Simulation:
         ``profile``: optional (y, n, u, T) arrays in MD units; density sampled from n(y),
         velocities from u(y) and T(y) (to start near a hydrodynamic steady state).
         """
-        rng = np.random.default_rng(seed)
-        if profile is not None:
-            py, pn, pu, pT = (np.asarray(a, dtype=float) for a in profile)
-            pos = random_positions(N, L, H, walls, rng, weight=lambda y: np.interp(y, py, pn))
-            T = np.interp(pos[:, 1], py, pT)
-            vel = rng.standard_normal((N, 2)) * np.sqrt(T)[:, None]
-            vel[:, 0] += np.interp(pos[:, 1], py, pu)
-        else:
-            pos = random_positions(N, L, H, walls, rng)
-            vel = rng.standard_normal((N, 2)) * math.sqrt(temperature)
-            vel -= vel.mean(axis=0)
+        pos, vel = initial_state(N, L, H, walls, np.random.default_rng(seed), temperature,
+                                 profile)
         return cls(pos, vel, L, H, restitution, gravity, walls, tc)
 
     def __del__(self):

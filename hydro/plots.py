@@ -11,17 +11,13 @@ import numpy as np  # noqa: E402
 from plugflow.scene import N_ETA  # noqa: E402
 
 
-def phase_diagram(curves: dict, path, points=None) -> None:
-    """curves: {label: (f, R_c)}; points: optional [(f, R, label)] scenes to place."""
+def phase_diagram(curves: dict, path) -> None:
+    """curves: {label: (f, R_c)}. (The MD scenes are placed by analysis.plots.)"""
     fig, ax = plt.subplots(figsize=(5.5, 4.2))
     for label, (f, R) in curves.items():
         f, R = np.asarray(f), np.asarray(R)
         ok = np.isfinite(R) & (R > 0)
         ax.semilogy(f[ok], R[ok], "-", lw=2, label=f"$R_c(f)$, {label}")
-    if points:
-        for f, R, lab in points:
-            ax.plot(f, R, "ko", ms=5)
-            ax.annotate(lab, (f, R), textcoords="offset points", xytext=(4, 4), fontsize=7)
     ax.axvline(N_ETA, color="0.6", ls=":", lw=1)
     ax.text(0.97, 0.92, "A: plug (fluid-solid)", transform=ax.transAxes, ha="right")
     ax.text(0.03, 0.06, "B: one phase", transform=ax.transAxes)

@@ -483,11 +483,6 @@ def _two_phase_guess_from_border(b: HydroSolution, y_i: float, nodes: int = GUES
     return s, Y
 
 
-def _two_phase_guess(sol: HydroSolution, nodes: int = GUESS_NODES):
-    s, Y = _resample(sol._raw.x, sol._raw.y, nodes)
-    return s, Y
-
-
 def plug_at_width(w: float, f: float, closure="enskog", gap: float = 0.0,
                   tol: float = DEFAULT_TOL, max_nodes: int = DEFAULT_MAX_NODES,
                   guess: HydroSolution | None = None) -> HydroSolution:
@@ -509,7 +504,7 @@ def plug_at_width(w: float, f: float, closure="enskog", gap: float = 0.0,
         s, Y = _two_phase_guess_from_border(b, y_i)
         p0 = [b.Pi, b.R]
     else:
-        s, Y = _two_phase_guess(guess)
+        s, Y = _resample(guess._raw.x, guess._raw.y)
         p0 = [guess.Pi, guess.R]
     raw = _two_phase_raw(f, c, gap, s, Y, p0, tol, max_nodes, y_i=y_i)
     return _two_phase_result(raw, f, c, gap, t0, y_i=y_i)
@@ -521,6 +516,6 @@ def plug_at_R(R: float, f: float, guess: HydroSolution, closure="enskog", gap: f
     _check(R, f, gap)
     c = get(closure)
     t0 = time.perf_counter()
-    s, Y = _two_phase_guess(guess)
+    s, Y = _resample(guess._raw.x, guess._raw.y)
     raw = _two_phase_raw(f, c, gap, s, Y, [guess.Pi, guess.y_interface], tol, max_nodes, R=R)
     return _two_phase_result(raw, f, c, gap, t0, R=R)

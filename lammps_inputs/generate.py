@@ -1,7 +1,7 @@
 """Self-contained LAMMPS inputs for one scene (template ``channel.lmp`` + a data file).
 
-The initial positions come from :func:`edmd.sim.random_positions`, so LAMMPS and the EDMD
-start from the same random placement for the same seed. Wall models:
+The initial state comes from :func:`edmd.sim.initial_state`, so LAMMPS and the EDMD start
+from the same random placement and velocities for the same seed. Wall models:
 
 * ``rough`` (default): wall disks (type 2, frozen with ``fix freeze``, so a contact uses the
   flowing disk's full mass) centred on y = +-H/2 at spacing L/ceil(L), as in the EDMD; their
@@ -86,7 +86,7 @@ def write_inputs(scene: Scene, s: LammpsSettings, workdir, extend_to: float | No
     are placed with density ~ n(y) and given velocities u(y) + sqrt(T(y)) * normal noise, so the
     run starts near the hydrodynamic steady state.
     """
-    from edmd.sim import random_positions
+    from edmd.sim import initial_state
 
     workdir = Path(workdir)
     workdir.mkdir(parents=True, exist_ok=True)
@@ -94,17 +94,7 @@ def write_inputs(scene: Scene, s: LammpsSettings, workdir, extend_to: float | No
     d = derived(scene, s)
     rng = np.random.default_rng(s.seed)
     walls_for_placement = "rough" if s.walls == "rough" else "bounce-back"
-    if profile is None:
-        pos = random_positions(N, L, H, walls_for_placement, rng)
-        vel = rng.standard_normal((N, 2))
-        vel -= vel.mean(axis=0)
-    else:
-        py, pn, pu, pT = (np.asarray(a, dtype=float) for a in profile)
-        pos = random_positions(N, L, H, walls_for_placement, rng,
-                               weight=lambda y: np.interp(y, py, pn))
-        vel = rng.standard_normal((N, 2)) * np.sqrt(np.maximum(np.interp(pos[:, 1], py, pT),
-                                                               1e-12))[:, None]
-        vel[:, 0] += np.interp(pos[:, 1], py, pu)
+    pos, vel = initial_state(N, L, H, walls_for_placement, rng, profile=profile)
     ylo, yhi = -H / 2 - 1.0, H / 2 + 1.0
     atoms = [(pos, vel, 1)]
     if s.walls == "rough":
