@@ -45,7 +45,7 @@ lammps:
   threads: 1              # OpenMP threads per rank
   start: random           # random | hydro (start from the hydro profile)
 
-# `snakemake accuracy --cores 2`: error against cost of each knob (about 6 minutes)
+# `snakemake accuracy --cores 2`: error against cost of each knob (about 8 minutes)
 accuracy:
   scene: {r: 0.9, f: 0.6, N: 400, L_over_H: 1.25}
   reference_t_end: 1000.0   # long EDMD reference of true hard disks
