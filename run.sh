@@ -29,7 +29,8 @@ setup() {
 
 cmd=${1:-}
 shift || true
-export PATH="$PWD/$VENV/bin:$PATH"
+case "$VENV" in /*) ;; *) VENV="$PWD/$VENV" ;; esac
+export PATH="$VENV/bin:$PATH"
 case "$cmd" in
     setup) setup ;;
     pipeline)
