@@ -63,4 +63,11 @@ _lib.edmd_reset_stats.argtypes = [_p]
 _lib.edmd_min_gap.restype = ctypes.c_double
 _lib.edmd_min_gap.argtypes = [_p, ctypes.c_double]
 
+_lib.edmd_set_bins.restype = ctypes.c_int
+_lib.edmd_set_bins.argtypes = [_p, ctypes.c_int]
+_lib.edmd_get_bins.argtypes = [_p, _dp]
+
+#: columns of the per-bin accumulators (edmd.h, EDMD_ACC_*)
+BIN_FIELDS = ("flux_xy", "flux_yy", "dissipation", "collisions")
+
 lib = _lib

@@ -24,7 +24,7 @@ import numpy as np
 
 from plugflow.io import atomic_path
 
-from ._core import ERRORS, WALLS, Stats, lib
+from ._core import BIN_FIELDS, ERRORS, WALLS, Stats, lib
 
 
 class EDMDError(RuntimeError):
@@ -265,6 +265,26 @@ class Simulation:
 
     def reset_stats(self) -> None:
         lib.edmd_reset_stats(self._h)
+
+    def enable_bins(self, nbin: int) -> None:
+        """Start per-bin accumulators over ``nbin`` equal slabs across y (0: off).
+
+        Per slab, summed from now: the collisional flux of x- and y-momentum across y times
+        the slab height (``flux_xy``, ``flux_yy``; divide by L h dt for the stress), the energy
+        dissipated in collisions and the number of collisions whose contact lies in it.
+        """
+        if lib.edmd_set_bins(self._h, int(nbin)) != 0:
+            raise EDMDError("out of memory for the bin accumulators")
+        self._nbin = int(nbin)
+
+    def bins(self) -> dict:
+        """The per-bin accumulators (arrays of length nbin), see :meth:`enable_bins`."""
+        nb = getattr(self, "_nbin", 0)
+        out = np.zeros(nb * len(BIN_FIELDS))
+        if nb:
+            lib.edmd_get_bins(self._h, out)
+        out = out.reshape(nb, len(BIN_FIELDS))
+        return {name: out[:, k].copy() for k, name in enumerate(BIN_FIELDS)}
 
     def min_gap(self) -> float:
         """Smallest surface-to-surface distance (negative: overlap), disks and wall disks."""

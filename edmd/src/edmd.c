@@ -44,6 +44,9 @@ struct edmd {
     int nw;
     double sw;
     edmd_stats_t st;
+    /* per-bin accumulators across y (nbin = 0: off); see edmd_set_bins */
+    int nbin;
+    double *acc; /* nbin x EDMD_ACC_FIELDS */
 };
 
 /* Intrusive doubly linked lists over disk indices (cells and queue buckets both use them). */
@@ -477,6 +480,32 @@ static void predict_after_crossing(edmd_t *s, int i, int dir) {
 /* ---------------------------------------------------------------------------------------- */
 /* event processing                                                                         */
 /* ---------------------------------------------------------------------------------------- */
+/* Collisional momentum flux across y, Irving-Kirkwood style: the momentum dp given to the upper
+ * partner crosses every height between the two centres, so each bin gets dp times the length of
+ * the centre-to-centre segment inside it (in y), with the sign of the segment's direction.
+ * Dissipation and the collision count go to the bin of the contact point. yj: lower-or-upper
+ * partner j's y; dy = y_i - y_j; (dpx, dpy): momentum given to i. */
+static void accumulate_collision(edmd_t *s, double yj, double dy, double dpx, double dpy,
+                                 double diss, int count) {
+    double h = s->H / s->nbin, y0 = -0.5 * s->H;
+    double lo = dy > 0 ? yj : yj + dy, hi = dy > 0 ? yj + dy : yj, sg = dy > 0 ? 1.0 : -1.0;
+    int b0 = (int)floor((lo - y0) / h), b1 = (int)floor((hi - y0) / h);
+    for (int b = b0; b <= b1; b++) {
+        if (b < 0 || b >= s->nbin) continue;
+        double a = fmax(lo, y0 + b * h), c = fmin(hi, y0 + (b + 1) * h);
+        if (c <= a) continue;
+        double *row = s->acc + (size_t)b * EDMD_ACC_FIELDS;
+        row[EDMD_ACC_FLUX_XY] += sg * dpx * (c - a);
+        row[EDMD_ACC_FLUX_YY] += sg * dpy * (c - a);
+    }
+    int bc = (int)floor((yj + 0.5 * dy - y0) / h);
+    if (count && bc >= 0 && bc < s->nbin) {
+        double *row = s->acc + (size_t)bc * EDMD_ACC_FIELDS;
+        row[EDMD_ACC_DISSIPATION] += diss;
+        row[EDMD_ACC_COLLISIONS] += 1.0;
+    }
+}
+
 static void collide_pair(edmd_t *s, int i, int j) {
     advance(s, i, s->t);
     advance(s, j, s->t);
@@ -497,6 +526,9 @@ static void collide_pair(edmd_t *s, int i, int j) {
         s->vy[j] += dp * ny;
         s->st.virial += -dp * d;                         /* r_ij . dp_i = d * (-dp) > 0 */
         s->st.dissipated += 0.25 * (1.0 - e * e) * vn * vn; /* (m_eff/2)(1 - e^2) vn^2 */
+        if (s->nbin > 0)
+            accumulate_collision(s, s->y[j], dy, -dp * nx, -dp * ny,
+                                 0.25 * (1.0 - e * e) * vn * vn, 1);
         s->st.pair_collisions += 1.0;
         s->tcoll[i] = s->tcoll[j] = s->t;
     }
@@ -515,6 +547,8 @@ static void collide_walldisk(edmd_t *s, int i, int k) {
         s->vx[i] -= 2.0 * vn * nx;
         s->vy[i] -= 2.0 * vn * ny;
         s->st.wall_collisions += 1.0;
+        /* the momentum the wall takes crosses every height between the disk and the wall line */
+        if (s->nbin > 0) accumulate_collision(s, yk, dy, -2.0 * vn * nx, -2.0 * vn * ny, 0.0, 0);
         s->st.wall_impulse += fabs(2.0 * vn * ny);
     }
     s->count[i]++;
@@ -522,6 +556,10 @@ static void collide_walldisk(edmd_t *s, int i, int k) {
 
 static void bounce(edmd_t *s, int i) {
     advance(s, i, s->t);
+    if (s->nbin > 0) { /* the wall line is d/2 beyond the centre */
+        double yw = s->vy[i] > 0 ? 0.5 * s->H : -0.5 * s->H;
+        accumulate_collision(s, yw, s->y[i] - yw, -2.0 * s->vx[i], -2.0 * s->vy[i], 0.0, 0);
+    }
     s->st.wall_collisions += 1.0;
     s->st.wall_impulse += fabs(2.0 * s->vy[i]);
     s->vx[i] = -s->vx[i];
@@ -739,6 +777,7 @@ void edmd_destroy(edmd_t *s) {
     free(s->qprev);
     free(s->qb);
     free(s->head);
+    free(s->acc);
     free(s);
 }
 
@@ -788,6 +827,21 @@ void edmd_get_stats(const edmd_t *s, edmd_stats_t *out) { *out = s->st; }
 void edmd_reset_stats(edmd_t *s) {
     memset(&s->st, 0, sizeof s->st);
     s->st.since = s->t;
+}
+
+int edmd_set_bins(edmd_t *s, int nbin) {
+    free(s->acc);
+    s->acc = NULL;
+    s->nbin = 0;
+    if (nbin <= 0) return EDMD_OK;
+    s->acc = calloc((size_t)nbin * EDMD_ACC_FIELDS, sizeof(double));
+    if (!s->acc) return EDMD_ERR_ALLOC;
+    s->nbin = nbin;
+    return EDMD_OK;
+}
+
+void edmd_get_bins(const edmd_t *s, double *out) {
+    if (s->nbin > 0) memcpy(out, s->acc, (size_t)s->nbin * EDMD_ACC_FIELDS * sizeof(double));
 }
 
 double edmd_min_gap(const edmd_t *s, double t) {

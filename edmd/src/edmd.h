@@ -83,6 +83,15 @@ void edmd_set_last_collision(edmd_t *s, const double *t_last);
 void edmd_get_stats(const edmd_t *s, edmd_stats_t *out);
 void edmd_reset_stats(edmd_t *s);
 
+/* Per-bin accumulators across y, for measuring constitutive relations: nbin equal bins over
+ * [-H/2, H/2]; for each bin, summed since edmd_set_bins: the collisional flux of x- and
+ * y-momentum across y times the bin height (divide by L h dt for the stress), the energy
+ * dissipated and the number of pair collisions whose contact point lies in the bin. */
+enum { EDMD_ACC_FLUX_XY = 0, EDMD_ACC_FLUX_YY, EDMD_ACC_DISSIPATION, EDMD_ACC_COLLISIONS,
+       EDMD_ACC_FIELDS };
+int edmd_set_bins(edmd_t *s, int nbin);            /* (re)start; 0 turns them off */
+void edmd_get_bins(const edmd_t *s, double *out);  /* nbin x EDMD_ACC_FIELDS doubles */
+
 /* Smallest pair distance (and wall-disk distance) minus the diameter, over all neighbours, at
  * time t >= edmd_time: negative means overlap. */
 double edmd_min_gap(const edmd_t *s, double t);
