@@ -106,6 +106,9 @@ def geometry(scene: dict) -> Scene:
 OBSERVABLES = ("temperature", "pressure", "pair_collisions", "wall_collisions",
                "events_per_second", "collisions_per_second", "mean_vx", "kinetic_energy",
                "tc_elastic")
+#: per-bin accumulators across y (cumulative since t = 0, one slab per d), per frame
+BIN_OBSERVABLES = tuple(f"bins_{k}" for k in ("flux_xy", "flux_yy", "dissipation",
+                                              "collisions"))
 
 
 def _create_h5md(path, scene, L, H, N):
@@ -131,16 +134,28 @@ def _create_h5md(path, scene, L, H, N):
         p["position"].attrs["unit"] = "d"
         p["velocity"].attrs["unit"] = "d sqrt(g/d)"
         obs = h5.create_group("observables")
-        for name in OBSERVABLES:
+        nbin = n_bins(scene, H)
+        for name in OBSERVABLES + (BIN_OBSERVABLES if nbin else ()):
             g = obs.create_group(name)
-            g.create_dataset("value", shape=(0,), maxshape=(None,), dtype="f8")
+            shape = (0, nbin) if name.startswith("bins_") else (0,)
+            g.create_dataset("value", shape=shape, maxshape=(None,) + shape[1:], dtype="f8")
             g.create_dataset("step", shape=(0,), maxshape=(None,), dtype="i8")
             g.create_dataset("time", shape=(0,), maxshape=(None,), dtype="f8")
+        if nbin:
+            obs.attrs["bins"] = nbin
+            obs.attrs["bins_note"] = ("bins_*: sums since t = 0 over nbin slabs of [-H/2, H/2]; "
+                                      "flux_*: collisional momentum flux across y times the "
+                                      "slab height (divide by L h dt for the stress)")
         par = h5.create_group("parameters")
         par.attrs["scene"] = json.dumps(scene, sort_keys=True)
         par.attrs["L"] = L
         par.attrs["H"] = H
         par.attrs["y_origin"] = "y_box = y + H/2: the lower wall line is y_box = 0"
+
+
+def n_bins(scene, H) -> int:
+    """One accumulator slab per d across channels; none in periodic boxes."""
+    return 0 if scene["walls"] == "periodic" else max(1, int(round(H)))
 
 
 def _append(group, step, t, value):
@@ -155,7 +170,8 @@ def _truncate(path, t_max):
     """Drop frames and observables after t_max (a resumed run rewrites them)."""
     with h5py.File(path, "a") as h5:
         groups = [h5["particles/all/position"], h5["particles/all/velocity"],
-                  h5["particles/all/box/edges"]] + [h5["observables"][k] for k in OBSERVABLES]
+                  h5["particles/all/box/edges"]] + [h5["observables"][k]
+                                                    for k in h5["observables"]]
         for g in groups:
             keep = int(np.searchsorted(g["time"][()], t_max, side="right"))
             for name in ("value", "step", "time"):
@@ -198,6 +214,7 @@ def run_scene(scene, out, progress: bool = True, resume: bool = True, force: boo
     base_stats = {"pair_collisions": 0.0, "wall_collisions": 0.0, "events": 0.0,
                   "tc_elastic": 0.0}
     sim = None
+    base_bins: dict = {}
     if resume and ckpt.exists() and part.exists():
         sim, attrs = load_checkpoint(ckpt)
         if attrs.get("scene") != key:
@@ -205,6 +222,7 @@ def run_scene(scene, out, progress: bool = True, resume: bool = True, force: boo
                             f"{part}) to start afresh")
         base_stats = {k: float(attrs["stats"].get(k, 0.0)) + float(attrs.get(f"base_{k}", 0.0))
                       for k in base_stats}
+        base_bins = attrs["bins"]
         _truncate(part, sim.report_time)
         if progress:
             print(f"edmd: resuming {out.name} from t = {sim.report_time:g}", file=sys.stderr)
@@ -223,9 +241,15 @@ def run_scene(scene, out, progress: bool = True, resume: bool = True, force: boo
                          kinetic_energy=0.5 * float(np.sum(vel * vel)),
                          temperature=kinetic_temperature(pos[:, 1], vel, H, None if
                                                          scene["walls"] == "periodic" else 1.0))
+            nb0 = n_bins(scene, H)
+            if nb0:
+                first.update({name: np.zeros(nb0) for name in BIN_OBSERVABLES})
             for name, v in first.items():
                 _append(h5["observables"][name], 0, sim.report_time, v)
 
+    nbin = n_bins(scene, H)
+    if nbin:
+        sim.enable_bins(nbin)  # restarts at 0; a resumed run adds the checkpoint's sums
     dt_s, dt_c, t_end = scene["sample_interval"], scene["checkpoint_interval"], scene["t_end"]
     n_samples = int(round(t_end / dt_s))
     k = k0 = int(math.floor(sim.report_time / dt_s + 1e-9))
@@ -239,7 +263,7 @@ def run_scene(scene, out, progress: bool = True, resume: bool = True, force: boo
             t_sample = (k + 1) * dt_s
             while next_ck < t_sample - 1e-12:  # checkpoints between samples
                 sim.run(t_end=next_ck)
-                _checkpoint(sim, ckpt, key, base_stats, h5)
+                _checkpoint(sim, ckpt, key, base_stats, h5, base_bins)
                 next_ck += dt_c
             sim.run(t_end=t_sample)
             k += 1
@@ -261,12 +285,15 @@ def run_scene(scene, out, progress: bool = True, resume: bool = True, force: boo
                 "kinetic_energy": 0.5 * float(np.sum(vel * vel)),
                 "tc_elastic": base_stats["tc_elastic"] + cur["tc_elastic"],
             }
+            if nbin:
+                for name, v in sim.bins().items():
+                    obs[f"bins_{name}"] = base_bins.get(name, 0.0) + v
             for name, v in obs.items():
                 _append(h5["observables"][name], k, t_sample, v)
             _write_frame(h5, sim, k, t_sample, pos, vel)
             prev, prev_t, prev_wall = cur, sim.report_time, now
             if abs(t_sample - next_ck) < 1e-9 * max(1.0, t_sample):
-                _checkpoint(sim, ckpt, key, base_stats, h5)
+                _checkpoint(sim, ckpt, key, base_stats, h5, base_bins)
                 prev = sim.stats()
                 next_ck += dt_c
                 ck_done += 1
@@ -307,11 +334,11 @@ def _write_frame(h5, sim, step, t, pos=None, vel=None):
     _append(parts["box/edges"], step, t, np.array([sim.L, sim.H, 1.0]))
 
 
-def _checkpoint(sim, ckpt, key, base_stats, h5):
+def _checkpoint(sim, ckpt, key, base_stats, h5, base_bins=None):
     h5.flush()
     extra = {"scene": key}
     extra.update({f"base_{k}": v for k, v in base_stats.items()})
-    save_checkpoint(sim, ckpt, extra=extra)
+    save_checkpoint(sim, ckpt, extra=extra, base_bins=base_bins)
 
 
 def _summary(h5, sim, scene, geo, base_stats) -> dict:

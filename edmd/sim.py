@@ -347,8 +347,10 @@ def kinetic_temperature(y, vel, H, bin_width=1.0) -> float:
 # --------------------------------------------------------------------------------------------
 # checkpoints
 # --------------------------------------------------------------------------------------------
-def save_checkpoint(sim: Simulation, path, extra: dict | None = None) -> None:
-    """Synchronize and write the full state (atomic); ``extra`` attributes go along."""
+def save_checkpoint(sim: Simulation, path, extra: dict | None = None,
+                    base_bins: dict | None = None) -> None:
+    """Synchronize and write the full state (atomic); ``extra`` attributes go along, and the
+    bin accumulators plus ``base_bins`` (sums carried over from earlier segments)."""
     sim.synchronize()
     pos, vel = sim.state()
     with atomic_path(path) as tmp, h5py.File(tmp, "w") as h5:
@@ -364,6 +366,9 @@ def save_checkpoint(sim: Simulation, path, extra: dict | None = None) -> None:
         st = h5.create_group("stats")
         for k, v in sim.stats().items():
             st.attrs[k] = v
+        b = h5.create_group("bins")
+        for k, v in sim.bins().items():
+            b[k] = v + (base_bins or {}).get(k, 0.0)
 
 
 def load_checkpoint(path) -> tuple[Simulation, dict]:
@@ -376,4 +381,5 @@ def load_checkpoint(path) -> tuple[Simulation, dict]:
         sim._t_report = float(a["time"])
         sim._wall_clock = float(a.get("wall_clock", 0.0))
         a["stats"] = dict(h5["stats"].attrs)
+        a["bins"] = {k: h5["bins"][k][()] for k in h5["bins"]} if "bins" in h5 else {}
     return sim, a

@@ -37,6 +37,13 @@ def test_resume_after_crash_is_bit_identical(tmp_path):
     assert np.array_equal(pa, pb) and np.array_equal(va, vb)  # bit for bit
     ref_summary = json.loads(h5py.File(ref, "r")["parameters"].attrs["summary"])
     assert summary["collisions"] == ref_summary["collisions"]
+    # per-bin accumulators: the resumed sums are split at the checkpoint, so they agree to
+    # round-off of the summation order, not bit for bit
+    with h5py.File(ref, "r") as fa, h5py.File(out, "r") as fb:
+        for name in ("bins_flux_xy", "bins_dissipation", "bins_collisions"):
+            a, b = fa["observables"][name]["value"][()], fb["observables"][name]["value"][()]
+            assert a.shape == (9, 20) and np.abs(a).max() > 0
+            np.testing.assert_allclose(b, a, rtol=1e-12, atol=1e-12 * np.abs(a).max())
 
 
 def test_h5md_readable_by_mdanalysis(tmp_path):
