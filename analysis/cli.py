@@ -162,6 +162,24 @@ def cmd_accuracy(args) -> int:
     return 0
 
 
+def cmd_closures(args) -> int:
+    from .closures import measure, plot, to_json, verdict
+
+    m = measure(args.trajectory, t_start=args.t_start)
+    v = verdict(m)
+    from plugflow.io import atomic_path
+
+    with atomic_path(args.out) as tmp:
+        tmp.write_text(to_json(dict(m, verdict=v)))
+    if args.plot:
+        plot(m, args.plot)
+    if args.json:
+        json.dump({"verdict": v, "t_window": m["t_window"], "blocks": m["blocks"]}, sys.stdout,
+                  indent=2)
+        sys.stdout.write("\n")
+    return 0
+
+
 def register_cli(sub) -> None:
     p = sub.add_parser("profiles", help="coarse-grain a trajectory into n(y), u(y), T(y)")
     p.add_argument("trajectory", help="EDMD H5MD (.h5) or LAMMPS dump (with .meta.json)")
@@ -206,6 +224,14 @@ def register_cli(sub) -> None:
     a.add_argument("--out-png", required=True)
     a.add_argument("--out-md", required=True)
     a.set_defaults(func=cmd_accuracy)
+
+    cl = sub.add_parser("closures", help="Z, G, F_eta measured in a steady EDMD channel")
+    cl.add_argument("trajectory", help="EDMD H5MD trajectory (with per-bin accumulators)")
+    cl.add_argument("--out", required=True, help="JSON with the per-slab measurements")
+    cl.add_argument("--plot", help="PNG: measured functions against the closures")
+    cl.add_argument("--t-start", type=float, default=None, help="start of the average")
+    cl.add_argument("--json", action="store_true", help="print the verdict")
+    cl.set_defaults(func=cmd_closures)
 
     s = sub.add_parser("summary", help="table of every compared run (HTML)")
     s.add_argument("compare", nargs="+", help="comparison JSON files")

@@ -1,0 +1,177 @@
+"""Constitutive relations measured in a steady EDMD channel, in the scaled form of MODEL.md.
+
+Per slab across the channel (the run's accumulator slabs, one per d), over the steady part:
+
+* density n, mean velocity u, temperature T from the frames (T with the local mean velocity
+  subtracted at each disk), kinetic stresses sum (v_x - u) v_y / A and sum v_y^2 / A;
+* collisional stresses from the run's Irving-Kirkwood accumulators, dissipation per area and
+  time from its dissipation sums.
+
+Then, with m = d = 1 (MODEL.md section 2, dilute limits eta0 = sqrt(T/pi)/2,
+Gamma0 = sqrt(pi)(1 - r^2) n^2 T^{3/2}):
+
+* p = sigma_yy (kinetic + collisional); the y-momentum balance makes it uniform, which is a
+  check of the measurement; Z = p / (n T);
+* sigma_xy is known exactly from the x-momentum balance (the weight of the disks between the
+  centre and y) and compared with the measured one; eta = sigma_xy / |du/dy|,
+  F_eta = eta / eta0;
+* G = Gamma / Gamma0.
+
+Densities are reported relative to close packing, as the closures take them. The heat
+conductivity is not measured here.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+import h5py
+import numpy as np
+
+from .trajectory import open_trajectory
+
+N_MAX = 2 / math.sqrt(3)
+
+
+def measure(path, t_start: float | None = None, blocks: int = 8) -> dict:
+    """Per-slab measurements with block errors from an EDMD trajectory with accumulators."""
+    from .coarse import steady_start
+
+    traj = open_trajectory(path)
+    with h5py.File(path, "r") as h5:
+        obs = h5["observables"]
+        if "bins_flux_xy" not in obs:
+            raise ValueError(f"{path} has no per-bin accumulators (run with this version)")
+        times = obs["bins_flux_xy/time"][()]
+        acc = {k: obs[f"bins_{k}/value"][()] for k in ("flux_xy", "flux_yy", "dissipation")}
+        mean_vx = obs["mean_vx/value"][()]
+    scene = traj.scene
+    r, g = scene["r"], scene["gravity"]
+    L, H = traj.L, traj.H
+    nb = acc["flux_xy"].shape[1]
+    h = H / nb
+    ys = -H / 2 + h * (np.arange(nb) + 0.5)
+    if t_start is None:
+        t_start, _ = steady_start(times, mean_vx)
+    first = int(np.searchsorted(times, t_start - 1e-9))
+    idx_all = np.arange(first, len(times))
+    edges = np.array_split(idx_all, blocks)
+    per = {k: [] for k in ("n", "u", "T", "sxy_kin", "syy_kin", "sxy_col", "syy_col", "gam")}
+    frames = list(traj.frames(start=first))
+    offset = first
+    for blk in edges:
+        if len(blk) < 2:
+            continue
+        sel = [frames[i - offset] for i in blk]
+        cnt = np.zeros(nb)
+        px = np.zeros(nb)
+        for _, p, v in sel:
+            b = np.clip(((p[:, 1] + H / 2) / h).astype(int), 0, nb - 1)
+            cnt += np.bincount(b, minlength=nb)
+            px += np.bincount(b, v[:, 0], minlength=nb)
+        u = px / np.maximum(cnt, 1)
+        e = np.zeros(nb)
+        kxy = np.zeros(nb)
+        kyy = np.zeros(nb)
+        for _, p, v in sel:
+            b = np.clip(((p[:, 1] + H / 2) / h).astype(int), 0, nb - 1)
+            dvx = v[:, 0] - np.interp(p[:, 1], ys, u)
+            e += np.bincount(b, dvx**2 + v[:, 1] ** 2, minlength=nb)
+            kxy += np.bincount(b, dvx * v[:, 1], minlength=nb)
+            kyy += np.bincount(b, v[:, 1] ** 2, minlength=nb)
+        nf = len(sel)
+        area = L * h
+        i0, i1 = blk[0], blk[-1]
+        dt = times[i1] - times[i0]
+        per["n"].append(cnt / nf / area)
+        per["u"].append(u)
+        per["T"].append(0.5 * e / np.maximum(cnt, 1))
+        per["sxy_kin"].append(kxy / nf / area)
+        per["syy_kin"].append(kyy / nf / area)
+        per["sxy_col"].append((acc["flux_xy"][i1] - acc["flux_xy"][i0]) / (area * dt))
+        per["syy_col"].append((acc["flux_yy"][i1] - acc["flux_yy"][i0]) / (area * dt))
+        per["gam"].append((acc["dissipation"][i1] - acc["dissipation"][i0]) / (area * dt))
+    arr = {k: np.array(v) for k, v in per.items()}
+    nbk = len(arr["n"])
+    mean = {k: v.mean(0) for k, v in arr.items()}
+    err = {k: v.std(0, ddof=1) / math.sqrt(nbk) for k, v in arr.items()}
+    n = mean["n"]
+    cum = np.cumsum(n * h)
+    weight = g * (cum - 0.5 * n * h - 0.5 * cum[-1])
+    sxy = mean["sxy_kin"] + mean["sxy_col"]
+    syy = mean["syy_kin"] + mean["syy_col"]
+    du = np.gradient(mean["u"], ys)
+    T = mean["T"]
+    out = {
+        "y": ys, "n": n / N_MAX, "n_err": err["n"] / N_MAX, "T": T, "T_err": err["T"],
+        "u": mean["u"], "shear_rate": du,
+        "sigma_xy": sxy, "sigma_xy_err": np.hypot(err["sxy_kin"], err["sxy_col"]),
+        "sigma_xy_weight": weight,
+        "p": syy, "p_err": np.hypot(err["syy_kin"], err["syy_col"]),
+        "Gamma": mean["gam"], "Gamma_err": err["gam"],
+        "Z": syy / (n * T), "G": mean["gam"] / (math.sqrt(math.pi) * (1 - r * r) * n**2
+                                                  * T**1.5) if r < 1 else np.full(nb, np.nan),
+        "F_eta": np.abs(weight) / np.maximum(np.abs(du), 1e-300) / (0.5 * np.sqrt(T / math.pi)),
+        "t_window": [float(times[first]), float(times[-1])], "blocks": nbk, "r": r,
+    }
+    # F_eta is meaningless where the shear rate is not resolved (the plug, the centre)
+    du_err = np.gradient(np.sqrt(np.sum((arr["u"] - mean["u"]) ** 2, axis=0) / (nbk - 1)
+                                 / nbk), ys)
+    out["F_eta"] = np.where(np.abs(du) > 3 * np.abs(du_err) + 1e-12, out["F_eta"], np.nan)
+    return out
+
+
+def verdict(m: dict, bulk_margin: float = 3.0) -> dict:
+    """rms log-deviation of measured Z, G, F_eta from each closure over the bulk slabs."""
+    from hydro.closures import available, get
+
+    H = m["y"][-1] - m["y"][0] + (m["y"][1] - m["y"][0])
+    bulk = np.abs(m["y"]) < H / 2 - bulk_margin
+    res = {}
+    for name in available():
+        c = get(name)
+        n = np.clip(m["n"], 1e-6, 0.999)
+        row = {}
+        for key, fun in (("Z", c.Z), ("G", c.G), ("F_eta", c.F_eta)):
+            meas = m[key]
+            ok = bulk & np.isfinite(meas) & (meas > 0) & (n < 0.99)
+            if key == "F_eta":
+                ok &= n < 0.78  # diverges at n_eta
+            if np.count_nonzero(ok) < 2:
+                row[key] = None
+                continue
+            row[key] = float(np.sqrt(np.mean(np.log(meas[ok] / fun(n[ok])) ** 2)))
+        res[name] = row
+    return res
+
+
+def plot(m: dict, path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from hydro.closures import available, get
+
+    fig, axs = plt.subplots(1, 3, figsize=(12, 3.6))
+    nn = np.linspace(0.01, 0.97, 300)
+    for ax, key, lab in zip(axs, ("Z", "G", "F_eta"), ("Z = p/(nT)", "G = Gamma/Gamma0",
+                                                       "F_eta = eta/eta0"), strict=True):
+        ax.semilogy(m["n"], m[key], "o", ms=4, color="C3", label="EDMD channel")
+        for i, name in enumerate(available()):
+            ax.semilogy(nn, get(name).F_eta(nn) if key == "F_eta" else
+                        (get(name).Z(nn) if key == "Z" else get(name).G(nn)),
+                        "-", color=f"C{i}", label=name)
+        ax.set_xlabel("$n/n_{max}$")
+        ax.set_ylabel(lab)
+        ax.set_xlim(0, 1)
+    axs[0].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def to_json(m: dict) -> str:
+    return json.dumps({k: (v.tolist() if isinstance(v, np.ndarray) else v)
+                       for k, v in m.items()}, allow_nan=True)

@@ -1,0 +1,53 @@
+"""Closures measured in a steady EDMD channel: the measurement checks itself by the momentum
+balances before it is compared with any closure."""
+
+import json
+
+import numpy as np
+import pytest
+
+from analysis.closures import measure, verdict
+from edmd.run import run_scene
+
+SCENE = {"N": 600, "f": 0.5, "L_over_H": 1.25, "r": 0.9, "gravity": 1.0, "walls": "rough",
+         "t_end": 300.0, "sample_interval": 1.0, "seed": 2, "tc": 1e-4}
+
+
+@pytest.fixture(scope="module")
+def measured(tmp_path_factory):
+    path = tmp_path_factory.mktemp("cl") / "run.h5"
+    run_scene(SCENE, path, progress=False)
+    return path, measure(path, t_start=150.0)  # steady from t ~ 100 for this channel
+
+
+def test_balances_close_in_the_bulk(measured):
+    _, m = measured
+    H = m["y"][-1] - m["y"][0] + (m["y"][1] - m["y"][0])
+    bulk = np.abs(m["y"]) < H / 2 - 3.0
+    # y-momentum: the normal stress (kinetic + collisional) is uniform across the channel;
+    # 3 sigma of the block errors plus 2 % for the slab discretisation
+    p = m["p"][bulk]
+    p0 = np.average(p, weights=1 / m["p_err"][bulk] ** 2)
+    assert np.all(np.abs(p - p0) < 3 * m["p_err"][bulk] + 0.02 * p0)
+    # x-momentum: the measured shear stress carries the weight of the disks above the centre
+    d = np.abs(m["sigma_xy"] - m["sigma_xy_weight"])[bulk]
+    assert np.all(d < 3 * m["sigma_xy_err"][bulk] + 0.02 * np.abs(m["sigma_xy_weight"]).max())
+
+
+def test_measured_functions_and_verdict(measured, cli, tmp_path):
+    path, m = measured
+    v = verdict(m)
+    assert set(v) >= {"enskog", "gzb"}
+    # dilute-ish bulk slabs: Z from the channel within 15 % of Henderson-Enskog (the flow is
+    # sheared and inelastic, r = 0.9, so not an equilibrium EOS; measured here: ~5 %)
+    H = m["y"][-1] - m["y"][0] + (m["y"][1] - m["y"][0])
+    sel = (np.abs(m["y"]) < H / 2 - 3.0) & (m["n"] < 0.6)
+    from hydro.closures import get
+
+    np.testing.assert_allclose(m["Z"][sel], get("enskog").Z(m["n"][sel]), rtol=0.15)
+    out = tmp_path / "cl.json"
+    p = cli("closures", path, "--out", out, "--plot", tmp_path / "cl.png", "--json",
+            "--t-start", 150)
+    assert p.returncode == 0, p.stderr
+    assert "enskog" in json.loads(p.stdout)["verdict"]
+    assert (tmp_path / "cl.png").stat().st_size > 1000
