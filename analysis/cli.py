@@ -169,10 +169,16 @@ def cmd_closures(args) -> int:
     v = verdict(m)
     from plugflow.io import atomic_path
 
+    box = None
+    if args.box:
+        from .closures import box_measurements
+
+        box = box_measurements(args.box, N=args.box_N, r=m["r"])
+        m["box"] = box
     with atomic_path(args.out) as tmp:
         tmp.write_text(to_json(dict(m, verdict=v)))
     if args.plot:
-        plot(m, args.plot)
+        plot(m, args.plot, box=box)
     if args.json:
         json.dump({"verdict": v, "t_window": m["t_window"], "blocks": m["blocks"]}, sys.stdout,
                   indent=2)
@@ -231,6 +237,10 @@ def register_cli(sub) -> None:
     cl.add_argument("--plot", help="PNG: measured functions against the closures")
     cl.add_argument("--t-start", type=float, default=None, help="start of the average")
     cl.add_argument("--json", action="store_true", help="print the verdict")
+    cl.add_argument("--box", type=float, nargs="*",
+                    help="also measure Z and G in homogeneous periodic boxes at these area "
+                         "fractions (the run's restitution)")
+    cl.add_argument("--box-N", dest="box_N", type=int, default=2000)
     cl.set_defaults(func=cmd_closures)
 
     s = sub.add_parser("summary", help="table of every compared run (HTML)")

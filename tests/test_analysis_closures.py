@@ -51,3 +51,18 @@ def test_measured_functions_and_verdict(measured, cli, tmp_path):
     assert p.returncode == 0, p.stderr
     assert "enskog" in json.loads(p.stdout)["verdict"]
     assert (tmp_path / "cl.png").stat().st_size > 1000
+
+
+def test_homogeneous_boxes_against_enskog():
+    # Elastic virial Z: Henderson-Enskog within 1 % at these area fractions (as in the EOS
+    # test). Dissipation rate of the cooling box: G = chi at these densities for nearly
+    # elastic disks (r = 0.9); 3 standard errors of the step average plus 2 % for the
+    # velocity correlations Enskog neglects.
+    from analysis.closures import box_measurements
+    from hydro.closures import get
+
+    b = box_measurements([0.05, 0.2, 0.5], N=2000)
+    c = get("enskog")
+    n = np.array(b["n"])
+    np.testing.assert_allclose(b["Z"], c.Z(n), rtol=0.01)
+    assert np.all(np.abs(np.array(b["G"]) - c.G(n)) < 3 * np.array(b["G_err"]) + 0.02 * c.G(n))
