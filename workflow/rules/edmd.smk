@@ -9,6 +9,8 @@ def md_engines():
 
 def md_targets():
     out = expand("results/{scene}/{engine}/compare.json", scene=SCENES, engine=md_engines())
+    if ENGINES["edmd"]:
+        out += expand("results/{scene}/edmd/closures.json", scene=SCENES)
     if md_engines():
         out.append("results/summary.html")
         if ENGINES["hydro"]:
@@ -169,3 +171,20 @@ rule md_figures:
     shell:
         "{PLUGFLOW} figures {input.cmp} --border {input.border} --branch {input.branch} "
         "--phase-plot {output.phase} --branch-plot-dir results/hydro > {log} 2>&1"
+
+
+rule edmd_closures:
+    input:
+        "results/" + SCENE + "/edmd/trajectory.h5",
+    output:
+        json="results/" + SCENE + "/edmd/closures.json",
+        png=report(
+            "results/" + SCENE + "/edmd/closures.png",
+            caption="../report/closures.rst",
+            category="MD",
+            subcategory="Measured closures",
+        ),
+    log:
+        "results/" + SCENE + "/logs/edmd_closures.log",
+    shell:
+        "{PLUGFLOW} closures {input} --out {output.json} --plot {output.png} --json > {log} 2>&1"
