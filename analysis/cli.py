@@ -12,6 +12,7 @@ import time
 from pathlib import Path
 
 from plugflow.io import write_json
+from plugflow.scene import filled_width
 
 #: chi^2 per cell of the density's variation along x, against its noise, above which a scene
 #: is called x-dependent (an x-independent flow gives ~1; the seed's wavy Fig. 4 is >> 1).
@@ -25,7 +26,7 @@ def cmd_profiles(args) -> int:
 
     t0 = time.process_time()
     traj = open_trajectory(args.trajectory)
-    H_fill = traj.H - 1.0 if traj.walls == "rough" else traj.H
+    H_fill = filled_width(traj.H, traj.walls)
     if args.kernel_width is not None:
         grid = Grid(traj.H, kernel_width=args.kernel_width)
     else:

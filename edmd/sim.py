@@ -23,6 +23,7 @@ import h5py
 import numpy as np
 
 from plugflow.io import atomic_path
+from plugflow.scene import filled_width
 
 from ._core import BIN_FIELDS, ERRORS, WALLS, Stats, lib
 
@@ -307,9 +308,7 @@ class Simulation:
     @property
     def area(self) -> float:
         """Area available to the disks: L times the filled width (see plugflow.scene)."""
-        if self.walls == "rough":
-            return self.L * (self.H - 1.0)
-        return self.L * self.H
+        return self.L * filled_width(self.H, self.walls)
 
     def pressure(self, stats: dict, temperature: float, duration: float) -> float:
         """Pressure (force per unit length) over an interval with the given counters.

@@ -49,6 +49,11 @@ class SceneError(ValueError):
     """An unphysical or inconsistent scene parameter."""
 
 
+def filled_width(H: float, walls: str) -> float:
+    """Width the flowing disks fill between wall lines H apart (see the module docstring)."""
+    return H - 1.0 if walls == "rough" else H
+
+
 def heat_loss_parameter(r: float, H: float, exact: bool = True) -> float:
     """R = (2 pi/3)(1 - r^2) (H/d)^2; with ``exact=False`` the seed's 1 - r^2 -> 2(1 - r)."""
     loss = (1.0 - r * r) if exact else 2.0 * (1.0 - r)
@@ -123,7 +128,7 @@ class Scene:
     @property
     def H_hydro(self) -> float:
         """Width filled by the flowing disks (see module docstring), in d."""
-        return self.H - 1.0 if self.walls == "rough" else self.H
+        return filled_width(self.H, self.walls)
 
     def hydro(self) -> dict:
         """(f, R, eps, H) in the wall convention used for comparison with hydrodynamics."""
