@@ -36,7 +36,7 @@ N_MAX = 2 / math.sqrt(3)
 
 def measure(path, t_start: float | None = None, blocks: int = 8) -> dict:
     """Per-slab measurements with block errors from an EDMD trajectory with accumulators."""
-    from .coarse import steady_start
+    from .coarse import Grid, frame_profiles, steady_start
 
     traj = open_trajectory(path)
     with h5py.File(path, "r") as h5:
@@ -50,8 +50,9 @@ def measure(path, t_start: float | None = None, blocks: int = 8) -> dict:
     r, g = scene["r"], scene["gravity"]
     L, H = traj.L, traj.H
     nb = acc["flux_xy"].shape[1]
+    grid = Grid(H, bins=nb)  # the run's accumulator slabs
     h = H / nb
-    ys = -H / 2 + h * (np.arange(nb) + 0.5)
+    ys = grid.y
     if t_start is None:
         t_start, _ = steady_start(times, mean_vx)
     first = int(np.searchsorted(times, t_start - 1e-9))
@@ -64,31 +65,19 @@ def measure(path, t_start: float | None = None, blocks: int = 8) -> dict:
         if len(blk) < 2:
             continue
         sel = [frames[i - offset] for i in blk]
-        cnt = np.zeros(nb)
-        px = np.zeros(nb)
-        for _, p, v in sel:
-            b = np.clip(((p[:, 1] + H / 2) / h).astype(int), 0, nb - 1)
-            cnt += np.bincount(b, minlength=nb)
-            px += np.bincount(b, v[:, 0], minlength=nb)
-        u = px / np.maximum(cnt, 1)
-        e = np.zeros(nb)
-        kxy = np.zeros(nb)
-        kyy = np.zeros(nb)
-        for _, p, v in sel:
-            b = np.clip(((p[:, 1] + H / 2) / h).astype(int), 0, nb - 1)
-            dvx = v[:, 0] - np.interp(p[:, 1], ys, u)
-            e += np.bincount(b, dvx**2 + v[:, 1] ** 2, minlength=nb)
-            kxy += np.bincount(b, dvx * v[:, 1], minlength=nb)
-            kyy += np.bincount(b, v[:, 1] ** 2, minlength=nb)
         nf = len(sel)
+        first_pass = [frame_profiles(grid, L, p, v) for _, p, v in sel]
+        n_sum = sum(fp["n"] for fp in first_pass)
+        u = sum(fp["px"] for fp in first_pass) / np.maximum(n_sum, 1e-300)
+        second = [frame_profiles(grid, L, p, v, u_prev=u) for _, p, v in sel]
         area = L * h
         i0, i1 = blk[0], blk[-1]
         dt = times[i1] - times[i0]
-        per["n"].append(cnt / nf / area)
+        per["n"].append(n_sum / nf)
         per["u"].append(u)
-        per["T"].append(0.5 * e / np.maximum(cnt, 1))
-        per["sxy_kin"].append(kxy / nf / area)
-        per["syy_kin"].append(kyy / nf / area)
+        per["T"].append(0.5 * sum(fp["e"] for fp in second) / np.maximum(n_sum, 1e-300))
+        per["sxy_kin"].append(sum(fp["sxy"] for fp in second) / nf)
+        per["syy_kin"].append(sum(fp["syy"] for fp in second) / nf)
         per["sxy_col"].append((acc["flux_xy"][i1] - acc["flux_xy"][i0]) / (area * dt))
         per["syy_col"].append((acc["flux_yy"][i1] - acc["flux_yy"][i0]) / (area * dt))
         per["gam"].append((acc["dissipation"][i1] - acc["dissipation"][i0]) / (area * dt))

@@ -80,7 +80,9 @@ class Grid:
 
 
 def frame_profiles(grid: Grid, L: float, pos, vel, u_prev=None):
-    """Per-frame density (per unit area), momentum density and (if u_prev) thermal energy."""
+    """Per-frame density (per unit area), momentum density and, given the mean velocity
+    profile u_prev, the thermal energy sum |v - u|^2 and the kinetic stresses
+    sum (v_x - u) v_y and sum v_y^2, all per unit area."""
     acc = grid.density_weights(pos[:, 1])
     n = acc() / L
     px = acc(vel[:, 0]) / L
@@ -89,6 +91,8 @@ def frame_profiles(grid: Grid, L: float, pos, vel, u_prev=None):
         ux = np.interp(pos[:, 1], grid.y, u_prev)
         dv2 = (vel[:, 0] - ux) ** 2 + vel[:, 1] ** 2
         out["e"] = acc(dv2) / L  # sum |v - u|^2 per unit area
+        out["sxy"] = acc((vel[:, 0] - ux) * vel[:, 1]) / L
+        out["syy"] = acc(vel[:, 1] ** 2) / L
     return out
 
 
