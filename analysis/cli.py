@@ -68,7 +68,9 @@ def cmd_profiles(args) -> int:
 
 
 def cmd_compare(args) -> int:
-    from .compare import compare, insitu_crosscheck, load_hydro
+    from hydro.io import load_hydro
+
+    from .compare import compare, insitu_crosscheck
     from .io import read_profiles
     from .plots import overlay
 

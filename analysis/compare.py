@@ -10,8 +10,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from hydro.io import load_hydro  # noqa: F401  (re-exported: the comparison's input)
-
 from .coarse import Profiles
 
 
