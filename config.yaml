@@ -45,6 +45,19 @@ lammps:
   threads: 1              # OpenMP threads per rank
   start: random           # random | hydro (start from the hydro profile)
 
+# Per-rule resources for cluster runs (`--workflow-profile workflow/profiles/slurm`, README);
+# runtime in minutes, mem_mb in MB. LAMMPS jobs ask for lammps.ranks tasks of lammps.threads cpus.
+resources:
+  default: {runtime: 20, mem_mb: 1000}
+  scene: {runtime: 2, mem_mb: 500}
+  edmd_scene: {runtime: 2, mem_mb: 500}
+  hydro_scene: {runtime: 5, mem_mb: 1000}
+  hydro_border: {runtime: 30, mem_mb: 1000}
+  hydro_branch: {runtime: 30, mem_mb: 1000}
+  edmd_run: {runtime: 240, mem_mb: 2000}     # t_end 600 at N = 1155 takes ~2 min here
+  lammps_run: {runtime: 240, mem_mb: 2000}
+  profiles: {runtime: 60, mem_mb: 4000}
+
 # `snakemake accuracy --cores 2`: error against cost of each knob (about 8 minutes)
 accuracy:
   scene: {r: 0.9, f: 0.6, N: 400, L_over_H: 1.25}

@@ -3,6 +3,7 @@
 #   ./run.sh pipeline [snakemake args...]   set up .venv, run the default sweep, build report.html
 #   ./run.sh test [pytest args...]          set up .venv, run ruff and the test suite
 #   ./run.sh setup                          only create/refresh .venv
+#   ./run.sh slurm-test                     single-node SLURM cluster test (root, ~5 min; README)
 # The virtual environment is rebuilt whenever pyproject.toml or setup.py changes.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")"
@@ -44,8 +45,14 @@ case "$cmd" in
         "$VENV/bin/ruff" check .
         "$VENV/bin/python" -m pytest "$@"
         ;;
+    slurm-test)
+        setup
+        "$VENV/bin/python" -c "import snakemake_executor_plugin_slurm" 2>/dev/null \
+            || "$VENV/bin/python" -m pip install -q -e ".[cluster]"
+        PYTHON="$VENV/bin/python" SNAKEMAKE="$VENV/bin/snakemake" bash tests/slurm/test_slurm.sh
+        ;;
     *)
-        echo "usage: ./run.sh pipeline|test|setup [args...]" >&2
+        echo "usage: ./run.sh pipeline|test|setup|slurm-test [args...]" >&2
         exit 2
         ;;
 esac

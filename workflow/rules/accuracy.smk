@@ -33,6 +33,8 @@ rule accuracy:
 rule accuracy_scene:
     output:
         f"{ACC_DIR}/scene.json",
+    resources:
+        **res("scene"),
     shell:
         "{PLUGFLOW} scene --r {ACC_SCENE[r]} --f {ACC_SCENE[f]} --N {ACC_SCENE[N]} "
         "--L-over-H {ACC_SCENE[L_over_H]} --out {output}"
@@ -57,6 +59,8 @@ rule accuracy_edmd:
         run="ref~edmd|edmd_tend~[0-9.e+-]+|edmd_tc~[0-9.e+-]+",
     params:
         args=acc_edmd_params,
+    resources:
+        **res("edmd_run"),
     log:
         f"{ACC_DIR}/logs/{{run}}.log",
     shell:
@@ -87,6 +91,8 @@ rule accuracy_lammps:
         run="lammps_(overlap|dt)~[0-9.e+-]+",
     params:
         args=acc_lammps_params,
+    resources:
+        **res("lammps_run"),
     log:
         f"{ACC_DIR}/logs/{{run}}.log",
     shell:
@@ -117,6 +123,8 @@ rule accuracy_profiles:
                 else f"--kernel-width {w.cg.split('~')[1]}"
             )
         ),
+    resources:
+        **res("profiles"),
     log:
         f"{ACC_DIR}/logs/{{run}}_profiles_{{cg}}.log",
     shell:
@@ -150,6 +158,8 @@ rule accuracy_collect:
             f"{ACC_DIR}/ref~edmd/profiles_{d}.h5"
             for k, v, d in ACC_CG
         ),
+    resources:
+        **res("default"),
     log:
         f"{ACC_DIR}/logs/collect.log",
     shell:

@@ -9,6 +9,16 @@ _beside = os.path.join(os.path.dirname(sys.executable), "plugflow")
 PLUGFLOW = _beside if os.path.exists(_beside) else (shutil.which("plugflow") or "plugflow")
 
 
+def res(rule):
+    """Cluster resources of `rule` from config `resources`: built-in, then `default`, then the
+    rule's own entry. Executors that schedule jobs (workflow/profiles/slurm) read them; a local
+    run only uses threads."""
+    out = {"runtime": 30, "mem_mb": 1000}
+    out.update(config["resources"].get("default", {}))
+    out.update(config["resources"].get(rule, {}))
+    return out
+
+
 def scene_args(wildcards):
     p = paramspace.instance(wildcards)
     return f"--r {p['r']} --f {p['f']} --N {p['N']} --L-over-H {p['LH']} --walls {config['walls']}"
@@ -19,6 +29,8 @@ rule scene:
         "results/" + SCENE + "/scene.json",
     params:
         args=scene_args,
+    resources:
+        **res("scene"),
     log:
         "results/" + SCENE + "/logs/scene.log",
     shell:

@@ -34,6 +34,8 @@ rule edmd_scene:
     params:
         args=scene_args,
         e=EDMD,
+    resources:
+        **res("edmd_scene"),
     log:
         "results/" + SCENE + "/logs/edmd_scene.log",
     shell:
@@ -56,6 +58,8 @@ rule edmd_run:
         summary="results/" + SCENE + "/edmd/run_summary.json",
     params:
         profile=lambda w, input: f"--profile {input.hydro}" if EDMD["start"] == "hydro" else "",
+    resources:
+        **res("edmd_run"),
     log:
         "results/" + SCENE + "/logs/edmd_run.log",
     benchmark:
@@ -88,6 +92,8 @@ rule profiles:
         ),
     params:
         args=profile_args(),
+    resources:
+        **res("profiles"),
     log:
         "results/" + SCENE + "/logs/{engine}_profiles.log",
     benchmark:
@@ -117,6 +123,8 @@ rule compare:
             if w.engine == "lammps"
             else ""
         ),
+    resources:
+        **res("compare"),
     log:
         "results/" + SCENE + "/logs/{engine}_compare.log",
     shell:
@@ -134,6 +142,8 @@ rule summary:
             caption="../report/summary.rst",
             category="Summary",
         ),
+    resources:
+        **res("summary"),
     log:
         "results/logs/summary.log",
     shell:
@@ -166,6 +176,8 @@ rule md_figures:
             caption="../report/md_on_branch.rst",
             category="Summary",
         ),
+    resources:
+        **res("md_figures"),
     log:
         "results/logs/md_figures.log",
     shell:
@@ -184,6 +196,8 @@ rule edmd_closures:
             category="MD",
             subcategory="Measured closures",
         ),
+    resources:
+        **res("edmd_closures"),
     log:
         "results/" + SCENE + "/logs/edmd_closures.log",
     shell:

@@ -33,6 +33,8 @@ rule hydro_scene:
         closure=config["closure"],
         gap=HYDRO["gap"],
         tol=HYDRO["tol"],
+    resources:
+        **res("hydro_scene"),
     log:
         "results/" + SCENE + "/logs/hydro.log",
     benchmark:
@@ -54,6 +56,8 @@ rule hydro_border:
     params:
         f=BORDER_F,
         tol=HYDRO["tol"],
+    resources:
+        **res("hydro_border"),
     log:
         "results/hydro/logs/border_{closure}.log",
     benchmark:
@@ -74,6 +78,8 @@ rule hydro_branch:
         ),
     params:
         tol=HYDRO["tol"],
+    resources:
+        **res("hydro_branch"),
     log:
         "results/hydro/logs/branch_{closure}_f~{f}_gap~{gap}.log",
     benchmark:

@@ -1,5 +1,11 @@
 # LAMMPS soft disks per scene (MODEL.md section 7); profiles and comparison in edmd.smk.
 LMP = config["lammps"]
+# MPI ranks become SLURM tasks and OpenMP threads cpus per task; with more than one rank the
+# `mpi` resource tells the SLURM job step not to wrap the job in `srun -n1`, because
+# `plugflow lammps run --ranks` starts its own mpiexec inside the allocation.
+LMP_RESOURCES = res("lammps_run") | {"tasks": LMP["ranks"], "cpus_per_task": LMP["threads"]}
+if LMP["ranks"] > 1:
+    LMP_RESOURCES["mpi"] = "mpiexec"
 
 
 rule lammps_run:
@@ -19,6 +25,8 @@ rule lammps_run:
         s=LMP,
         profile=lambda w, input: f"--profile {input.hydro}" if LMP["start"] == "hydro" else "",
     threads: LMP["ranks"] * LMP["threads"]
+    resources:
+        **LMP_RESOURCES,
     log:
         "results/" + SCENE + "/logs/lammps_run.log",
     benchmark:

@@ -158,6 +158,21 @@ properties:
         description: "densities f at which the bifurcation diagram w(R) is traced, each in (0, 1)"
         items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1,
                 description: "density f, allowed range (0, 1)"}
+  resources:
+    type: object
+    default: {}
+    description: >
+      per-rule resources for cluster executors (workflow/profiles/slurm): a `default` entry and
+      entries named after rules; locally only threads matter
+    propertyNames:
+      enum: [default, scene, hydro_scene, hydro_border, hydro_branch, edmd_scene, edmd_run,
+             lammps_run, profiles, compare, summary, md_figures, edmd_closures]
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      properties:
+        runtime: {type: integer, minimum: 1, description: "wall-clock limit in minutes, >= 1"}
+        mem_mb: {type: integer, minimum: 1, description: "memory in MB, >= 1"}
   accuracy:
     type: object
     additionalProperties: false
