@@ -1,9 +1,13 @@
 /* edmd.c: see edmd.h for the model and the algorithm. */
+#define _DEFAULT_SOURCE /* madvise */
 #include "edmd.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#ifdef __linux__
+#include <sys/mman.h>
+#endif
 
 #define EDMD_PI 3.14159265358979323846
 
@@ -18,24 +22,39 @@ typedef struct {
     uint64_t pcount;   /* partner's collision count at prediction (pairs only) */
 } event_t;
 
+/* The data a prediction reads of every neighbour, together: at N = 10^6 the arrays are far
+ * larger than the caches and each neighbour visited costs one cache miss instead of seven. */
+typedef struct {
+    double x, y, vx, vy, tl; /* position and velocity at the disk's own time tl */
+    double tcoll;            /* time of its last collision (TC model) */
+    uint64_t count;          /* collisions so far: stale-event test */
+    int cell, next;          /* its cell and the next disk in that cell's list */
+} disk_t;
+_Static_assert(sizeof(disk_t) == 64, "disk_t should fill one cache line");
+
+/* What the event loop reads and writes of the disk it pops, together. */
+typedef struct {
+    double key;        /* min(ev.t, tcross): the queue key */
+    double tcross;     /* time of the next cell crossing */
+    event_t ev;        /* earliest predicted collision (pair or wall) */
+    int dcross;        /* direction of the crossing */
+    int qb, qnext, qprev; /* calendar bucket and the neighbours in its list */
+    int prev;          /* previous disk in the cell list */
+} sched_t;
+_Static_assert(sizeof(sched_t) == 64, "sched_t should fill one cache line");
+
 struct edmd {
     int n;
     double L, H, r, g, tc;
     int walls;
     double t; /* current simulation time */
-    /* per disk, state at its own time tl */
-    double *x, *y, *vx, *vy, *tl, *tcoll;
-    uint64_t *count;
-    int *cell, *next, *prev;
-    event_t *ev;       /* earliest predicted collision (pair or wall) */
-    double *tcross;    /* time of the next cell crossing */
-    int *dcross;       /* its direction */
-    double *key;       /* min(ev.t, tcross): the queue key */
+    disk_t *d;         /* per disk: state, collision count, cell list (one cache line) */
+    sched_t *q;        /* per disk: predicted events, queue key and links (one cache line) */
     /* calendar queue of the disks by key */
     int nb, qcur;
     int64_t qpops;
     double qw, qbase;
-    int *bhead, *qnext, *qprev, *qb;
+    int *bhead;
     /* cells */
     int nx, ny;
     double cw, ch, ylo; /* cell width, height, y of the lower edge of row 0 */
@@ -49,21 +68,26 @@ struct edmd {
     double *acc; /* nbin x EDMD_ACC_FIELDS */
 };
 
-/* Intrusive doubly linked lists over disk indices (cells and queue buckets both use them). */
-static inline void list_push(int *head, int *next, int *prev, int h, int i) {
-    prev[i] = -1;
-    next[i] = head[h];
-    if (head[h] >= 0) prev[head[h]] = i;
-    head[h] = i;
+#if defined(__GNUC__)
+#define PREFETCH(p) __builtin_prefetch((p))
+#else
+#define PREFETCH(p) ((void)(p))
+#endif
+
+/* Per-disk arrays are read in event order, i.e. at random: at N = 10^6 they span hundreds of
+ * 4 KiB pages more than the TLB holds. Large arrays are therefore 2 MiB aligned and, on Linux,
+ * offered transparent huge pages. Free with free(). */
+static void *big_alloc(size_t bytes) {
+    const size_t huge = (size_t)2 << 20;
+    if (bytes < 2 * huge) return malloc(bytes ? bytes : 1);
+    size_t rounded = (bytes + huge - 1) / huge * huge;
+    void *p = aligned_alloc(huge, rounded);
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    if (p) madvise(p, rounded, MADV_HUGEPAGE);
+#endif
+    return p;
 }
 
-static inline void list_remove(int *head, int *next, int *prev, int h, int i) {
-    if (prev[i] >= 0)
-        next[prev[i]] = next[i];
-    else
-        head[h] = next[i];
-    if (next[i] >= 0) prev[next[i]] = prev[i];
-}
 
 /* ---------------------------------------------------------------------------------------- */
 /* event queue: a calendar queue (R. Brown, CACM 31, 1220, 1988) over the one key per disk.
@@ -74,7 +98,7 @@ static inline void list_remove(int *head, int *next, int *prev, int h, int i) {
  * the event order, and the trajectory, do not depend on the bucket width.                  */
 /* ---------------------------------------------------------------------------------------- */
 static inline int key_less(const edmd_t *s, int a, int b) {
-    return s->key[a] < s->key[b] || (s->key[a] == s->key[b] && a < b);
+    return s->q[a].key < s->q[b].key || (s->q[a].key == s->q[b].key && a < b);
 }
 
 static inline int bucket_of(const edmd_t *s, double t) {
@@ -86,14 +110,24 @@ static inline int bucket_of(const edmd_t *s, double t) {
 }
 
 static inline void q_unlink(edmd_t *s, int i) {
-    if (s->qb[i] < 0) return;
-    list_remove(s->bhead, s->qnext, s->qprev, s->qb[i], i);
-    s->qb[i] = -1;
+    if (s->q[i].qb < 0) return;
+    sched_t *q = s->q;
+    if (q[i].qprev >= 0)
+        q[q[i].qprev].qnext = q[i].qnext;
+    else
+        s->bhead[q[i].qb] = q[i].qnext;
+    if (q[i].qnext >= 0) q[q[i].qnext].qprev = q[i].qprev;
+    s->q[i].qb = -1;
 }
 
 static inline void q_link(edmd_t *s, int i) {
-    s->qb[i] = bucket_of(s, s->key[i]);
-    list_push(s->bhead, s->qnext, s->qprev, s->qb[i], i);
+    s->q[i].qb = bucket_of(s, s->q[i].key);
+    sched_t *q = s->q;
+    int h = q[i].qb;
+    q[i].qprev = -1;
+    q[i].qnext = s->bhead[h];
+    if (s->bhead[h] >= 0) q[s->bhead[h]].qprev = i;
+    s->bhead[h] = i;
 }
 
 static void queue_update(edmd_t *s, int i) {
@@ -105,8 +139,8 @@ static void queue_update(edmd_t *s, int i) {
  * events popped in the last window (aim: 2 keys per bucket). */
 static void q_advance(edmd_t *s) {
     double tmin = INFINITY;
-    for (int i = s->bhead[s->nb]; i >= 0; i = s->qnext[i])
-        if (s->key[i] < tmin) tmin = s->key[i];
+    for (int i = s->bhead[s->nb]; i >= 0; i = s->q[i].qnext)
+        if (s->q[i].key < tmin) tmin = s->q[i].key;
     double span = s->nb * s->qw;
     if (s->qpops > 0)
         s->qw = 2.0 * span / (double)s->qpops;
@@ -119,8 +153,8 @@ static void q_advance(edmd_t *s) {
     int i = s->bhead[s->nb];
     s->bhead[s->nb] = -1;
     while (i >= 0) {
-        int nx = s->qnext[i];
-        s->qb[i] = -1;
+        int nx = s->q[i].qnext;
+        s->q[i].qb = -1;
         q_link(s, i);
         i = nx;
     }
@@ -132,7 +166,7 @@ static int q_top(edmd_t *s) {
         while (s->qcur < s->nb && s->bhead[s->qcur] < 0) s->qcur++;
         if (s->qcur < s->nb) {
             int best = s->bhead[s->qcur];
-            for (int i = s->qnext[best]; i >= 0; i = s->qnext[i])
+            for (int i = s->q[best].qnext; i >= 0; i = s->q[i].qnext)
                 if (key_less(s, i, best)) best = i;
             return best;
         }
@@ -146,8 +180,8 @@ static void q_init(edmd_t *s) {
     double sum = 0.0;
     int cnt = 0;
     for (int i = 0; i < s->n; i++)
-        if (isfinite(s->key[i])) {
-            sum += s->key[i] - s->t;
+        if (isfinite(s->q[i].key)) {
+            sum += s->q[i].key - s->t;
             cnt++;
         }
     /* one event per disk every mean(d): the total rate is n / mean(d) */
@@ -157,7 +191,7 @@ static void q_init(edmd_t *s) {
     s->qpops = 0;
     for (int b = 0; b <= s->nb; b++) s->bhead[b] = -1;
     for (int i = 0; i < s->n; i++) {
-        s->qb[i] = -1;
+        s->q[i].qb = -1;
         q_link(s, i);
     }
 }
@@ -176,11 +210,21 @@ static inline int cell_of(const edmd_t *s, double x, double y) {
 }
 
 static void cell_insert(edmd_t *s, int i, int c) {
-    s->cell[i] = c;
-    list_push(s->head, s->next, s->prev, c, i);
+    s->d[i].cell = c;
+    s->q[i].prev = -1;
+    s->d[i].next = s->head[c];
+    if (s->head[c] >= 0) s->q[s->head[c]].prev = i;
+    s->head[c] = i;
 }
 
-static void cell_remove(edmd_t *s, int i) { list_remove(s->head, s->next, s->prev, s->cell[i], i); }
+static void cell_remove(edmd_t *s, int i) {
+    int nx = s->d[i].next;
+    if (s->q[i].prev >= 0)
+        s->d[s->q[i].prev].next = nx;
+    else
+        s->head[s->d[i].cell] = nx;
+    if (nx >= 0) s->q[nx].prev = s->q[i].prev;
+}
 
 /* Wrap into the box only when outside it, so that wrapping is idempotent: a state written at a
  * checkpoint and read back is bit-identical to the synchronized state it came from. */
@@ -201,12 +245,12 @@ static inline double wrap_y(const edmd_t *s, double y) {
 /* free flight                                                                              */
 /* ---------------------------------------------------------------------------------------- */
 static inline void advance(edmd_t *s, int i, double t) {
-    double dt = t - s->tl[i];
+    double dt = t - s->d[i].tl;
     if (dt != 0.0) {
-        s->x[i] += (s->vx[i] + 0.5 * s->g * dt) * dt;
-        s->vx[i] += s->g * dt;
-        s->y[i] += s->vy[i] * dt;
-        s->tl[i] = t;
+        s->d[i].x += (s->d[i].vx + 0.5 * s->g * dt) * dt;
+        s->d[i].vx += s->g * dt;
+        s->d[i].y += s->d[i].vy * dt;
+        s->d[i].tl = t;
     }
 }
 
@@ -246,11 +290,11 @@ static inline double wrap_dy(const edmd_t *s, double dy) {
 /* contact time of the pair (i, j) from time s->t; both advanced to s->t (lazily, copies) */
 static double pair_time(const edmd_t *s, int i, int j) {
     double t = s->t;
-    double dti = t - s->tl[i], dtj = t - s->tl[j];
-    double xi = s->x[i] + (s->vx[i] + 0.5 * s->g * dti) * dti, yi = s->y[i] + s->vy[i] * dti;
-    double xj = s->x[j] + (s->vx[j] + 0.5 * s->g * dtj) * dtj, yj = s->y[j] + s->vy[j] * dtj;
+    double dti = t - s->d[i].tl, dtj = t - s->d[j].tl;
+    double xi = s->d[i].x + (s->d[i].vx + 0.5 * s->g * dti) * dti, yi = s->d[i].y + s->d[i].vy * dti;
+    double xj = s->d[j].x + (s->d[j].vx + 0.5 * s->g * dtj) * dtj, yj = s->d[j].y + s->d[j].vy * dtj;
     double dx = wrap_dx(s, xi - xj), dy = wrap_dy(s, yi - yj);
-    double dvx = (s->vx[i] + s->g * dti) - (s->vx[j] + s->g * dtj), dvy = s->vy[i] - s->vy[j];
+    double dvx = (s->d[i].vx + s->g * dti) - (s->d[j].vx + s->g * dtj), dvy = s->d[i].vy - s->d[j].vy;
     double b = dx * dvx + dy * dvy;
     if (b >= 0.0) return INFINITY; /* separating */
     double v2 = dvx * dvx + dvy * dvy;
@@ -343,8 +387,8 @@ static double quartic_first_root(double Dx, double Dy, double vx, double vy, dou
 
 /* time to the next cell crossing of disk i (advanced to s->t), and its direction */
 static double cell_time(const edmd_t *s, int i, int *dir) {
-    int c = s->cell[i], cx = c % s->nx, cy = c / s->nx;
-    double x = s->x[i], y = s->y[i], vx = s->vx[i], vy = s->vy[i];
+    int c = s->d[i].cell, cx = c % s->nx, cy = c / s->nx;
+    double x = s->d[i].x, y = s->d[i].y, vx = s->d[i].vx, vy = s->d[i].vy;
     double best = INFINITY, t;
     t = reach_up(vx, s->g, fmax((cx + 1) * s->cw - x, 0.0));
     if (t < best) {
@@ -374,10 +418,10 @@ static double cell_time(const edmd_t *s, int i, int *dir) {
 
 /* pair events of disk i with the disks of one cell */
 static inline void scan_cell(const edmd_t *s, int i, int cell, event_t *e) {
-    for (int j = s->head[cell]; j >= 0; j = s->next[j]) {
+    for (int j = s->head[cell]; j >= 0; j = s->d[j].next) {
         if (j == i) continue;
         double dt = pair_time(s, i, j);
-        if (s->t + dt < e->t) *e = (event_t){s->t + dt, EV_PAIR, j, s->count[j]};
+        if (s->t + dt < e->t) *e = (event_t){s->t + dt, EV_PAIR, j, s->d[j].count};
     }
 }
 
@@ -388,12 +432,12 @@ static inline int row_index(const edmd_t *s, int cy) {
 
 /* wall events of disk i: flat walls exactly; rough-wall disks up to time T ahead */
 static void scan_walls(const edmd_t *s, int i, double T, event_t *e) {
-    int c = s->cell[i], cx = c % s->nx, cy = c / s->nx;
+    int c = s->d[i].cell, cx = c % s->nx, cy = c / s->nx;
     if (s->walls == EDMD_WALL_BOUNCE) {
-        double half = 0.5 * s->H - 0.5, vy = s->vy[i];
+        double half = 0.5 * s->H - 0.5, vy = s->d[i].vy;
         double t = INFINITY;
-        if (vy > 0.0) t = (half - s->y[i]) / vy;
-        if (vy < 0.0) t = (-half - s->y[i]) / vy;
+        if (vy > 0.0) t = (half - s->d[i].y) / vy;
+        if (vy < 0.0) t = (-half - s->d[i].y) / vy;
         if (t < 0.0) t = 0.0;
         if (s->t + t < e->t) *e = (event_t){s->t + t, EV_BOUNCE, vy > 0.0 ? 1 : 0, 0};
         return;
@@ -402,30 +446,30 @@ static void scan_walls(const edmd_t *s, int i, double T, event_t *e) {
     if (e->t - s->t < T) T = e->t - s->t;
     double xlo = (cx - 1) * s->cw, xhi = (cx + 2) * s->cw;
     int k0 = (int)floor(xlo / s->sw - 0.5), k1 = (int)ceil(xhi / s->sw - 0.5);
-    double reachable = sqrt(s->vx[i] * s->vx[i] + s->vy[i] * s->vy[i]) * T + 0.5 * s->g * T * T;
+    double reachable = sqrt(s->d[i].vx * s->d[i].vx + s->d[i].vy * s->d[i].vy) * T + 0.5 * s->g * T * T;
     for (int side = 0; side < 2; side++) {
         if (s->ny > 1 && side != (cy == 0 ? 0 : 1)) continue; /* one wall row per side */
         double ywall = side ? 0.5 * s->H : -0.5 * s->H;
         for (int k = k0; k <= k1; k++) {
             int kk = ((k % s->nw) + s->nw) % s->nw;
-            double Dx = wrap_dx(s, s->x[i] - (kk + 0.5) * s->sw), Dy = s->y[i] - ywall;
+            double Dx = wrap_dx(s, s->d[i].x - (kk + 0.5) * s->sw), Dy = s->d[i].y - ywall;
             if (sqrt(Dx * Dx + Dy * Dy) - 1.0 > reachable) continue;
-            double t = quartic_first_root(Dx, Dy, s->vx[i], s->vy[i], s->g, T);
+            double t = quartic_first_root(Dx, Dy, s->d[i].vx, s->d[i].vy, s->g, T);
             if (s->t + t < e->t) *e = (event_t){s->t + t, EV_WALLDISK, kk + side * s->nw, 0};
         }
     }
 }
 
 static inline void set_key(edmd_t *s, int i) {
-    s->key[i] = (s->ev[i].t < s->tcross[i]) ? s->ev[i].t : s->tcross[i];
+    s->q[i].key = (s->q[i].ev.t < s->q[i].tcross) ? s->q[i].ev.t : s->q[i].tcross;
     queue_update(s, i);
 }
 
 static double next_crossing(edmd_t *s, int i) {
     int dir = -1;
     double tcell = cell_time(s, i, &dir);
-    s->tcross[i] = s->t + tcell;
-    s->dcross[i] = dir;
+    s->q[i].tcross = s->t + tcell;
+    s->q[i].dcross = dir;
     return tcell;
 }
 
@@ -434,33 +478,41 @@ static void predict(edmd_t *s, int i) {
     advance(s, i, s->t);
     event_t e = {INFINITY, EV_NONE, -1, 0};
     double tcell = next_crossing(s, i);
-    int c = s->cell[i], cx = c % s->nx, cy = c / s->nx;
+    int c = s->d[i].cell, cx = c % s->nx, cy = c / s->nx;
     int small = s->nx < 3 || s->ny < 3;
+    int cells[9], nc = 0;
     for (int oy = -1; oy <= 1; oy++) {
         int ry = row_index(s, cy + oy);
         if (ry < 0) continue;
         for (int ox = -1; ox <= 1; ox++) {
-            scan_cell(s, i, ry * s->nx + (cx + ox + s->nx) % s->nx, &e);
+            cells[nc++] = ry * s->nx + (cx + ox + s->nx) % s->nx;
             if (small && s->nx < 3 && ox == 0) break; /* do not visit a column twice */
         }
         if (small && s->ny < 3 && oy == 0 && s->walls == EDMD_WALL_PERIODIC) break;
     }
+    /* start every neighbour cell's first load at once: at large N each is a cache miss, and
+     * walking the lists one after the other would wait for them in series */
+    for (int k = 0; k < nc; k++) {
+        int j = s->head[cells[k]];
+        if (j >= 0) PREFETCH(&s->d[j]);
+    }
+    for (int k = 0; k < nc; k++) scan_cell(s, i, cells[k], &e);
     scan_walls(s, i, tcell, &e);
-    s->ev[i] = e;
+    s->q[i].ev = e;
     set_key(s, i);
 }
 
 /* after a cell crossing: keep the collision already predicted (still exact unless its partner
  * collided since), add the cells that just came into the 3x3 neighbourhood, and the walls */
 static void predict_after_crossing(edmd_t *s, int i, int dir) {
-    event_t e = s->ev[i];
+    event_t e = s->q[i].ev;
     if (s->nx < 3 || s->ny < 3 || e.type == EV_WALLDISK ||
-        (e.type == EV_PAIR && s->count[e.partner] != e.pcount)) {
+        (e.type == EV_PAIR && s->d[e.partner].count != e.pcount)) {
         predict(s, i);
         return;
     }
     double tcell = next_crossing(s, i);
-    int c = s->cell[i], cx = c % s->nx, cy = c / s->nx;
+    int c = s->d[i].cell, cx = c % s->nx, cy = c / s->nx;
     if (dir == DIR_XP || dir == DIR_XM) {
         int col = (cx + (dir == DIR_XP ? 1 : -1) + s->nx) % s->nx;
         for (int oy = -1; oy <= 1; oy++) {
@@ -473,7 +525,7 @@ static void predict_after_crossing(edmd_t *s, int i, int dir) {
             for (int ox = -1; ox <= 1; ox++) scan_cell(s, i, ry * s->nx + (cx + ox + s->nx) % s->nx, &e);
     }
     if (s->walls == EDMD_WALL_ROUGH) scan_walls(s, i, tcell, &e);
-    s->ev[i] = e;
+    s->q[i].ev = e;
     set_key(s, i);
 }
 
@@ -509,80 +561,80 @@ static void accumulate_collision(edmd_t *s, double yj, double dy, double dpx, do
 static void collide_pair(edmd_t *s, int i, int j) {
     advance(s, i, s->t);
     advance(s, j, s->t);
-    double dx = wrap_dx(s, s->x[i] - s->x[j]), dy = wrap_dy(s, s->y[i] - s->y[j]);
+    double dx = wrap_dx(s, s->d[i].x - s->d[j].x), dy = wrap_dy(s, s->d[i].y - s->d[j].y);
     double d = sqrt(dx * dx + dy * dy);
     double nx = dx / d, ny = dy / d;
-    double vn = (s->vx[i] - s->vx[j]) * nx + (s->vy[i] - s->vy[j]) * ny;
+    double vn = (s->d[i].vx - s->d[j].vx) * nx + (s->d[i].vy - s->d[j].vy) * ny;
     if (vn < 0.0) {
         double e = s->r;
-        if (e < 1.0 && (s->t - s->tcoll[i] < s->tc || s->t - s->tcoll[j] < s->tc)) {
+        if (e < 1.0 && (s->t - s->d[i].tcoll < s->tc || s->t - s->d[j].tcoll < s->tc)) {
             e = 1.0;
             s->st.tc_elastic += 1.0;
         }
         double dp = 0.5 * (1.0 + e) * vn; /* momentum given by j to i is -dp n (m = 1) */
-        s->vx[i] -= dp * nx;
-        s->vy[i] -= dp * ny;
-        s->vx[j] += dp * nx;
-        s->vy[j] += dp * ny;
+        s->d[i].vx -= dp * nx;
+        s->d[i].vy -= dp * ny;
+        s->d[j].vx += dp * nx;
+        s->d[j].vy += dp * ny;
         s->st.virial += -dp * d;                         /* r_ij . dp_i = d * (-dp) > 0 */
         s->st.dissipated += 0.25 * (1.0 - e * e) * vn * vn; /* (m_eff/2)(1 - e^2) vn^2 */
         if (s->nbin > 0)
-            accumulate_collision(s, s->y[j], dy, -dp * nx, -dp * ny,
+            accumulate_collision(s, s->d[j].y, dy, -dp * nx, -dp * ny,
                                  0.25 * (1.0 - e * e) * vn * vn, 1);
         s->st.pair_collisions += 1.0;
-        s->tcoll[i] = s->tcoll[j] = s->t;
+        s->d[i].tcoll = s->d[j].tcoll = s->t;
     }
-    s->count[i]++;
-    s->count[j]++;
+    s->d[i].count++;
+    s->d[j].count++;
 }
 
 static void collide_walldisk(edmd_t *s, int i, int k) {
     advance(s, i, s->t);
     int side = k >= s->nw;
     double xk = ((k % s->nw) + 0.5) * s->sw, yk = side ? 0.5 * s->H : -0.5 * s->H;
-    double dx = wrap_dx(s, s->x[i] - xk), dy = s->y[i] - yk;
+    double dx = wrap_dx(s, s->d[i].x - xk), dy = s->d[i].y - yk;
     double d = sqrt(dx * dx + dy * dy), nx = dx / d, ny = dy / d;
-    double vn = s->vx[i] * nx + s->vy[i] * ny;
+    double vn = s->d[i].vx * nx + s->d[i].vy * ny;
     if (vn < 0.0) {
-        s->vx[i] -= 2.0 * vn * nx;
-        s->vy[i] -= 2.0 * vn * ny;
+        s->d[i].vx -= 2.0 * vn * nx;
+        s->d[i].vy -= 2.0 * vn * ny;
         s->st.wall_collisions += 1.0;
         /* the momentum the wall takes crosses every height between the disk and the wall line */
         if (s->nbin > 0) accumulate_collision(s, yk, dy, -2.0 * vn * nx, -2.0 * vn * ny, 0.0, 0);
         s->st.wall_impulse += fabs(2.0 * vn * ny);
     }
-    s->count[i]++;
+    s->d[i].count++;
 }
 
 static void bounce(edmd_t *s, int i) {
     advance(s, i, s->t);
     if (s->nbin > 0) { /* the wall line is d/2 beyond the centre */
-        double yw = s->vy[i] > 0 ? 0.5 * s->H : -0.5 * s->H;
-        accumulate_collision(s, yw, s->y[i] - yw, -2.0 * s->vx[i], -2.0 * s->vy[i], 0.0, 0);
+        double yw = s->d[i].vy > 0 ? 0.5 * s->H : -0.5 * s->H;
+        accumulate_collision(s, yw, s->d[i].y - yw, -2.0 * s->d[i].vx, -2.0 * s->d[i].vy, 0.0, 0);
     }
     s->st.wall_collisions += 1.0;
-    s->st.wall_impulse += fabs(2.0 * s->vy[i]);
-    s->vx[i] = -s->vx[i];
-    s->vy[i] = -s->vy[i];
-    s->count[i]++;
+    s->st.wall_impulse += fabs(2.0 * s->d[i].vy);
+    s->d[i].vx = -s->d[i].vx;
+    s->d[i].vy = -s->d[i].vy;
+    s->d[i].count++;
 }
 
 static int cross_cell(edmd_t *s, int i, int dir) {
     advance(s, i, s->t);
-    int c = s->cell[i], cx = c % s->nx, cy = c / s->nx;
+    int c = s->d[i].cell, cx = c % s->nx, cy = c / s->nx;
     switch (dir) {
     case DIR_XP:
         cx++;
         if (cx == s->nx) {
             cx = 0;
-            s->x[i] -= s->L;
+            s->d[i].x -= s->L;
         }
         break;
     case DIR_XM:
         cx--;
         if (cx < 0) {
             cx = s->nx - 1;
-            s->x[i] += s->L;
+            s->d[i].x += s->L;
         }
         break;
     case DIR_YP:
@@ -590,7 +642,7 @@ static int cross_cell(edmd_t *s, int i, int dir) {
         if (cy == s->ny) {
             if (s->walls != EDMD_WALL_PERIODIC) return EDMD_ERR_ESCAPED;
             cy = 0;
-            s->y[i] -= s->H;
+            s->d[i].y -= s->H;
         }
         break;
     default:
@@ -598,7 +650,7 @@ static int cross_cell(edmd_t *s, int i, int dir) {
         if (cy < 0) {
             if (s->walls != EDMD_WALL_PERIODIC) return EDMD_ERR_ESCAPED;
             cy = s->ny - 1;
-            s->y[i] += s->H;
+            s->d[i].y += s->H;
         }
         break;
     }
@@ -613,23 +665,23 @@ int edmd_run(edmd_t *s, double t_stop, int64_t max_events) {
     while (max_events <= 0 || done < max_events) {
         int i = q_top(s);
         if (i < 0) break;
-        double t = s->key[i];
+        double t = s->q[i].key;
         if (!(t <= t_stop)) break;
         s->qpops++;
         if (t > s->t) s->t = t; /* never go back in time (round-off) */
         done++;
         s->st.events += 1.0;
-        if (s->tcross[i] <= s->ev[i].t) {
-            int dir = s->dcross[i];
+        if (s->q[i].tcross <= s->q[i].ev.t) {
+            int dir = s->q[i].dcross;
             int rc = cross_cell(s, i, dir);
             if (rc != EDMD_OK) return rc;
             predict_after_crossing(s, i, dir);
             continue;
         }
-        event_t e = s->ev[i];
+        event_t e = s->q[i].ev;
         switch (e.type) {
         case EV_PAIR:
-            if (s->count[e.partner] != e.pcount) {
+            if (s->d[e.partner].count != e.pcount) {
                 s->st.stale += 1.0;
                 predict(s, i);
                 break;
@@ -650,7 +702,7 @@ int edmd_run(edmd_t *s, double t_stop, int64_t max_events) {
             predict(s, i);
             break;
         }
-        if (!isfinite(s->vx[i]) || !isfinite(s->vy[i])) return EDMD_ERR_NAN;
+        if (!isfinite(s->d[i].vx) || !isfinite(s->d[i].vy)) return EDMD_ERR_NAN;
     }
     return (max_events > 0 && done >= max_events) ? EDMD_MAX_EVENTS : EDMD_OK;
 }
@@ -660,12 +712,12 @@ int edmd_run(edmd_t *s, double t_stop, int64_t max_events) {
 /* ---------------------------------------------------------------------------------------- */
 static void rebuild(edmd_t *s) {
     for (int c = 0; c < s->nx * s->ny; c++) s->head[c] = -1;
-    for (int i = 0; i < s->n; i++) cell_insert(s, i, cell_of(s, s->x[i], s->y[i]));
+    for (int i = 0; i < s->n; i++) cell_insert(s, i, cell_of(s, s->d[i].x, s->d[i].y));
     for (int i = 0; i < s->n; i++) {
-        s->ev[i] = (event_t){INFINITY, EV_NONE, -1, 0};
-        s->tcross[i] = s->key[i] = INFINITY;
-        s->dcross[i] = -1;
-        s->qb[i] = -1;
+        s->q[i].ev = (event_t){INFINITY, EV_NONE, -1, 0};
+        s->q[i].tcross = s->q[i].key = INFINITY;
+        s->q[i].dcross = -1;
+        s->q[i].qb = -1;
     }
     for (int b = 0; b <= s->nb; b++) s->bhead[b] = -1;
     s->qbase = s->t; /* provisional window; q_init sets the real one from the keys */
@@ -705,41 +757,26 @@ edmd_t *edmd_create(int n, double L, double H, int walls, double restitution, do
     s->nw = (int)ceil(L - 1e-9);
     s->sw = L / s->nw;
     size_t nd = (size_t)n;
-    s->x = malloc(nd * sizeof(double));
-    s->y = malloc(nd * sizeof(double));
-    s->vx = malloc(nd * sizeof(double));
-    s->vy = malloc(nd * sizeof(double));
-    s->tl = malloc(nd * sizeof(double));
-    s->tcoll = malloc(nd * sizeof(double));
-    s->count = calloc(nd, sizeof(uint64_t));
-    s->cell = malloc(nd * sizeof(int));
-    s->next = malloc(nd * sizeof(int));
-    s->prev = malloc(nd * sizeof(int));
-    s->ev = malloc(nd * sizeof(event_t));
-    s->tcross = malloc(nd * sizeof(double));
-    s->dcross = malloc(nd * sizeof(int));
-    s->key = malloc(nd * sizeof(double));
+    s->d = big_alloc(nd * sizeof(disk_t));
+    if (s->d) memset(s->d, 0, nd * sizeof(disk_t));
+    s->q = big_alloc(nd * sizeof(sched_t));
     s->nb = n > 16 ? n : 16;
-    s->bhead = malloc(((size_t)s->nb + 1) * sizeof(int));
-    s->qnext = malloc(nd * sizeof(int));
-    s->qprev = malloc(nd * sizeof(int));
-    s->qb = malloc(nd * sizeof(int));
-    s->head = malloc((size_t)s->nx * (size_t)s->ny * sizeof(int));
-    if (!s->x || !s->y || !s->vx || !s->vy || !s->tl || !s->tcoll || !s->count || !s->cell ||
-        !s->next || !s->prev || !s->ev || !s->tcross || !s->dcross || !s->key || !s->bhead || !s->qnext || !s->qprev || !s->qb || !s->head) {
+    s->bhead = big_alloc(((size_t)s->nb + 1) * sizeof(int));
+    s->head = big_alloc((size_t)s->nx * (size_t)s->ny * sizeof(int));
+    if (!s->d || !s->q || !s->bhead || !s->head) {
         edmd_destroy(s);
         *err = EDMD_ERR_ALLOC;
         return NULL;
     }
     for (int i = 0; i < n; i++) {
-        s->x[i] = wrap_x(s, pos[2 * i]);
-        s->y[i] = wrap_y(s, pos[2 * i + 1]);
-        s->vx[i] = vel[2 * i];
-        s->vy[i] = vel[2 * i + 1];
-        s->tl[i] = t0;
-        s->tcoll[i] = -INFINITY;
-        if (!isfinite(s->x[i]) || !isfinite(s->y[i]) || !isfinite(s->vx[i]) ||
-            !isfinite(s->vy[i]) || fabs(s->y[i]) > 0.5 * H) {
+        s->d[i].x = wrap_x(s, pos[2 * i]);
+        s->d[i].y = wrap_y(s, pos[2 * i + 1]);
+        s->d[i].vx = vel[2 * i];
+        s->d[i].vy = vel[2 * i + 1];
+        s->d[i].tl = t0;
+        s->d[i].tcoll = -INFINITY;
+        if (!isfinite(s->d[i].x) || !isfinite(s->d[i].y) || !isfinite(s->d[i].vx) ||
+            !isfinite(s->d[i].vy) || fabs(s->d[i].y) > 0.5 * H) {
             edmd_destroy(s);
             *err = EDMD_ERR_ARGS;
             return NULL;
@@ -758,24 +795,9 @@ edmd_t *edmd_create(int n, double L, double H, int walls, double restitution, do
 
 void edmd_destroy(edmd_t *s) {
     if (!s) return;
-    free(s->x);
-    free(s->y);
-    free(s->vx);
-    free(s->vy);
-    free(s->tl);
-    free(s->tcoll);
-    free(s->count);
-    free(s->cell);
-    free(s->next);
-    free(s->prev);
-    free(s->ev);
-    free(s->tcross);
-    free(s->dcross);
-    free(s->key);
+    free(s->d);
+    free(s->q);
     free(s->bhead);
-    free(s->qnext);
-    free(s->qprev);
-    free(s->qb);
     free(s->head);
     free(s->acc);
     free(s);
@@ -786,9 +808,9 @@ int edmd_count(const edmd_t *s) { return s->n; }
 
 void edmd_state(const edmd_t *s, double t, double *pos, double *vel) {
     for (int i = 0; i < s->n; i++) {
-        double dt = t - s->tl[i];
-        double x = s->x[i] + (s->vx[i] + 0.5 * s->g * dt) * dt;
-        double y = s->y[i] + s->vy[i] * dt;
+        double dt = t - s->d[i].tl;
+        double x = s->d[i].x + (s->d[i].vx + 0.5 * s->g * dt) * dt;
+        double y = s->d[i].y + s->d[i].vy * dt;
         x = wrap_x(s, x);
         y = wrap_y(s, y);
         if (pos) {
@@ -796,8 +818,8 @@ void edmd_state(const edmd_t *s, double t, double *pos, double *vel) {
             pos[2 * i + 1] = y;
         }
         if (vel) {
-            vel[2 * i] = s->vx[i] + s->g * dt;
-            vel[2 * i + 1] = s->vy[i];
+            vel[2 * i] = s->d[i].vx + s->g * dt;
+            vel[2 * i + 1] = s->d[i].vy;
         }
     }
 }
@@ -807,19 +829,19 @@ int edmd_synchronize(edmd_t *s, double t) {
     s->t = t;
     for (int i = 0; i < s->n; i++) {
         advance(s, i, t);
-        s->x[i] = wrap_x(s, s->x[i]); /* as edmd_state and edmd_create do */
-        s->y[i] = wrap_y(s, s->y[i]);
+        s->d[i].x = wrap_x(s, s->d[i].x); /* as edmd_state and edmd_create do */
+        s->d[i].y = wrap_y(s, s->d[i].y);
     }
     rebuild(s);
     return EDMD_OK;
 }
 
 void edmd_get_last_collision(const edmd_t *s, double *t_last) {
-    memcpy(t_last, s->tcoll, (size_t)s->n * sizeof(double));
+    for (int i = 0; i < s->n; i++) t_last[i] = s->d[i].tcoll;
 }
 
 void edmd_set_last_collision(edmd_t *s, const double *t_last) {
-    memcpy(s->tcoll, t_last, (size_t)s->n * sizeof(double));
+    for (int i = 0; i < s->n; i++) s->d[i].tcoll = t_last[i];
 }
 
 void edmd_get_stats(const edmd_t *s, edmd_stats_t *out) { *out = s->st; }
@@ -856,7 +878,7 @@ double edmd_min_gap(const edmd_t *s, double t) {
             if (ry < 0) continue;
             for (int ox = -1; ox <= 1; ox++) {
                 int nx_ = (cx + ox + s->nx) % s->nx;
-                for (int j = s->head[ry * s->nx + nx_]; j >= 0; j = s->next[j]) {
+                for (int j = s->head[ry * s->nx + nx_]; j >= 0; j = s->d[j].next) {
                     if (j <= i) continue;
                     double dx = wrap_dx(s, p[2 * i] - p[2 * j]);
                     double dy = wrap_dy(s, p[2 * i + 1] - p[2 * j + 1]);
