@@ -69,5 +69,7 @@ accuracy:
   lammps_overlap: [0.08, 0.04, 0.02, 0.01]
   lammps_dt_factor: [20.0, 50.0, 100.0]
   lammps_t_end: 200.0
+  hydro_tol: [1.0e-2, 1.0e-3, 1.0e-4, 1.0e-5, 1.0e-6, 1.0e-7]   # against a solve at 1e-9
+  hydro_max_nodes: [60, 100, 300, 1000, 20000]                # mesh cap at hydro.tol
   bins: [5, 10, 20, 40]
   kernel_width: [0.5, 1.0, 2.0, 4.0]

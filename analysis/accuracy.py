@@ -21,7 +21,8 @@ from plugflow.io import atomic_path
 from .coarse import Profiles, plug_widths
 from .io import read_profiles
 
-TARGETS = (0.2, 0.1, 0.05, 0.02)  # relative error targets of the table
+TARGETS = (0.2, 0.1, 0.05, 0.02, 1e-3, 1e-5)  # relative error targets of the table (the last
+# two only the solver reaches)
 
 
 def errors(p: Profiles, ref: Profiles, H_fill: float) -> dict:
@@ -64,6 +65,7 @@ def figures(rows: list[dict], path) -> None:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    import matplotlib.ticker
 
     knobs = sorted({r["knob"] for r in rows})
     ncol = min(3, len(knobs))
@@ -75,15 +77,29 @@ def figures(rows: list[dict], path) -> None:
         for key, mk, lab in (("error", "o-", "max rms (n, u, T)"),
                              ("plug_width_error", "s--", "plug width / H"),
                              ("flow_rate_relative", "^:", "flow rate")):
-            ax.loglog(c, [max(r[key], 1e-5) for r in rs], mk, ms=4, label=lab)
+            # an error of exactly 0 (e.g. the same plug width to the bin) has no place on a
+            # log axis and is left out
+            ax.loglog(c, [r[key] if r[key] > 0 else np.nan for r in rs], mk, ms=4, label=lab)
         for r, cc in zip(rs, c, strict=True):
-            ax.annotate(f"{r['value']:g}", (cc, max(r["error"], 1e-5)), fontsize=6,
+            ax.annotate(f"{r['value']:g}", (cc, max(r["error"], 1e-10)), fontsize=6,
                         textcoords="offset points", xytext=(3, 3))
             if r.get("default"):
-                ax.plot(cc, max(r["error"], 1e-5), "r*", ms=12, zorder=5)
+                ax.plot(cc, max(r["error"], 1e-10), "r*", ms=12, zorder=5)
         nz = np.nanmedian([r["noise"] for r in rs])
         if np.isfinite(nz) and nz > 0:
-            ax.axhspan(1e-5, 2 * nz, color="0.85", zorder=0, label="2x statistical noise")
+            lo = min([r[k] for r in rs for k in ("error", "plug_width_error",
+                                                  "flow_rate_relative")
+                      if np.isfinite(r[k]) and r[k] > 0] + [2 * nz]) / 3
+            ax.axhspan(lo, 2 * nz, color="0.85", zorder=0, label="2x statistical noise")
+        ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+        lo_c, hi_c = min(c), max(c)
+        if hi_c < 10 * lo_c:  # at least a decade, so that a labelled tick shows
+            mid = math.sqrt(lo_c * hi_c)
+            ax.set_xlim(mid / 3.3, mid * 3.3)
+        failed = [r for r in rs if not math.isfinite(r["error"])]
+        if failed:
+            ax.text(0.02, 0.02, "failed: " + ", ".join(f"{r['value']:g}" for r in failed),
+                    transform=ax.transAxes, fontsize=7, color="C3")
         ax.set_title(knob, fontsize=9)
         ax.set_xlabel("cost (CPU s)")
         ax.set_ylabel("relative error vs reference")

@@ -7,6 +7,7 @@ estimates with errors), ``x_dependence_chi2``, ``x_dependent``, ``asymmetry``, `
 from __future__ import annotations
 
 import json
+import math
 import sys
 import time
 from pathlib import Path
@@ -160,6 +161,10 @@ def cmd_accuracy(args) -> int:
                      "profiles": prof, "cost": float(cost)})
     H_fill = json.loads(Path(args.scene).read_text())["hydro"]["H"]
     rows = collect(runs, args.reference, H_fill)
+    for path in args.hydro_rows or []:
+        # solver knobs, measured against a tight-tolerance solve (plugflow hydro accuracy)
+        rows += [{k: (math.nan if v is None else v) for k, v in r.items()}
+                 for r in json.loads(Path(path).read_text())["rows"]]
     write_report(rows, args.out_json, args.out_png, args.out_md)
     print(recommendations(rows))
     return 0
@@ -229,6 +234,8 @@ def register_cli(sub) -> None:
                    metavar=("KNOB", "VALUE", "DEFAULT", "PROFILES", "COST"),
                    help="one run: knob name, value, 1 if default, profiles.h5, and the file "
                         "holding its cost (run_summary.json or profiles.h5)")
+    a.add_argument("--hydro-rows", action="append",
+                   help="rows of `plugflow hydro accuracy` (solver knobs) to add")
     a.add_argument("--out-json", required=True)
     a.add_argument("--out-png", required=True)
     a.add_argument("--out-md", required=True)

@@ -234,7 +234,8 @@ def solve(R: float, f: float, closure="enskog", gap: float = 0.0, tol: float = D
     state is found the list holds one entry with status ``no_solution`` and the reason: for
     f >= n_eta there is no one-phase state and the plug branch, which this solver traces from
     the phase border, does not exist (plug states there are not computed); above the end of
-    the branch the plug centre has reached close packing.
+    the branch the plug centre has reached close packing. If the phase border itself cannot be
+    computed (e.g. ``max_nodes`` too small), the one entry has status ``failed``.
 
     >>> [s.phases for s in solve(300.0, 0.5)]
     [1]
@@ -247,8 +248,14 @@ def solve(R: float, f: float, closure="enskog", gap: float = 0.0, tol: float = D
                       "from the phase border, which does not exist here)")
         b.R = R
         return [b]
-    R_c = b.R if b.converged else float("nan")
-    if b.converged and R <= R_c:
+    if not b.converged:
+        # without R_c(f) the states cannot be told apart: report the failure, not "no state"
+        b.status = "failed"
+        b.message = f"the phase border R_c(f = {f:g}) could not be computed: {b.message}"
+        b.R = R
+        return [b]
+    R_c = b.R
+    if R <= R_c:
         s = one_phase(R, f, c, tol, max_nodes, gap=gap)
         if not s.converged and R > 0.5 * R_c:
             # near the border the continuation from the border solution is the better start

@@ -118,6 +118,21 @@ def cmd_scene(args) -> int:
     return 0 if sols and not any(s.status == "failed" for s in sols) else 1
 
 
+def cmd_accuracy(args) -> int:
+    """Solver knobs (tolerance, mesh cap) of one scene against a tight-tolerance reference."""
+    from .accuracy import MAX_NODES, TOLS, study
+
+    with open(args.scene) as fh:
+        hp = json.load(fh)["hydro"]
+    rows = study(hp["R"], hp["f"], args.closure, args.gap, tols=args.tols or TOLS,
+                 max_nodes=args.max_nodes or MAX_NODES, default_tol=args.tol,
+                 ref_tol=args.ref_tol, progress=lambda m: print(m, file=sys.stderr, flush=True))
+    write_json(args.out, _clean({"rows": rows}))
+    if args.json:
+        _print(_clean({"rows": rows}))
+    return 0
+
+
 def register_cli(sub) -> None:
     h = sub.add_parser("hydro", help="steady hydrodynamics: solve, border, branch")
     hs = h.add_subparsers(dest="hydro_command", metavar="HYDRO_COMMAND", required=True)
@@ -162,3 +177,15 @@ def register_cli(sub) -> None:
     c.add_argument("--gap", type=float, default=0.0)
     common(c)
     c.set_defaults(func=cmd_scene)
+
+    a = hs.add_parser("accuracy", help="solve_bvp tolerance and mesh cap: error against CPU time")
+    a.add_argument("scene", help="scene.json written by `plugflow scene`")
+    a.add_argument("--out", required=True, help="JSON with one row per setting")
+    a.add_argument("--gap", type=float, default=0.0)
+    a.add_argument("--tols", type=float, nargs="+", help="tolerances to test")
+    a.add_argument("--max-nodes", dest="max_nodes", type=int, nargs="+",
+                   help="mesh caps to test (at the default tolerance --tol)")
+    a.add_argument("--ref-tol", dest="ref_tol", type=float, default=1e-9,
+                   help="tolerance of the reference solve")
+    common(a)
+    a.set_defaults(func=cmd_accuracy)

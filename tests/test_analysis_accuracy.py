@@ -38,6 +38,7 @@ def test_recommendation_is_cheapest_setting_meeting_target():
     table = recommendations(rows)
     line = [ln for ln in table.splitlines() if ln.startswith("| k ")][0]
     cells = [c.strip() for c in line.strip("|").split("|")]
-    assert cells[1:] == ["2 (2 s)", "2 (2 s)", "3 (4 s)", "3 (4 s)"]  # targets 0.2 .. 0.02
+    # targets 0.2, 0.1, 0.05, 0.02, 1e-3, 1e-5: none of these settings reaches the last two
+    assert cells[1:] == ["2 (2 s)", "2 (2 s)", "3 (4 s)", "3 (4 s)", "-", "-"]
     rows.append({"knob": "j", "value": 1, "cost": 1.0, "error": 0.5})
-    assert "| j | - | - | - | - |" in recommendations(rows)
+    assert "| j | - | - | - | - | - | - |" in recommendations(rows)

@@ -131,8 +131,30 @@ rule accuracy_profiles:
         "{PLUGFLOW} profiles {input} --out {output} {params.args} --symmetrize > {log} 2>&1"
 
 
+rule accuracy_hydro:
+    input:
+        f"{ACC_DIR}/scene.json",
+    output:
+        f"{ACC_DIR}/hydro_knobs.json",
+    params:
+        closure=config["closure"],
+        gap=config["hydro"]["gap"],
+        tol=config["hydro"]["tol"],
+        tols=" ".join(str(t) for t in ACC["hydro_tol"]),
+        nodes=" ".join(str(m) for m in ACC["hydro_max_nodes"]),
+    resources:
+        **res("hydro_scene"),
+    log:
+        f"{ACC_DIR}/logs/hydro_knobs.log",
+    shell:
+        "{PLUGFLOW} hydro accuracy {input} --out {output} --closure {params.closure} "
+        "--gap {params.gap} --tol {params.tol} --tols {params.tols} "
+        "--max-nodes {params.nodes} > {log} 2>&1"
+
+
 rule accuracy_collect:
     input:
+        hydro=f"{ACC_DIR}/hydro_knobs.json",
         ref=f"{ACC_DIR}/ref~edmd/profiles_default.h5",
         scene=f"{ACC_DIR}/scene.json",
         runs=[f"{ACC_DIR}/{d}/profiles_default.h5" for _, _, _, d in ACC_RUNS],
@@ -164,4 +186,5 @@ rule accuracy_collect:
         f"{ACC_DIR}/logs/collect.log",
     shell:
         "{PLUGFLOW} accuracy --reference {input.ref} --scene {input.scene} {params.runs} "
+        "--hydro-rows {input.hydro} "
         "--out-json {output.json} --out-png {output.png} --out-md {output.md} > {log} 2>&1"

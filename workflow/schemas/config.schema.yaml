@@ -206,6 +206,17 @@ properties:
         default: [1.0e-5, 1.0e-4, 1.0e-3]
         items: {type: number, minimum: 0, description: "TC time, >= 0"}
         description: "TC-model times to test"
+      hydro_tol:
+        type: array
+        default: [1.0e-2, 1.0e-3, 1.0e-4, 1.0e-5, 1.0e-6, 1.0e-7]
+        items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1,
+                description: "solve_bvp tolerance, (0, 1)"}
+        description: "solve_bvp tolerances to test (against a solve at 1e-9)"
+      hydro_max_nodes:
+        type: array
+        default: [60, 100, 300, 1000, 20000]
+        items: {type: integer, minimum: 10, description: "solve_bvp mesh cap, >= 10"}
+        description: "solve_bvp mesh caps to test, at hydro.tol"
       edmd_tc_t_end: {type: number, exclusiveMinimum: 0, default: 400.0,
                       description: "run length of the tc runs, > 0"}
       lammps_overlap:
