@@ -45,6 +45,11 @@ lammps:
   threads: 1              # OpenMP threads per rank
   start: random           # random | hydro (start from the hydro profile)
 
+closures:
+  fit: true               # fit a closure to the EDMD measurements, test it on the plug widths
+  box: [0.1, 0.3, 0.5, 0.6, 0.65, 0.7]   # periodic boxes added to the fit (area fractions)
+  box_N: 1000
+
 # Per-rule resources for cluster runs (`--workflow-profile workflow/profiles/slurm`, README);
 # runtime in minutes, mem_mb in MB. LAMMPS jobs ask for lammps.ranks tasks of lammps.threads cpus.
 resources:

@@ -12,7 +12,7 @@ import sys
 import time
 from pathlib import Path
 
-from plugflow.io import write_json
+from plugflow.io import atomic_path, write_json
 from plugflow.scene import filled_width
 
 #: chi^2 per cell of the density's variation along x, against its noise, above which a scene
@@ -175,7 +175,6 @@ def cmd_closures(args) -> int:
 
     m = measure(args.trajectory, t_start=args.t_start)
     v = verdict(m)
-    from plugflow.io import atomic_path
 
     box = None
     if args.box:
@@ -190,6 +189,45 @@ def cmd_closures(args) -> int:
     if args.json:
         json.dump({"verdict": v, "t_window": m["t_window"], "blocks": m["blocks"]}, sys.stdout,
                   indent=2)
+        sys.stdout.write("\n")
+    return 0
+
+
+def cmd_closure_fit(args) -> int:
+    """Fit the closure to closure measurements, and test it on the MD scenes' plug widths."""
+    from . import closure_fit as cf
+
+    try:
+        channel = cf.load_measurements(args.measurements)
+    except ValueError as exc:
+        print(f"plugflow closure-fit: {exc}", file=sys.stderr)
+        return 2
+    box = None
+    if args.box:
+        from .closures import box_measurements
+
+        print(f"boxes at area fractions {args.box} ...", file=sys.stderr, flush=True)
+        box = box_measurements(args.box, N=args.box_N, r=channel[0]["r"] if channel else 0.9)
+    data = cf.fit(channel, box, sources=[str(p) for p in args.measurements])
+    if not any(data["params"].values()):
+        print("plugflow closure-fit: too few usable points to fit anything", file=sys.stderr)
+        return 1
+    cf.write(data, args.out)
+    dev = cf.deviations(data, channel, box, args.out)
+    compares = [json.loads(Path(p).read_text()) for p in args.compare or []]
+    print(f"plug widths of {len(compares)} MD scene(s) with enskog, gzb, fitted ...",
+          file=sys.stderr, flush=True)
+    rows = cf.plug_widths(compares, args.out)
+    data.update(deviations=dev, plug_widths=rows)
+    cf.write(data, args.out)
+    if args.plot:
+        cf.plot(data, channel, args.plot, args.out)
+    if args.table:
+        with atomic_path(args.table) as tmp:
+            tmp.write_text(cf.table(rows, dev))
+    if args.json:
+        json.dump({"params": data["params"], "deviations": dev, "plug_widths": rows},
+                  sys.stdout, indent=2, default=float)
         sys.stdout.write("\n")
     return 0
 
@@ -252,6 +290,21 @@ def register_cli(sub) -> None:
                          "fractions (the run's restitution)")
     cl.add_argument("--box-N", dest="box_N", type=int, default=2000)
     cl.set_defaults(func=cmd_closures)
+
+    cf = sub.add_parser("closure-fit",
+                        help="fit a closure to `plugflow closures` measurements; test it")
+    cf.add_argument("measurements", nargs="+", help="closures.json files of steady EDMD runs")
+    cf.add_argument("--out", required=True,
+                    help="fitted-closure JSON (load with --closure fitted:PATH)")
+    cf.add_argument("--box", type=float, nargs="*",
+                    help="add periodic-box measurements at these area fractions")
+    cf.add_argument("--box-N", dest="box_N", type=int, default=1000)
+    cf.add_argument("--compare", nargs="*",
+                    help="compare.json of MD scenes: their plug widths against each closure")
+    cf.add_argument("--plot", help="PNG: the fitted points against enskog, gzb and the fit")
+    cf.add_argument("--table", help="Markdown: deviations and plug widths")
+    cf.add_argument("--json", action="store_true")
+    cf.set_defaults(func=cmd_closure_fit)
 
     s = sub.add_parser("summary", help="table of every compared run (HTML)")
     s.add_argument("compare", nargs="+", help="comparison JSON files")

@@ -108,6 +108,16 @@ def measure(path, t_start: float | None = None, blocks: int = 8) -> dict:
     du_err = np.gradient(np.sqrt(np.sum((arr["u"] - mean["u"]) ** 2, axis=0) / (nbk - 1)
                                  / nbk), ys)
     out["F_eta"] = np.where(np.abs(du) > 3 * np.abs(du_err) + 1e-12, out["F_eta"], np.nan)
+    # errors of the scaled functions from the block errors of what they are made of (the
+    # weight is known exactly up to the density's error, which is far smaller than these)
+    rel_T = err["T"] / np.maximum(T, 1e-300)
+    out["Z_err"] = np.abs(out["Z"]) * np.sqrt((out["p_err"] / np.maximum(np.abs(syy), 1e-300))
+                                              ** 2 + rel_T**2 + (err["n"] / n) ** 2)
+    out["G_err"] = np.abs(out["G"]) * np.sqrt(
+        (err["gam"] / np.maximum(np.abs(mean["gam"]), 1e-300)) ** 2 + (1.5 * rel_T) ** 2
+        + (2 * err["n"] / n) ** 2)
+    out["F_eta_err"] = np.abs(out["F_eta"]) * np.sqrt(
+        (du_err / np.maximum(np.abs(du), 1e-300)) ** 2 + (0.5 * rel_T) ** 2)
     return out
 
 
@@ -148,7 +158,9 @@ def plot(m: dict, path, box: dict | None = None) -> None:
     for ax, key, lab in zip(axs, ("Z", "G", "F_eta"), ("Z = p/(nT)", "G = Gamma/Gamma0",
                                                        "F_eta = eta/eta0"), strict=True):
         if m is not None:
-            ax.semilogy(m["n"], m[key], "o", ms=4, color="C3", label="EDMD channel")
+            ax.errorbar(m["n"], m[key], yerr=m.get(key + "_err"), fmt="o", ms=4, color="C3",
+                        elinewidth=0.8, label="EDMD channel (block errors)")
+            ax.set_yscale("log")
         if box is not None and key in box:
             ax.errorbar(box["n"], box[key], yerr=box.get(key + "_err"), fmt="s", ms=5,
                         color="k", mfc="white", label="EDMD periodic box")

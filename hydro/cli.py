@@ -17,6 +17,19 @@ from .closures import available
 from .solver import DEFAULT_TOL
 
 
+def _closure_arg(name: str) -> str:
+    """Check a closure name (or fitted:PATH) at parse time; the commands take the string."""
+    import argparse
+
+    from .closures import get
+
+    try:
+        get(name)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+    return name
+
+
 def _print(data):
     json.dump(data, sys.stdout, indent=2, default=float, allow_nan=True)
     sys.stdout.write("\n")
@@ -138,7 +151,8 @@ def register_cli(sub) -> None:
     hs = h.add_subparsers(dest="hydro_command", metavar="HYDRO_COMMAND", required=True)
 
     def common(p):
-        p.add_argument("--closure", default="enskog", choices=available())
+        p.add_argument("--closure", default="enskog", type=_closure_arg,
+                       help=f"{' | '.join(available())} | fitted:PATH (plugflow closure-fit)")
         p.add_argument("--tol", type=float, default=DEFAULT_TOL,
                        help="solve_bvp tolerance (see the tolerance study in hydro/README.md)")
         p.add_argument("--json", action="store_true", help="print JSON")

@@ -171,6 +171,73 @@ class GZB(Closure):
         return 1 / self.Lf(n)
 
 
+class Fitted(Enskog):
+    """``enskog`` with corrections measured in the event-driven MD (``plugflow closure-fit``).
+
+    Each measured function X of Z - 1 (the collisional part, 2 nu chi), G and F_eta_base is
+    ``enskog``'s times exp(a nu^k), with a fitted and k chosen, per function, from the file's
+    parameters; a function the file does not correct (F_k: the heat conductivity is not
+    measured) is ``enskog``'s. The corrections go to 1 as nu -> 0, so the dilute limits are
+    exact, and they are smooth. The shared divergence of eta at n_eta (D) is kept: the solver's
+    plug is the region n >= n_eta (MODEL.md), whatever the MD's viscosity does there.
+
+    Load one with ``get("fitted:PATH")`` (the ``--closure`` option of ``plugflow hydro``).
+    """
+
+    name = "fitted"
+    CORRECTED = ("Z", "G", "F_eta")
+
+    def __init__(self, params: dict, source: str = ""):
+        super().__init__()
+        for key, p in params.items():
+            if key not in self.CORRECTED:
+                raise ValueError(f"fitted closure {source}: unknown function {key!r}; "
+                                 f"the fit corrects {', '.join(self.CORRECTED)}")
+            if p is not None and not (math.isfinite(p["a"]) and p["k"] > 0):
+                raise ValueError(f"fitted closure {source}: bad parameters for {key}: {p}")
+        self.params = params
+        self.source = source
+        self.description = f"enskog x exp(a nu^k) fitted to EDMD measurements ({source})"
+
+    def correction(self, key: str, n):
+        p = self.params.get(key)
+        nu = NU_MAX * np.asarray(n, dtype=float)
+        return np.ones_like(nu) if p is None else np.exp(p["a"] * nu ** p["k"])
+
+    def Z(self, n):
+        return 1 + (super().Z(n) - 1) * self.correction("Z", n)
+
+    dZ = Closure.dZ  # the correction has no exact derivative here; a central difference
+
+    def F_eta_base(self, n):
+        return super().F_eta_base(n) * self.correction("F_eta", n)
+
+    def G(self, n):
+        return super().G(n) * self.correction("G", n)
+
+
+def load_fitted(path) -> Fitted:
+    """The closure fitted by ``plugflow closure-fit`` and stored in the JSON file ``path``."""
+    import json
+    from pathlib import Path
+
+    path = Path(path)
+    if not path.is_file():
+        raise ValueError(f"fitted closure file {path} does not exist "
+                         "(write it with `plugflow closure-fit`)")
+    data = json.loads(path.read_text())
+    if data.get("closure") != "fitted" or "params" not in data:
+        raise ValueError(f"{path} is not a fitted-closure file (no 'closure: fitted', 'params')")
+    params = {k: (None if v is None else {"a": float(v["a"]), "k": float(v["k"])})
+              for k, v in data["params"].items()}
+    c = Fitted(params, source=str(path))
+    n = np.linspace(1e-4, 0.999, 2000)
+    if np.any(np.diff(c.h(n)) <= 0):
+        raise ValueError(f"fitted closure {path}: n Z(n) is not increasing, so the pressure "
+                         "does not fix the density; the fit is unusable")
+    return c
+
+
 _REGISTRY: dict[str, Closure] = {}
 
 
@@ -183,11 +250,14 @@ def get(name: str | Closure) -> Closure:
     """The closure called ``name`` (or ``name`` itself if it already is one)."""
     if isinstance(name, Closure):
         return name
+    if isinstance(name, str) and name.startswith("fitted:"):
+        return load_fitted(name[len("fitted:"):])
     try:
         return _REGISTRY[name]
     except KeyError:
         raise ValueError(
-            f"unknown closure {name!r}; available: {', '.join(sorted(_REGISTRY))}"
+            f"unknown closure {name!r}; available: {', '.join(sorted(_REGISTRY))}, "
+            "or fitted:PATH (a file written by `plugflow closure-fit`)"
         ) from None
 
 

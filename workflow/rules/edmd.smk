@@ -11,6 +11,8 @@ def md_targets():
     out = expand("results/{scene}/{engine}/compare.json", scene=SCENES, engine=md_engines())
     if ENGINES["edmd"]:
         out += expand("results/{scene}/edmd/closures.json", scene=SCENES)
+        if config["closures"]["fit"]:
+            out.append("results/closures/fitted.json")
     if md_engines():
         out.append("results/summary.html")
         if ENGINES["hydro"]:
@@ -202,3 +204,28 @@ rule edmd_closures:
         "results/" + SCENE + "/logs/edmd_closures.log",
     shell:
         "{PLUGFLOW} closures {input} --out {output.json} --plot {output.png} --json > {log} 2>&1"
+
+
+rule closure_fit:
+    input:
+        meas=expand("results/{scene}/edmd/closures.json", scene=SCENES),
+        cmp=expand("results/{scene}/edmd/compare.json", scene=SCENES),
+    output:
+        json="results/closures/fitted.json",
+        md="results/closures/fitted.md",
+        png=report(
+            "results/closures/fitted.png",
+            caption="../report/closure_fit.rst",
+            category="Closures",
+        ),
+    params:
+        box=" ".join(str(x) for x in config["closures"]["box"]),
+        box_N=config["closures"]["box_N"],
+    resources:
+        **res("closure_fit"),
+    log:
+        "results/closures/logs/fit.log",
+    shell:
+        "{PLUGFLOW} closure-fit {input.meas} --compare {input.cmp} --box {params.box} "
+        "--box-N {params.box_N} --out {output.json} --table {output.md} --plot {output.png} "
+        "--json > {log} 2>&1"

@@ -158,6 +158,22 @@ properties:
         description: "densities f at which the bifurcation diagram w(R) is traced, each in (0, 1)"
         items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1,
                 description: "density f, allowed range (0, 1)"}
+  closures:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: the closure fitted to the EDMD measurements (needs engines.edmd)
+    properties:
+      fit: {type: boolean, default: true,
+            description: "fit a closure and test it on the scenes' plug widths (true/false)"}
+      box:
+        type: array
+        default: [0.1, 0.3, 0.5, 0.6, 0.65, 0.7]
+        items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.78,
+                description: "area fraction of a periodic box, (0, 0.78)"}
+        description: "periodic boxes added to the fit (area fractions)"
+      box_N: {type: integer, minimum: 100, default: 1000,
+              description: "disks per periodic box, >= 100"}
   resources:
     type: object
     default: {}
@@ -166,7 +182,7 @@ properties:
       entries named after rules; locally only threads matter
     propertyNames:
       enum: [default, scene, hydro_scene, hydro_border, hydro_branch, edmd_scene, edmd_run,
-             lammps_run, profiles, compare, summary, md_figures, edmd_closures]
+             lammps_run, profiles, compare, summary, md_figures, edmd_closures, closure_fit]
     additionalProperties:
       type: object
       additionalProperties: false

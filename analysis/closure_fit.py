@@ -1,0 +1,246 @@
+"""A closure fitted to the EDMD measurements, and the plug widths it predicts.
+
+The measurements of :mod:`analysis.closures` (per slab of steady channel runs, with block
+errors; and homogeneous periodic boxes) are fitted, function by function, with the form of
+:class:`hydro.closures.Fitted`: ``enskog``'s Z - 1, G and F_eta_base times exp(a nu^k). For each
+function the fit is a weighted linear least-squares problem in log space,
+
+    log(X_measured / X_enskog) = a nu^k,   weights 1 / (relative error)^2,
+
+solved for a at each k of ``KS``; the k with the smallest chi^2 is kept. The error of a is the
+least-squares one, inflated by sqrt(chi^2/dof) where that exceeds 1 (the form does not capture
+everything the data resolve, and saying so beats a too-small error bar). F_k is not measured and
+stays ``enskog``'s; the file says so.
+
+Which points enter: bulk slabs (more than ``bulk_margin`` d from the walls, where the local
+closures do not describe the wall layering), finite positive values, n < 0.99; F_eta only where
+the shear rate is resolved and n < n_eta (the solver's fluid). Boxes: Z (error: ``BOX_Z_ERROR``)
+and G (its own error).
+
+The verdict compares enskog, gzb and the fit on the same points (the fit on the data it was
+fitted to: its deviation is a floor, not an independent test); the plug-width table solves the
+hydrodynamics of each MD scene with each closure and sets the widths beside the MD's.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from plugflow.io import atomic_path
+from plugflow.scene import N_ETA, NU_MAX
+
+KS = (1.0, 2.0, 3.0, 4.0, 6.0, 8.0)  # exponents tried for each correction exp(a nu^k)
+BOX_Z_ERROR = 0.01  # relative: the box virial Z matches Henderson's EOS to ~1 % (EDMD tests)
+
+
+def _points(channel: list[dict], box: dict | None, bulk_margin: float = 3.0) -> dict:
+    """(n, X, X_err, source) per function, from the channel slabs and the boxes."""
+    pts = {k: [] for k in ("Z", "G", "F_eta")}
+    for m in channel:
+        y = np.asarray(m["y"], float)
+        H = y[-1] - y[0] + (y[1] - y[0])
+        bulk = np.abs(y) < H / 2 - bulk_margin
+        n = np.asarray(m["n"], float)
+        for key in pts:
+            x = np.asarray(m[key], float)
+            e = np.asarray(m.get(key + "_err", np.full_like(x, np.nan)), float)
+            ok = bulk & np.isfinite(x) & (x > 0) & np.isfinite(e) & (e > 0) & (n < 0.99)
+            if key == "F_eta":
+                ok &= n < N_ETA
+            pts[key] += [(float(a), float(b), float(c), "channel")
+                         for a, b, c in zip(n[ok], x[ok], e[ok], strict=True)]
+    if box is not None:
+        for i, n in enumerate(box["n"]):
+            pts["Z"].append((float(n), float(box["Z"][i]), BOX_Z_ERROR * float(box["Z"][i]),
+                             "box"))
+            if np.isfinite(box["G"][i]) and box["G_err"][i] > 0:
+                pts["G"].append((float(n), float(box["G"][i]), float(box["G_err"][i]), "box"))
+    return pts
+
+
+def _target(key: str, n, x, e):
+    """log(measured / enskog) and its error, for the part the correction multiplies."""
+    from hydro.closures import get
+
+    ens = get("enskog")
+    if key == "Z":  # the correction multiplies the collisional part Z - 1
+        base, meas = ens.Z(n) - 1, x - 1
+    elif key == "G":
+        base, meas = ens.G(n), x
+    else:  # the measured F_eta includes D; the correction multiplies F_eta_base
+        base, meas = ens.F_eta(n), x
+    ok = meas > 0
+    return ok, np.log(np.where(ok, meas, 1.0) / base), e / np.where(ok, meas, 1.0)
+
+
+def fit_function(key: str, points: list, ks=KS) -> dict | None:
+    """The correction exp(a nu^k) of one function; None without enough points."""
+    if len(points) < 3:
+        return None
+    n, x, e, src = (np.array(v) for v in zip(*points, strict=True))
+    ok, y, s = _target(key, n, x, e)
+    n, y, s, src = n[ok], y[ok], s[ok], src[ok]
+    if len(n) < 3:
+        return None
+    w = 1.0 / s**2
+    nu = NU_MAX * n
+    best = None
+    for k in ks:
+        xk = nu**k
+        a = float(np.sum(w * xk * y) / np.sum(w * xk * xk))
+        chi2 = float(np.sum(w * (y - a * xk) ** 2))
+        if best is None or chi2 < best["chi2"]:
+            best = {"a": a, "k": float(k), "chi2": chi2,
+                    "a_err_stat": float(1.0 / math.sqrt(np.sum(w * xk * xk)))}
+    dof = max(len(n) - 1, 1)
+    chi2_dof = best["chi2"] / dof
+    chi2_0 = float(np.sum(w * y**2)) / len(n)  # enskog itself (a = 0)
+    return {"a": best["a"], "k": best["k"],
+            "a_err": best["a_err_stat"] * max(1.0, math.sqrt(chi2_dof)),
+            "chi2_dof": chi2_dof, "chi2_dof_enskog": chi2_0, "points": int(len(n)),
+            "points_by_source": {str(u): int(np.sum(src == u)) for u in np.unique(src)},
+            "n_range": [float(n.min()), float(n.max())]}
+
+
+def fit(channel: list[dict], box: dict | None = None, bulk_margin: float = 3.0,
+        sources: list[str] | None = None) -> dict:
+    """The fitted-closure file's content (see :func:`hydro.closures.load_fitted`)."""
+    pts = _points(channel, box, bulk_margin)
+    params = {key: fit_function(key, pts[key]) for key in pts}
+    return {
+        "closure": "fitted",
+        "form": "X = X_enskog * exp(a nu^k) for X = Z - 1, G, F_eta_base; F_k = enskog's "
+                "(heat conductivity not measured); D(n) kept (eta diverges at n_eta)",
+        "params": params,
+        "not_measured": ["F_k"],
+        "bulk_margin": bulk_margin,
+        "box_Z_relative_error": BOX_Z_ERROR,
+        "sources": sources or [],
+        "box": box,
+    }
+
+
+def deviations(data: dict, channel: list[dict], box: dict | None, path: str) -> dict:
+    """rms log-deviation of each closure from the fitted points, per function."""
+    from hydro.closures import get
+
+    pts = _points(channel, box, data["bulk_margin"])
+    out = {}
+    for name in ("enskog", "gzb", "fitted"):
+        c = get(f"fitted:{path}") if name == "fitted" else get(name)
+        row = {}
+        for key, p in pts.items():
+            if len(p) < 2:
+                row[key] = None
+                continue
+            n = np.array([q[0] for q in p])
+            x = np.array([q[1] for q in p])
+            model = c.Z(n) if key == "Z" else c.G(n) if key == "G" else c.F_eta(n)
+            row[key] = float(np.sqrt(np.mean(np.log(x / model) ** 2)))
+        out[name] = row
+    return out
+
+
+def plug_widths(compares: list[dict], fitted_path: str, tol: float = 1e-5) -> list[dict]:
+    """Per MD scene: the MD plug width and R_c(f), plug width of each closure (units of H)."""
+    from hydro.branch import solve
+    from hydro.solver import border_point
+
+    rows = []
+    for d in compares:
+        hp = d["scene"]["hydro"]
+        pw = d["md"]["plug_width"]
+        row = {"engine": d["engine"], "f": hp["f"], "R": hp["R"], "r": d["scene"]["r"],
+               "N": d["scene"]["N"], "w_md": pw["area_fraction"] / hp["H"],
+               "w_md_err": pw["area_fraction_err"] / hp["H"]}
+        for name in ("enskog", "gzb", "fitted"):
+            c = f"fitted:{fitted_path}" if name == "fitted" else name
+            b = border_point(hp["f"], c, tol)
+            row[f"R_c_{name}"] = b.R if b.converged else None
+            sols = [s for s in solve(hp["R"], hp["f"], c, 0.0, tol) if s.converged]
+            row[f"w_{name}"] = [s.plug_width for s in sols] if sols else None
+        rows.append(row)
+    return rows
+
+
+def table(rows: list[dict], dev: dict) -> str:
+    """Markdown: the verdict per function, then the plug widths per scene."""
+    lines = ["| rms log-deviation | Z | G | F_eta |", "|---|---|---|---|"]
+    for name, r in dev.items():
+        lab = name + (" (fitted to these points)" if name == "fitted" else "")
+        lines.append(f"| {lab} | " + " | ".join("-" if r[k] is None else f"{r[k]:.3f}"
+                                               for k in ("Z", "G", "F_eta")) + " |")
+    lines += ["", "| scene | R | w MD | w enskog | w gzb | w fitted | R_c enskog | R_c gzb | "
+              "R_c fitted |", "|---|---|---|---|---|---|---|---|---|"]
+
+    def ws(v):
+        return "-" if not v else ", ".join(f"{x:.3f}" for x in v)
+
+    def rc(v):
+        return "-" if v is None else f"{v:.4g}"
+
+    for r in rows:
+        lines.append(f"| {r['engine']} r={r['r']:g} f={r['f']:.3g} N={r['N']} | {r['R']:.4g} | "
+                     f"{r['w_md']:.3f} +- {r['w_md_err']:.3f} | {ws(r['w_enskog'])} | "
+                     f"{ws(r['w_gzb'])} | {ws(r['w_fitted'])} | {rc(r['R_c_enskog'])} | "
+                     f"{rc(r['R_c_gzb'])} | {rc(r['R_c_fitted'])} |")
+    lines += ["", "w: plug width over the filled width H (MD: area fraction >= 0.71); "
+              "several values: several steady states."]
+    return "\n".join(lines) + "\n"
+
+
+def plot(data: dict, channel: list[dict], path: str, fitted_path: str) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from hydro.closures import get
+
+    pts = _points(channel, data.get("box"), data["bulk_margin"])
+    fig, axs = plt.subplots(1, 3, figsize=(12, 3.8))
+    nn = np.linspace(0.01, 0.97, 300)
+    curves = {"enskog": get("enskog"), "gzb": get("gzb"), "fitted": get(f"fitted:{fitted_path}")}
+    for ax, key, lab in zip(axs, ("Z", "G", "F_eta"),
+                            ("Z = p/(nT)", "G = Gamma/Gamma0", "F_eta = eta/eta0"), strict=True):
+        for src, fmt, col in (("channel", "o", "C3"), ("box", "s", "k")):
+            p = [q for q in pts[key] if q[3] == src]
+            if p:
+                n, x, e, _ = zip(*p, strict=True)
+                ax.errorbar(n, x, yerr=e, fmt=fmt, ms=3.5, color=col, mfc="white",
+                            elinewidth=0.7, label=f"EDMD {src} (fitted points)")
+        for (name, c), ls in zip(curves.items(), ("-", "--", "-"), strict=True):
+            y = c.Z(nn) if key == "Z" else c.G(nn) if key == "G" else c.F_eta(nn)
+            ax.semilogy(nn, y, ls, lw=2.2 if name == "fitted" else 1.2,
+                        color={"enskog": "C0", "gzb": "C1", "fitted": "C2"}[name], label=name)
+        par = data["params"].get(key)
+        if par:
+            ax.set_title(f"{key}: a = {par['a']:.3g} +- {par['a_err']:.2g}, k = {par['k']:g}, "
+                         f"chi2/dof {par['chi2_dof']:.2g}", fontsize=8)
+        ax.axvline(N_ETA, color="0.6", lw=0.8, ls=":")
+        ax.set_xlabel("$n/n_{max}$")
+        ax.set_ylabel(lab)
+        ax.set_xlim(0, 1)
+    axs[0].legend(fontsize=6)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def write(data: dict, path) -> None:
+    with atomic_path(path) as tmp:
+        tmp.write_text(json.dumps(data, indent=1, default=float, allow_nan=False) + "\n")
+
+
+def load_measurements(paths) -> list[dict]:
+    out = []
+    for p in paths:
+        p = Path(p)
+        if not p.is_file():
+            raise ValueError(f"closure measurement {p} does not exist")
+        out.append(json.loads(p.read_text()))
+    return out

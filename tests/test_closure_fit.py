@@ -1,0 +1,114 @@
+"""The fitted closure: the fit recovers known corrections, keeps the dilute limits, loads into the
+hydro solver, and reduces to enskog when nothing is corrected."""
+
+import json
+
+import numpy as np
+import pytest
+
+from analysis import closure_fit as cf
+from hydro.closures import Fitted, get, load_fitted
+from hydro.solver import border_point
+from plugflow.scene import N_ETA
+
+TRUE = {"Z": {"a": -0.6, "k": 4.0}, "G": {"a": 0.3, "k": 2.0}, "F_eta": {"a": -1.2, "k": 2.0}}
+
+
+def synthetic_channel(params, noise=0.02, seed=0, nslab=60):
+    """A channel measurement in the format of analysis.closures.measure, drawn from a known
+    closure with `noise` relative Gaussian errors."""
+    rng = np.random.default_rng(seed)
+    c = Fitted(params, source="synthetic")
+    y = np.linspace(-30, 30, nslab)
+    n = np.linspace(0.05, 0.95, nslab)
+    m = {"y": y.tolist(), "n": n.tolist(), "r": 0.9}
+    for key, fun in (("Z", c.Z), ("G", c.G), ("F_eta", c.F_eta)):
+        x = fun(n)
+        m[key] = (x * (1 + noise * rng.standard_normal(nslab))).tolist()
+        m[key + "_err"] = (noise * x).tolist()
+    return m
+
+
+def write_fit(tmp_path, params):
+    p = tmp_path / "fitted.json"
+    p.write_text(json.dumps({"closure": "fitted", "params": params}))
+    return p
+
+
+def test_fit_recovers_known_corrections():
+    data = cf.fit([synthetic_channel(TRUE)], bulk_margin=1.0)
+    for key, true in TRUE.items():
+        got = data["params"][key]
+        assert got["k"] == true["k"]
+        # 3 standard errors: a fails this by chance in 0.3 % of seeds; the seed is fixed
+        assert abs(got["a"] - true["a"]) < 3 * got["a_err"], (key, got)
+        # chi^2/dof near 1 when the form is right and the errors are the true ones
+        assert 0.6 < got["chi2_dof"] < 1.5
+        assert got["chi2_dof_enskog"] > 5 * got["chi2_dof"]  # enskog itself is rejected
+    assert data["not_measured"] == ["F_k"]
+
+
+def test_only_fluid_viscosity_points_are_fitted():
+    data = cf.fit([synthetic_channel(TRUE)], bulk_margin=1.0)
+    assert data["params"]["F_eta"]["n_range"][1] < N_ETA  # the solver's fluid only
+    assert data["params"]["Z"]["n_range"][1] > N_ETA
+
+
+def test_dilute_limits_are_exact(tmp_path):
+    c = load_fitted(write_fit(tmp_path, TRUE))
+    e = get("enskog")
+    n = np.array([1e-9])
+    for f in ("Z", "G", "F_eta", "F_k"):
+        assert getattr(c, f)(n)[0] == pytest.approx(1.0, abs=1e-8), f
+    nn = np.linspace(0.05, 0.95, 7)
+    assert np.array_equal(c.F_k(nn), e.F_k(nn))  # not measured: enskog's
+    assert float(c.fluidity(N_ETA)) == pytest.approx(0.0, abs=1e-12)  # plug at n_eta kept
+
+
+def test_uncorrected_fit_is_enskog(tmp_path):
+    zero = {k: {"a": 0.0, "k": 2.0} for k in TRUE}
+    p = write_fit(tmp_path, zero)
+    b_fit = border_point(0.5, f"fitted:{p}")
+    b_ens = border_point(0.5, "enskog")
+    assert b_fit.converged and b_ens.converged
+    # the same functions up to the central-difference dZ: R_c to the solver tolerance 1e-5
+    assert b_fit.R == pytest.approx(b_ens.R, rel=1e-4)
+
+
+def test_lower_viscosity_raises_the_border(tmp_path):
+    # the shear stress is fixed by the weight (sigma = eta u'), so viscous heating sigma^2/eta
+    # grows as eta falls: a hotter, less dense centre needs more dissipation (larger R) to
+    # reach n_eta, so R_c must rise when F_eta is lowered
+    p = write_fit(tmp_path, {"F_eta": {"a": -1.0, "k": 2.0}})
+    b = border_point(0.5, f"fitted:{p}")
+    # measured: +3.4 % for this correction; 1 % is far above the solver tolerance (1e-5)
+    assert b.converged and b.R > 1.01 * border_point(0.5, "enskog").R
+
+
+def test_bad_files_named(tmp_path):
+    with pytest.raises(ValueError, match="does not exist"):
+        get(f"fitted:{tmp_path / 'missing.json'}")
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps({"closure": "enskog"}))
+    with pytest.raises(ValueError, match="not a fitted-closure file"):
+        load_fitted(bad)
+    with pytest.raises(ValueError, match="not increasing"):
+        load_fitted(write_fit(tmp_path, {"Z": {"a": -20.0, "k": 4.0}}))  # Z collapses
+    with pytest.raises(ValueError, match="unknown function"):
+        load_fitted(write_fit(tmp_path, {"F_k": {"a": 0.1, "k": 1.0}}))
+
+
+def test_cli_fit_then_hydro_with_it(cli, tmp_path):
+    meas = tmp_path / "closures.json"
+    meas.write_text(json.dumps(synthetic_channel(TRUE)))
+    out = tmp_path / "fit.json"
+    p = cli("closure-fit", meas, "--out", out, "--table", tmp_path / "fit.md", "--json")
+    assert p.returncode == 0, p.stderr
+    data = json.loads(out.read_text())
+    assert set(data["params"]) == {"Z", "G", "F_eta"}
+    assert {"enskog", "gzb", "fitted"} == set(data["deviations"])
+    q = cli("hydro", "border", "--f", "0.5", "--closure", f"fitted:{out}", "--json")
+    assert q.returncode == 0, q.stderr
+    assert json.loads(q.stdout)["R_c"][0] > 0
+    r = cli("hydro", "border", "--f", "0.5", "--closure", "fitted:/nonexistent.json")
+    assert r.returncode == 2 and "does not exist" in r.stderr
