@@ -2,15 +2,15 @@
 
 The measurements of :mod:`analysis.closures` (per slab of steady channel runs, with block
 errors; and homogeneous periodic boxes) are fitted, function by function, with the form of
-:class:`hydro.closures.Fitted`: ``enskog``'s Z - 1, G and F_eta_base times exp(a nu^k). For each
-function the fit is a weighted linear least-squares problem in log space,
+:class:`hydro.closures.Fitted`: ``enskog``'s Z - 1, G, F_eta_base and F_k times exp(a nu^k).
+For each function the fit is a weighted linear least-squares problem in log space,
 
     log(X_measured / X_enskog) = a nu^k,   weights 1 / (relative error)^2,
 
 solved for a at each k of ``KS``; the k with the smallest chi^2 is kept. The error of a is the
 least-squares one, inflated by sqrt(chi^2/dof) where that exceeds 1 (the form does not capture
-everything the data resolve, and saying so beats a too-small error bar). F_k is not measured and
-stays ``enskog``'s; the file says so.
+everything the data resolve, and saying so beats a too-small error bar). A function with fewer
+than 3 usable points stays ``enskog``'s; the file lists it under ``not_measured``.
 
 Which points enter: bulk slabs (more than ``bulk_margin`` d from the walls, where the local
 closures do not describe the wall layering), finite positive values, n < 0.99; F_eta only where
@@ -39,13 +39,15 @@ BOX_Z_ERROR = 0.01  # relative: the box virial Z matches Henderson's EOS to ~1 %
 
 def _points(channel: list[dict], box: dict | None, bulk_margin: float = 3.0) -> dict:
     """(n, X, X_err, source) per function, from the channel slabs and the boxes."""
-    pts = {k: [] for k in ("Z", "G", "F_eta")}
+    pts = {k: [] for k in ("Z", "G", "F_eta", "F_k")}
     for m in channel:
         y = np.asarray(m["y"], float)
         H = y[-1] - y[0] + (y[1] - y[0])
         bulk = np.abs(y) < H / 2 - bulk_margin
         n = np.asarray(m["n"], float)
         for key in pts:
+            if key not in m:  # measurements written before F_k was measured
+                continue
             x = np.asarray(m[key], float)
             e = np.asarray(m.get(key + "_err", np.full_like(x, np.nan)), float)
             ok = bulk & np.isfinite(x) & (x > 0) & np.isfinite(e) & (e > 0) & (n < 0.99)
@@ -71,6 +73,8 @@ def _target(key: str, n, x, e):
         base, meas = ens.Z(n) - 1, x - 1
     elif key == "G":
         base, meas = ens.G(n), x
+    elif key == "F_k":
+        base, meas = ens.F_k(n), x
     else:  # the measured F_eta includes D; the correction multiplies F_eta_base
         base, meas = ens.F_eta(n), x
     ok = meas > 0
@@ -113,10 +117,10 @@ def fit(channel: list[dict], box: dict | None = None, bulk_margin: float = 3.0,
     params = {key: fit_function(key, pts[key]) for key in pts}
     return {
         "closure": "fitted",
-        "form": "X = X_enskog * exp(a nu^k) for X = Z - 1, G, F_eta_base; F_k = enskog's "
-                "(heat conductivity not measured); D(n) kept (eta diverges at n_eta)",
+        "form": "X = X_enskog * exp(a nu^k) for X = Z - 1, G, F_eta_base, F_k; a function "
+                "without enough points stays enskog's; D(n) kept (eta diverges at n_eta)",
         "params": params,
-        "not_measured": ["F_k"],
+        "not_measured": [k for k, v in params.items() if v is None],
         "bulk_margin": bulk_margin,
         "box_Z_relative_error": BOX_Z_ERROR,
         "sources": sources or [],
@@ -139,7 +143,7 @@ def deviations(data: dict, channel: list[dict], box: dict | None, path: str) -> 
                 continue
             n = np.array([q[0] for q in p])
             x = np.array([q[1] for q in p])
-            model = c.Z(n) if key == "Z" else c.G(n) if key == "G" else c.F_eta(n)
+            model = getattr(c, key)(n)
             row[key] = float(np.sqrt(np.mean(np.log(x / model) ** 2)))
         out[name] = row
     return out
@@ -169,11 +173,11 @@ def plug_widths(compares: list[dict], fitted_path: str, tol: float = 1e-5) -> li
 
 def table(rows: list[dict], dev: dict) -> str:
     """Markdown: the verdict per function, then the plug widths per scene."""
-    lines = ["| rms log-deviation | Z | G | F_eta |", "|---|---|---|---|"]
+    lines = ["| rms log-deviation | Z | G | F_eta | F_k |", "|---|---|---|---|---|"]
     for name, r in dev.items():
         lab = name + (" (fitted to these points)" if name == "fitted" else "")
         lines.append(f"| {lab} | " + " | ".join("-" if r[k] is None else f"{r[k]:.3f}"
-                                               for k in ("Z", "G", "F_eta")) + " |")
+                                               for k in ("Z", "G", "F_eta", "F_k")) + " |")
     lines += ["", "| scene | R | w MD | w enskog | w gzb | w fitted | R_c enskog | R_c gzb | "
               "R_c fitted |", "|---|---|---|---|---|---|---|---|---|"]
 
@@ -202,11 +206,12 @@ def plot(data: dict, channel: list[dict], path: str, fitted_path: str) -> None:
     from hydro.closures import get
 
     pts = _points(channel, data.get("box"), data["bulk_margin"])
-    fig, axs = plt.subplots(1, 3, figsize=(12, 3.8))
+    fig, axs = plt.subplots(1, 4, figsize=(15, 3.8))
     nn = np.linspace(0.01, 0.97, 300)
     curves = {"enskog": get("enskog"), "gzb": get("gzb"), "fitted": get(f"fitted:{fitted_path}")}
-    for ax, key, lab in zip(axs, ("Z", "G", "F_eta"),
-                            ("Z = p/(nT)", "G = Gamma/Gamma0", "F_eta = eta/eta0"), strict=True):
+    for ax, key, lab in zip(axs, ("Z", "G", "F_eta", "F_k"),
+                            ("Z = p/(nT)", "G = Gamma/Gamma0", "F_eta = eta/eta0",
+                             "F_k = kappa/kappa0"), strict=True):
         for src, fmt, col in (("channel", "o", "C3"), ("box", "s", "k")):
             p = [q for q in pts[key] if q[3] == src]
             if p:
@@ -214,8 +219,8 @@ def plot(data: dict, channel: list[dict], path: str, fitted_path: str) -> None:
                 ax.errorbar(n, x, yerr=e, fmt=fmt, ms=3.5, color=col, mfc="white",
                             elinewidth=0.7, label=f"EDMD {src} (fitted points)")
         for (name, c), ls in zip(curves.items(), ("-", "--", "-"), strict=True):
-            y = c.Z(nn) if key == "Z" else c.G(nn) if key == "G" else c.F_eta(nn)
-            ax.semilogy(nn, y, ls, lw=2.2 if name == "fitted" else 1.2,
+            x = nn[nn < N_ETA] if key == "F_eta" else nn  # F_eta diverges at n_eta
+            ax.semilogy(x, getattr(c, key)(x), ls, lw=2.2 if name == "fitted" else 1.2,
                         color={"enskog": "C0", "gzb": "C1", "fitted": "C2"}[name], label=name)
         par = data["params"].get(key)
         if par:

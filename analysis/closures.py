@@ -15,10 +15,12 @@ Gamma0 = sqrt(pi)(1 - r^2) n^2 T^{3/2}):
 * sigma_xy is known exactly from the x-momentum balance (the weight of the disks between the
   centre and y) and compared with the measured one; eta = sigma_xy / |du/dy|,
   F_eta = eta / eta0;
-* G = Gamma / Gamma0.
+* G = Gamma / Gamma0;
+* kappa from the energy balance (kappa T')' = Gamma - eta u'^2: the heat flux J = kappa T' is
+  the integral of dissipation minus viscous heating from the centre (where J = 0), and
+  F_k = kappa / kappa0 with kappa0 = 2 sqrt(T/pi).
 
-Densities are reported relative to close packing, as the closures take them. The heat
-conductivity is not measured here.
+Densities are reported relative to close packing, as the closures take them.
 """
 
 from __future__ import annotations
@@ -29,9 +31,9 @@ import math
 import h5py
 import numpy as np
 
-from .trajectory import open_trajectory
+from plugflow.scene import N_ETA, N_MAX
 
-N_MAX = 2 / math.sqrt(3)
+from .trajectory import open_trajectory
 
 
 def measure(path, t_start: float | None = None, blocks: int = 8) -> dict:
@@ -118,7 +120,39 @@ def measure(path, t_start: float | None = None, blocks: int = 8) -> dict:
         + (2 * err["n"] / n) ** 2)
     out["F_eta_err"] = np.abs(out["F_eta"]) * np.sqrt(
         (du_err / np.maximum(np.abs(du), 1e-300)) ** 2 + (0.5 * rel_T) ** 2)
+    out.update(_heat_conductivity(arr, ys, weight, h, T))
     return out
+
+
+def _centre_cumulative(src, ys, h):
+    """int_0^y src dy' at the slab centres (midpoint rule from the left wall, minus y = 0)."""
+    c = np.cumsum(src * h, axis=-1) - 0.5 * src * h
+    c0 = np.array([np.interp(0.0, ys, row) for row in np.atleast_2d(c)])
+    return c - (c0[:, None] if c.ndim == 2 else c0[0])
+
+
+def _heat_conductivity(arr, ys, weight, h, T) -> dict:
+    """kappa from the energy balance (kappa T')' = Gamma - eta u'^2 of the steady channel.
+
+    The heat flux J = kappa T' vanishes at the centre by symmetry, so J(y) is the integral from
+    0 to y of the dissipation minus the viscous heating, the latter |sigma_xy u'| with sigma_xy
+    the weight the slab carries (exact). Per block: J and T'; their block means and errors give
+    kappa = J / T' and F_k = kappa / kappa0, kappa0 = 2 sqrt(T/pi). Slabs where T' is not
+    resolved (within 3 errors of 0: the centre) or kappa <= 0 are NaN.
+    """
+    nbk = arr["u"].shape[0]
+    du_b = np.gradient(arr["u"], ys, axis=1)
+    dT_b = np.gradient(arr["T"], ys, axis=1)
+    J_b = _centre_cumulative(arr["gam"] - np.abs(weight[None, :] * du_b), ys, h)
+    J, J_err = J_b.mean(0), J_b.std(0, ddof=1) / math.sqrt(nbk)
+    dT, dT_err = dT_b.mean(0), dT_b.std(0, ddof=1) / math.sqrt(nbk)
+    kappa = J / np.where(dT == 0, np.nan, dT)
+    ok = (np.abs(dT) > 3 * dT_err) & (kappa > 0)
+    F_k = np.where(ok, kappa / (2 * np.sqrt(T / math.pi)), np.nan)
+    F_k_err = np.abs(F_k) * np.sqrt((J_err / np.maximum(np.abs(J), 1e-300)) ** 2
+                                    + (dT_err / np.maximum(np.abs(dT), 1e-300)) ** 2)
+    return {"heat_flux": J, "heat_flux_err": J_err, "dT_dy": dT, "dT_dy_err": dT_err,
+            "kappa": np.where(ok, kappa, np.nan), "F_k": F_k, "F_k_err": F_k_err}
 
 
 def verdict(m: dict, bulk_margin: float = 3.0) -> dict:
@@ -132,8 +166,10 @@ def verdict(m: dict, bulk_margin: float = 3.0) -> dict:
         c = get(name)
         n = np.clip(m["n"], 1e-6, 0.999)
         row = {}
-        for key, fun in (("Z", c.Z), ("G", c.G), ("F_eta", c.F_eta)):
-            meas = m[key]
+        for key, fun in (("Z", c.Z), ("G", c.G), ("F_eta", c.F_eta), ("F_k", c.F_k)):
+            if key not in m:
+                continue
+            meas = np.asarray(m[key], dtype=float)
             ok = bulk & np.isfinite(meas) & (meas > 0) & (n < 0.99)
             if key == "F_eta":
                 ok &= n < 0.78  # diverges at n_eta
@@ -153,21 +189,21 @@ def plot(m: dict, path, box: dict | None = None) -> None:
 
     from hydro.closures import available, get
 
-    fig, axs = plt.subplots(1, 3, figsize=(12, 3.6))
+    fig, axs = plt.subplots(1, 4, figsize=(15, 3.6))
     nn = np.linspace(0.01, 0.97, 300)
-    for ax, key, lab in zip(axs, ("Z", "G", "F_eta"), ("Z = p/(nT)", "G = Gamma/Gamma0",
-                                                       "F_eta = eta/eta0"), strict=True):
-        if m is not None:
+    for ax, key, lab in zip(axs, ("Z", "G", "F_eta", "F_k"),
+                            ("Z = p/(nT)", "G = Gamma/Gamma0", "F_eta = eta/eta0",
+                             "F_k = kappa/kappa0"), strict=True):
+        if m is not None and key in m:
             ax.errorbar(m["n"], m[key], yerr=m.get(key + "_err"), fmt="o", ms=4, color="C3",
                         elinewidth=0.8, label="EDMD channel (block errors)")
-            ax.set_yscale("log")
         if box is not None and key in box:
             ax.errorbar(box["n"], box[key], yerr=box.get(key + "_err"), fmt="s", ms=5,
                         color="k", mfc="white", label="EDMD periodic box")
         for i, name in enumerate(available()):
-            ax.semilogy(nn, get(name).F_eta(nn) if key == "F_eta" else
-                        (get(name).Z(nn) if key == "Z" else get(name).G(nn)),
-                        "-", color=f"C{i}", label=name)
+            x = nn[nn < N_ETA] if key == "F_eta" else nn  # F_eta diverges at n_eta
+            ax.plot(x, getattr(get(name), key)(x), "-", color=f"C{i}", label=name)
+        ax.set_yscale("log")
         ax.set_xlabel("$n/n_{max}$")
         ax.set_ylabel(lab)
         ax.set_xlim(0, 1)

@@ -174,18 +174,18 @@ class GZB(Closure):
 class Fitted(Enskog):
     """``enskog`` with corrections measured in the event-driven MD (``plugflow closure-fit``).
 
-    Each measured function X of Z - 1 (the collisional part, 2 nu chi), G and F_eta_base is
-    ``enskog``'s times exp(a nu^k), with a fitted and k chosen, per function, from the file's
-    parameters; a function the file does not correct (F_k: the heat conductivity is not
-    measured) is ``enskog``'s. The corrections go to 1 as nu -> 0, so the dilute limits are
-    exact, and they are smooth. The shared divergence of eta at n_eta (D) is kept: the solver's
-    plug is the region n >= n_eta (MODEL.md), whatever the MD's viscosity does there.
+    Each measured function X of Z - 1 (the collisional part, 2 nu chi), G, F_eta_base and
+    F_k is ``enskog``'s times exp(a nu^k), with a fitted and k chosen, per function, from
+    the file's parameters; a function the file does not correct is ``enskog``'s. The
+    corrections go to 1 as nu -> 0, so the dilute limits are exact, and they are smooth. The
+    shared divergence of eta at n_eta (D) is kept: the solver's plug is the region n >=
+    n_eta (MODEL.md), whatever the MD's viscosity does there.
 
     Load one with ``get("fitted:PATH")`` (the ``--closure`` option of ``plugflow hydro``).
     """
 
     name = "fitted"
-    CORRECTED = ("Z", "G", "F_eta")
+    CORRECTED = ("Z", "G", "F_eta", "F_k")
 
     def __init__(self, params: dict, source: str = ""):
         super().__init__()
@@ -214,6 +214,9 @@ class Fitted(Enskog):
 
     def G(self, n):
         return super().G(n) * self.correction("G", n)
+
+    def F_k(self, n):
+        return super().F_k(n) * self.correction("F_k", n)
 
 
 def load_fitted(path) -> Fitted:

@@ -66,3 +66,23 @@ def test_homogeneous_boxes_against_enskog():
     n = np.array(b["n"])
     np.testing.assert_allclose(b["Z"], c.Z(n), rtol=0.01)
     assert np.all(np.abs(np.array(b["G"]) - c.G(n)) < 3 * np.array(b["G_err"]) + 0.02 * c.G(n))
+
+
+def test_heat_conductivity_from_the_energy_balance(measured):
+    _, m = measured
+    from hydro.closures import get
+
+    H = m["y"][-1] - m["y"][0] + (m["y"][1] - m["y"][0])
+    bulk = np.abs(m["y"]) < H / 2 - 3.0
+    # the heat flux integrates a symmetric source from the centre: antisymmetric in y, to
+    # 3 block errors (both halves are measured independently)
+    J, Je = m["heat_flux"], m["heat_flux_err"]
+    assert np.all(np.abs(J + J[::-1]) < 3 * np.hypot(Je, Je[::-1]) + 1e-9)
+    fluid = bulk & (m["n"] < 0.75)
+    Fk = m["F_k"][fluid]
+    assert np.count_nonzero(np.isfinite(Fk)) >= 0.8 * np.count_nonzero(fluid)
+    # Enskog's kappa of elastic disks: at r = 0.9 the inelastic corrections and the
+    # density-gradient heat flux the model leaves out are 10-30 %; measured 0.84-1.2 here
+    ratio = Fk / get("enskog").F_k(m["n"][fluid])
+    ok = np.isfinite(ratio)
+    assert np.all((ratio[ok] > 0.7) & (ratio[ok] < 1.4))

@@ -11,7 +11,8 @@ from hydro.closures import Fitted, get, load_fitted
 from hydro.solver import border_point
 from plugflow.scene import N_ETA
 
-TRUE = {"Z": {"a": -0.6, "k": 4.0}, "G": {"a": 0.3, "k": 2.0}, "F_eta": {"a": -1.2, "k": 2.0}}
+TRUE = {"Z": {"a": -0.6, "k": 4.0}, "G": {"a": 0.3, "k": 2.0}, "F_eta": {"a": -1.2, "k": 2.0},
+        "F_k": {"a": 0.8, "k": 3.0}}
 
 
 def synthetic_channel(params, noise=0.02, seed=0, nslab=60):
@@ -22,7 +23,7 @@ def synthetic_channel(params, noise=0.02, seed=0, nslab=60):
     y = np.linspace(-30, 30, nslab)
     n = np.linspace(0.05, 0.95, nslab)
     m = {"y": y.tolist(), "n": n.tolist(), "r": 0.9}
-    for key, fun in (("Z", c.Z), ("G", c.G), ("F_eta", c.F_eta)):
+    for key, fun in (("Z", c.Z), ("G", c.G), ("F_eta", c.F_eta), ("F_k", c.F_k)):
         x = fun(n)
         m[key] = (x * (1 + noise * rng.standard_normal(nslab))).tolist()
         m[key + "_err"] = (noise * x).tolist()
@@ -45,7 +46,7 @@ def test_fit_recovers_known_corrections():
         # chi^2/dof near 1 when the form is right and the errors are the true ones
         assert 0.6 < got["chi2_dof"] < 1.5
         assert got["chi2_dof_enskog"] > 5 * got["chi2_dof"]  # enskog itself is rejected
-    assert data["not_measured"] == ["F_k"]
+    assert data["not_measured"] == []
 
 
 def test_only_fluid_viscosity_points_are_fitted():
@@ -61,7 +62,8 @@ def test_dilute_limits_are_exact(tmp_path):
     for f in ("Z", "G", "F_eta", "F_k"):
         assert getattr(c, f)(n)[0] == pytest.approx(1.0, abs=1e-8), f
     nn = np.linspace(0.05, 0.95, 7)
-    assert np.array_equal(c.F_k(nn), e.F_k(nn))  # not measured: enskog's
+    only_z = load_fitted(write_fit(tmp_path, {"Z": TRUE["Z"]}))
+    assert np.array_equal(only_z.F_k(nn), e.F_k(nn))  # not corrected: enskog's
     assert float(c.fluidity(N_ETA)) == pytest.approx(0.0, abs=1e-12)  # plug at n_eta kept
 
 
@@ -95,7 +97,7 @@ def test_bad_files_named(tmp_path):
     with pytest.raises(ValueError, match="not increasing"):
         load_fitted(write_fit(tmp_path, {"Z": {"a": -20.0, "k": 4.0}}))  # Z collapses
     with pytest.raises(ValueError, match="unknown function"):
-        load_fitted(write_fit(tmp_path, {"F_k": {"a": 0.1, "k": 1.0}}))
+        load_fitted(write_fit(tmp_path, {"kappa": {"a": 0.1, "k": 1.0}}))
 
 
 def test_cli_fit_then_hydro_with_it(cli, tmp_path):
@@ -105,7 +107,7 @@ def test_cli_fit_then_hydro_with_it(cli, tmp_path):
     p = cli("closure-fit", meas, "--out", out, "--table", tmp_path / "fit.md", "--json")
     assert p.returncode == 0, p.stderr
     data = json.loads(out.read_text())
-    assert set(data["params"]) == {"Z", "G", "F_eta"}
+    assert set(data["params"]) == {"Z", "G", "F_eta", "F_k"}
     assert {"enskog", "gzb", "fitted"} == set(data["deviations"])
     q = cli("hydro", "border", "--f", "0.5", "--closure", f"fitted:{out}", "--json")
     assert q.returncode == 0, q.stderr
