@@ -14,8 +14,8 @@ than 3 usable points stays ``enskog``'s; the file lists it under ``not_measured`
 
 Which points enter: bulk slabs (more than ``bulk_margin`` d from the walls, where the local
 closures do not describe the wall layering), finite positive values, n < 0.99; F_eta only where
-the shear rate is resolved and n < n_eta (the solver's fluid). Boxes: Z (error: ``BOX_Z_ERROR``)
-and G (its own error).
+the shear rate is resolved and n < ``F_ETA_N_MAX`` (below n_eta, see there). Boxes: Z (error:
+``BOX_Z_ERROR``) and G (its own error).
 
 The verdict compares enskog, gzb and the fit on the same points (the fit on the data it was
 fitted to: its deviation is a floor, not an independent test); the plug-width table solves the
@@ -34,6 +34,10 @@ from plugflow.io import atomic_path
 from plugflow.scene import N_ETA, NU_MAX
 
 KS = (1.0, 2.0, 3.0, 4.0, 6.0, 8.0)  # exponents tried for each correction exp(a nu^k)
+#: F_eta is fitted below this density only. Every closure of the model diverges at n_eta
+#: (the shared factor D), while the measured viscosity stays finite there (the plug creeps);
+#: points near n_eta would make exp(a nu^k) cancel D and distort the whole fluid range.
+F_ETA_N_MAX = 0.72
 BOX_Z_ERROR = 0.01  # relative: the box virial Z matches Henderson's EOS to ~1 % (EDMD tests)
 
 
@@ -52,7 +56,7 @@ def _points(channel: list[dict], box: dict | None, bulk_margin: float = 3.0) -> 
             e = np.asarray(m.get(key + "_err", np.full_like(x, np.nan)), float)
             ok = bulk & np.isfinite(x) & (x > 0) & np.isfinite(e) & (e > 0) & (n < 0.99)
             if key == "F_eta":
-                ok &= n < N_ETA
+                ok &= n < F_ETA_N_MAX
             pts[key] += [(float(a), float(b), float(c), "channel")
                          for a, b, c in zip(n[ok], x[ok], e[ok], strict=True)]
     if box is not None:

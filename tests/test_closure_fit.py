@@ -51,7 +51,7 @@ def test_fit_recovers_known_corrections():
 
 def test_only_fluid_viscosity_points_are_fitted():
     data = cf.fit([synthetic_channel(TRUE)], bulk_margin=1.0)
-    assert data["params"]["F_eta"]["n_range"][1] < N_ETA  # the solver's fluid only
+    assert data["params"]["F_eta"]["n_range"][1] < cf.F_ETA_N_MAX < N_ETA  # fluid, away from D
     assert data["params"]["Z"]["n_range"][1] > N_ETA
 
 
