@@ -20,11 +20,52 @@ from plugflow.scene import filled_width
 X_DEPENDENT_CHI2 = 4.0
 
 
+def _profiles_insitu(args) -> int:
+    """`plugflow profiles profiles_insitu.txt`: a LAMMPS run that kept no trajectory."""
+    from .coarse import plug_widths
+    from .insitu import insitu_profiles
+    from .io import write_profiles
+
+    if args.snapshot or args.map or args.kernel_width is not None or args.bins:
+        print("plugflow profiles: in-situ profiles have fixed 1 d slabs and no positions: "
+              "--snapshot, --map, --bins and --kernel-width need a trajectory "
+              "(lammps.output: trajectory)", file=sys.stderr)
+        return 2
+    t0 = time.process_time()
+    work = Path(args.trajectory).parent
+    try:
+        p = insitu_profiles(args.trajectory)
+    except ValueError as exc:
+        print(f"plugflow profiles: {exc}", file=sys.stderr)
+        return 2
+    meta = json.loads((work / "trajectory.dump.meta.json").read_text())
+    asym = p.asymmetry()
+    if args.symmetrize:
+        p = p.symmetrized()
+    info = {
+        "steady_state_reached": p.steady, "averaging_window": list(p.t_window),
+        "frames": p.frames, "frame_interval": meta["dump_dt"],
+        "plug_width": plug_widths(p, filled_width(meta["H"], meta["walls"])),
+        "x_dependence_chi2": None, "x_dependent": None,  # not testable without positions
+        "asymmetry": asym, "symmetrized": bool(args.symmetrize), "engine": "lammps",
+        "coarse_graining": p.grid, "source": "in-situ", "cpu_seconds": time.process_time() - t0,
+    }
+    prov = {"engine": "lammps", "trajectory": None, "insitu": str(args.trajectory),
+            "scene": meta["scene"]}
+    write_profiles(args.out, p, prov, extra={"summary": info})
+    if args.json:
+        json.dump(info, sys.stdout, indent=2, default=float)
+        sys.stdout.write("\n")
+    return 0
+
+
 def cmd_profiles(args) -> int:
     from .coarse import Grid, coarse_grain, density_map, plug_widths
     from .io import write_profiles
     from .trajectory import open_trajectory
 
+    if Path(args.trajectory).name == "profiles_insitu.txt":
+        return _profiles_insitu(args)
     t0 = time.process_time()
     traj = open_trajectory(args.trajectory)
     H_fill = filled_width(traj.H, traj.walls)
@@ -225,6 +266,10 @@ def cmd_closure_fit(args) -> int:
     if args.table:
         with atomic_path(args.table) as tmp:
             tmp.write_text(cf.table(rows, dev))
+    if args.html:
+        with atomic_path(args.html) as tmp:
+            tmp.write_text(cf.table_html(cf.table(rows, dev), "Closures against the EDMD: "
+                                         "deviations, and plug widths per scene"))
     if args.json:
         json.dump({"params": data["params"], "deviations": dev, "plug_widths": rows},
                   sys.stdout, indent=2, default=float)
@@ -303,6 +348,7 @@ def register_cli(sub) -> None:
                     help="compare.json of MD scenes: their plug widths against each closure")
     cf.add_argument("--plot", help="PNG: the fitted points against enskog, gzb and the fit")
     cf.add_argument("--table", help="Markdown: deviations and plug widths")
+    cf.add_argument("--html", help="the same tables as HTML (for the report)")
     cf.add_argument("--json", action="store_true")
     cf.set_defaults(func=cmd_closure_fit)
 

@@ -253,3 +253,34 @@ def load_measurements(paths) -> list[dict]:
             raise ValueError(f"closure measurement {p} does not exist")
         out.append(json.loads(p.read_text()))
     return out
+
+
+def table_html(md: str, title: str) -> str:
+    """The Markdown tables of :func:`table` as one HTML page (for the Snakemake report)."""
+    import html
+
+    parts, rows = [f"<h3>{html.escape(title)}</h3>"], []
+
+    def flush():
+        if rows:
+            head, *body = rows
+            parts.append("<table><tr>" + "".join(f"<th>{html.escape(c)}</th>" for c in head)
+                         + "</tr>" + "".join("<tr>" + "".join(f"<td>{html.escape(c)}</td>"
+                                                               for c in r) + "</tr>"
+                                             for r in body) + "</table>")
+            rows.clear()
+
+    for line in md.splitlines():
+        if line.startswith("|"):
+            cells = [c.strip() for c in line.strip().strip("|").split("|")]
+            if not all(set(c) <= set("-") for c in cells):
+                rows.append(cells)
+        else:
+            flush()
+            if line.strip():
+                parts.append(f"<p>{html.escape(line)}</p>")
+    flush()
+    return ("<html><head><meta charset='utf-8'><style>table{border-collapse:collapse;"
+            "font:12px sans-serif;margin-bottom:12px}td,th{border:1px solid #999;"
+            "padding:3px 6px}</style></head><body>" + "".join(parts) + "</body></html>\n")
+

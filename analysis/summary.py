@@ -10,7 +10,8 @@ from plugflow.io import atomic_path
 
 COLUMNS = ["engine", "r", "f", "N", "L/H", "R", "steady", "phases (hydro)", "w hydro / d",
            "w MD (nu >= 0.71) / d", "w MD (shear) / d", "n rms rel.", "u rms rel.",
-           "T rms rel.", "Q MD", "Q hydro", "MD CPU s", "peak overlap / d", "note"]
+           "T rms rel.", "Q MD", "Q hydro", "MD CPU s", "peak overlap / d", "profiles from",
+           "note"]
 
 
 def _fmt(x, nd=3):
@@ -36,7 +37,11 @@ def summary_table(paths, out) -> list:
             f"{pw['area_fraction']:.3g} ± {pw['area_fraction_err']:.2g}",
             f"{pw['shear']:.3g} ± {pw['shear_err']:.2g}", cmp_.get("n_rms_relative"),
             cmp_.get("u_rms_relative"), cmp_.get("T_rms_relative"), cmp_.get("flow_rate_md"),
-            cmp_.get("flow_rate_hydro"), cost, md.get("max_overlap_over_d"), d.get("note", ""),
+            cmp_.get("flow_rate_hydro"), cost, md.get("max_overlap_over_d"),
+            # what the pipeline picked: post-hoc coarse-graining of a trajectory, or the
+            # engine's in-situ slab averages (lammps.output: profiles)
+            "in-situ slabs" if md.get("source") == "in-situ" else "trajectory",
+            d.get("note", ""),
         ])
     head = "".join(f"<th>{html.escape(c)}</th>" for c in COLUMNS)
     body = "".join("<tr>" + "".join(f"<td>{html.escape(_fmt(v))}</td>" for v in r) + "</tr>"

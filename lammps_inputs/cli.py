@@ -20,6 +20,8 @@ def _settings(args):
     if args.settings:
         with open(args.settings) as fh:
             kw = yaml.safe_load(fh) or {}
+    if getattr(args, "no_dump", False):
+        kw["dump"] = False
     for k in ("overlap", "v_ref", "dt_factor", "t_end", "dump_interval", "walls", "seed",
               "wall_restitution"):
         v = getattr(args, k, None)
@@ -75,9 +77,10 @@ def cmd_run(args) -> int:
             done.rename(work / "trajectory.dump.part")
         run_lammps(work, args.ranks, args.threads, "extend.lmp", log=args.log)
     else:
-        if (work / "trajectory.dump").exists() and not args.force:
-            raise ValueError(f"{work}/trajectory.dump exists (a completed run); use --force "
-                             "or --extend T")
+        for done in ("trajectory.dump", "profiles_insitu.txt"):
+            if (work / done).exists() and not args.force:
+                raise ValueError(f"{work}/{done} exists (a completed run); use --force "
+                                 "or --extend T")
         sc = _scene(args)
         write_inputs(sc, _settings(args), work, profile=_profile(args, sc))
         run_lammps(work, args.ranks, args.threads, log=args.log)
@@ -115,7 +118,10 @@ def register_cli(sub) -> None:
         p.add_argument("--v-ref", dest="v_ref", type=float)
         p.add_argument("--dt-factor", dest="dt_factor", type=float, help="dt = t_c / factor")
         p.add_argument("--t-end", dest="t_end", type=float)
-        p.add_argument("--dump-interval", dest="dump_interval", type=float)
+        p.add_argument("--dump-interval", dest="dump_interval", type=float,
+                       help="time between trajectory frames (and in-situ profile blocks)")
+        p.add_argument("--no-dump", dest="no_dump", action="store_true",
+                       help="no trajectory: only the in-situ slab profiles (profiles_insitu.txt)")
         p.add_argument("--walls", choices=["rough", "flat"])
         p.add_argument("--wall-restitution", dest="wall_restitution", type=float)
         p.add_argument("--seed", type=int)

@@ -41,6 +41,7 @@ class LammpsSettings:
     gravity: float = 1.0
     seed: int = 1
     wall_restitution: float = 1.0  # MODEL.md: elastic walls
+    dump: bool = True            # False: no trajectory, only the in-situ slab profiles
 
     def __post_init__(self):
         if self.walls not in ("rough", "flat"):
@@ -144,11 +145,18 @@ def write_inputs(scene: Scene, s: LammpsSettings, workdir, extend_to: float | No
         k_n=repr(d["k_n"]), k_wall=repr(d["k_wall"]), restitution=repr(scene.r),
         gravity=repr(s.gravity), flatwall=flat, dt=repr(d["dt"]),
         thermo_every=max(1, d["dump_every"] // 10), prof_every=max(1, d["dump_every"] // 10),
-        prof_repeat=10, prof_window=d["dump_every"], prof_file="profiles_insitu.txt",
+        prof_repeat=10, prof_window=d["dump_every"],
+        prof_file="profiles_insitu.txt" if s.dump else "profiles_insitu.txt.part",
         dump_every=d["dump_every"], dump_file="trajectory.dump.part",
         dump_append="yes" if extend_to is not None else "no",
         restart_every=max(d["dump_every"] * 10, 1), restart_a="restart.a",
         restart_b="restart.b", steps=steps, restart_final="final.restart")
+    if not s.dump:  # profiles only: the in-situ slabs are the output (renamed when complete)
+        if extend_to is not None:
+            raise ValueError("--extend needs the trajectory (a run with dump); this one has "
+                             "only in-situ profiles")
+        text = "\n".join(ln for ln in text.splitlines()
+                         if not ln.startswith(("dump ", "dump_modify "))) + "\n"
     (workdir / name).write_text(text)
     if extend_to is not None:
         return workdir / name

@@ -95,9 +95,11 @@ def finish_run(workdir) -> dict:
         "derived": meta["derived"],
         "settings": meta["settings"],
     }
-    part = workdir / "trajectory.dump.part"
-    if part.exists():
-        os.replace(part, workdir / "trajectory.dump")
+    summary["output"] = "trajectory" if meta["settings"].get("dump", True) else "profiles"
+    for name in ("trajectory.dump", "profiles_insitu.txt"):
+        part = workdir / f"{name}.part"
+        if part.exists():
+            os.replace(part, workdir / name)
     write_json(workdir / "run_summary.json", summary)
     return summary
 

@@ -104,8 +104,11 @@ def test_cli_fit_then_hydro_with_it(cli, tmp_path):
     meas = tmp_path / "closures.json"
     meas.write_text(json.dumps(synthetic_channel(TRUE)))
     out = tmp_path / "fit.json"
-    p = cli("closure-fit", meas, "--out", out, "--table", tmp_path / "fit.md", "--json")
+    p = cli("closure-fit", meas, "--out", out, "--table", tmp_path / "fit.md", "--html",
+            tmp_path / "fit.html", "--json")
     assert p.returncode == 0, p.stderr
+    page = (tmp_path / "fit.html").read_text()
+    assert page.count("<table>") == 2 and "<td>enskog</td>" in page
     data = json.loads(out.read_text())
     assert set(data["params"]) == {"Z", "G", "F_eta", "F_k"}
     assert {"enskog", "gzb", "fitted"} == set(data["deviations"])

@@ -118,3 +118,37 @@ def test_start_from_hydro_profile(tmp_path):
     # the middle 6 d hold clearly more than their uniform share (6/H of the disks): sampling
     # without replacement on a nearly full lattice caps the contrast (expected ~50 %, not 59 %)
     assert np.mean(np.abs(ys) < 3) > 1.4 * 6 / sc.H
+
+
+def test_profiles_only_run_writes_no_dump_and_the_same_profiles(tmp_path, cli):
+    # lammps.output: profiles. A dump does not change the dynamics, so the run without it
+    # must write the very same in-situ profiles as the run with it (serial LAMMPS is
+    # deterministic), and they must hold every flowing disk.
+    sc = Scene(r=0.9, f=0.5, N=300, L_over_H=1.25)
+    runs = {}
+    for dump in (True, False):
+        work = tmp_path / ("dump" if dump else "nodump")
+        write_inputs(sc, LammpsSettings(t_end=4.0, dump_interval=0.5, overlap=0.05, dump=dump),
+                     work)
+        run_lammps(work)
+        runs[dump] = (work, finish_run(work))
+    work, summary = runs[False]
+    assert summary["output"] == "profiles" and runs[True][1]["output"] == "trajectory"
+    assert not (work / "trajectory.dump").exists() and not (work / "trajectory.dump.part").exists()
+    assert not any(ln.startswith("dump") for ln in (work / "in.lmp").read_text().splitlines())
+    assert ((work / "profiles_insitu.txt").read_bytes()
+            == (runs[True][0] / "profiles_insitu.txt").read_bytes())
+    from analysis.insitu import insitu_profiles
+
+    p = insitu_profiles(work / "profiles_insitu.txt", t_start=0.0)
+    # number of flowing disks per unit length of channel: the slabs of 1 d sum to N / L;
+    # 1e-6 for the printed precision of the LAMMPS averages
+    assert p.n.sum() * 1.0 == pytest.approx(sc.N / sc.L, rel=1e-6)
+    assert p.y[0] == pytest.approx(-p.y[-1])  # slabs centred on y = 0: symmetric grid
+    # the CLI refuses what needs positions, and says why
+    q = cli("profiles", work / "profiles_insitu.txt", "--out", tmp_path / "p.h5", "--map",
+            tmp_path / "m.png")
+    assert q.returncode == 2 and "need a trajectory" in q.stderr
+    with pytest.raises(ValueError, match="--extend needs the trajectory"):
+        write_inputs(sc, LammpsSettings(t_end=8.0, dump_interval=0.5, dump=False), work,
+                     extend_to=8.0)

@@ -71,10 +71,14 @@ rule edmd_run:
         "--json > {output.summary}.part 2> {log} && mv {output.summary}.part {output.summary}"
 
 
-TRAJECTORY = {"edmd": "trajectory.h5", "lammps": "trajectory.dump"}
+LMP_INSITU = config["lammps"]["output"] == "profiles"
+LMP_MAIN = "profiles_insitu.txt" if LMP_INSITU else "trajectory.dump"
+TRAJECTORY = {"edmd": "trajectory.h5", "lammps": LMP_MAIN}
 
 
 rule profiles:
+    wildcard_constraints:
+        engine="edmd" if LMP_INSITU else "edmd|lammps",
     input:
         lambda w: f"results/{paramspace.wildcard_pattern.format(**w)}/{w.engine}/"
         + TRAJECTORY[w.engine],
@@ -105,6 +109,23 @@ rule profiles:
         "--snapshot {output.snap} --map {output.map} --json > {log} 2>&1"
 
 
+if LMP_INSITU:
+
+    rule profiles_insitu:
+        input:
+            "results/" + SCENE + "/lammps/profiles_insitu.txt",
+        output:
+            h5="results/" + SCENE + "/lammps/profiles.h5",
+        params:
+            sym="--symmetrize" if PROF["symmetrize"] else "",
+        resources:
+            **res("profiles"),
+        log:
+            "results/" + SCENE + "/logs/lammps_profiles.log",
+        shell:
+            "{PLUGFLOW} profiles {input} --out {output.h5} {params.sym} --json > {log} 2>&1"
+
+
 rule compare:
     input:
         prof="results/" + SCENE + "/{engine}/profiles.h5",
@@ -122,7 +143,7 @@ rule compare:
     params:
         insitu=lambda w, input: (
             f"--insitu {os.path.dirname(input.prof)}/profiles_insitu.txt"
-            if w.engine == "lammps"
+            if w.engine == "lammps" and not LMP_INSITU
             else ""
         ),
     resources:
@@ -213,6 +234,11 @@ rule closure_fit:
     output:
         json="results/closures/fitted.json",
         md="results/closures/fitted.md",
+        html=report(
+            "results/closures/fitted.html",
+            caption="../report/closure_table.rst",
+            category="Closures",
+        ),
         png=report(
             "results/closures/fitted.png",
             caption="../report/closure_fit.rst",
@@ -227,5 +253,6 @@ rule closure_fit:
         "results/closures/logs/fit.log",
     shell:
         "{PLUGFLOW} closure-fit {input.meas} --compare {input.cmp} --box {params.box} "
-        "--box-N {params.box_N} --out {output.json} --table {output.md} --plot {output.png} "
+        "--box-N {params.box_N} --out {output.json} --table {output.md} --html {output.html} "
+        "--plot {output.png} "
         "--json > {log} 2>&1"

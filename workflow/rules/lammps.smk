@@ -17,12 +17,15 @@ rule lammps_run:
             else []
         ),
     output:
-        traj="results/" + SCENE + "/lammps/trajectory.dump",
+        # lammps.output: trajectory (dump, for snapshots, maps, the x-dependence test) or
+        # profiles (only LAMMPS' in-situ slab averages: no dump written at all)
+        traj="results/" + SCENE + "/lammps/" + LMP_MAIN,
         summary="results/" + SCENE + "/lammps/run_summary.json",
         meta="results/" + SCENE + "/lammps/trajectory.dump.meta.json",
     params:
         workdir=lambda w: f"results/{paramspace.wildcard_pattern.format(**w)}/lammps",
         s=LMP,
+        nodump="--no-dump" if LMP_INSITU else "",
         profile=lambda w, input: f"--profile {input.hydro}" if LMP["start"] == "hydro" else "",
     threads: LMP["ranks"] * LMP["threads"]
     resources:
@@ -37,4 +40,4 @@ rule lammps_run:
         "--dt-factor {params.s[dt_factor]} --t-end {params.s[t_end]} "
         "--dump-interval {params.s[dump_interval]} --walls {params.s[walls]} "
         "--seed {params.s[seed]} --ranks {params.s[ranks]} --threads {params.s[threads]} "
-        "--log {log}.lammps > {log} 2>&1"
+        "{params.nodump} --log {log}.lammps > {log} 2>&1"

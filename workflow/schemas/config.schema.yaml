@@ -80,6 +80,11 @@ properties:
     default: {}
     description: settings of the LAMMPS soft-disk runs (one per scene)
     properties:
+      output:
+        type: string
+        enum: [trajectory, profiles]
+        default: trajectory
+        description: "trajectory (dump: snapshots, maps, x-dependence test) or profiles (in-situ slab averages only, no dump)"
       overlap: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.5, default: 0.02,
                 description: "peak overlap / d at v_ref (sets k_n), allowed range (0, 0.5)"}
       v_ref: {type: number, exclusiveMinimum: 0, default: 40.0,
@@ -182,7 +187,8 @@ properties:
       entries named after rules; locally only threads matter
     propertyNames:
       enum: [default, scene, hydro_scene, hydro_border, hydro_branch, edmd_scene, edmd_run,
-             lammps_run, profiles, compare, summary, md_figures, edmd_closures, closure_fit]
+             lammps_run, profiles, profiles_insitu, compare, summary, md_figures, edmd_closures,
+             closure_fit]
     additionalProperties:
       type: object
       additionalProperties: false
