@@ -48,7 +48,7 @@ lammps:
 
 closures:
   fit: true               # fit a closure to the EDMD measurements, test it on the plug widths
-  box: [0.1, 0.3, 0.5, 0.6, 0.65, 0.7]   # periodic boxes added to the fit (area fractions)
+  box: [0.1, 0.3, 0.5, 0.6, 0.65, 0.7, 0.72, 0.75]   # periodic boxes in the fit (area fractions)
   box_N: 1000
 
 # Per-rule resources for cluster runs (`--workflow-profile workflow/profiles/slurm`, README);

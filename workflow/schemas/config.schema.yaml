@@ -173,7 +173,7 @@ properties:
             description: "fit a closure and test it on the scenes' plug widths (true/false)"}
       box:
         type: array
-        default: [0.1, 0.3, 0.5, 0.6, 0.65, 0.7]
+        default: [0.1, 0.3, 0.5, 0.6, 0.65, 0.7, 0.72, 0.75]
         items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.78,
                 description: "area fraction of a periodic box, (0, 0.78)"}
         description: "periodic boxes added to the fit (area fractions)"
