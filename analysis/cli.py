@@ -260,6 +260,10 @@ def cmd_closure_fit(args) -> int:
           file=sys.stderr, flush=True)
     rows = cf.plug_widths(compares, args.out)
     data.update(deviations=dev, plug_widths=rows)
+    if args.phase_plot:
+        print("phase borders of enskog, gzb, fitted ...", file=sys.stderr, flush=True)
+        data["borders"] = cf.borders(args.out)
+        cf.phase_plot(data["borders"], rows, args.phase_plot)
     cf.write(data, args.out)
     if args.plot:
         cf.plot(data, channel, args.plot, args.out)
@@ -349,6 +353,8 @@ def register_cli(sub) -> None:
     cf.add_argument("--plot", help="PNG: the fitted points against enskog, gzb and the fit")
     cf.add_argument("--table", help="Markdown: deviations and plug widths")
     cf.add_argument("--html", help="the same tables as HTML (for the report)")
+    cf.add_argument("--phase-plot", dest="phase_plot",
+                    help="PNG: the phase border of each closure with the MD scenes")
     cf.add_argument("--json", action="store_true")
     cf.set_defaults(func=cmd_closure_fit)
 

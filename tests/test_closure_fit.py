@@ -105,13 +105,19 @@ def test_cli_fit_then_hydro_with_it(cli, tmp_path):
     meas.write_text(json.dumps(synthetic_channel(TRUE)))
     out = tmp_path / "fit.json"
     p = cli("closure-fit", meas, "--out", out, "--table", tmp_path / "fit.md", "--html",
-            tmp_path / "fit.html", "--json")
+            tmp_path / "fit.html", "--phase-plot", tmp_path / "borders.png", "--json")
     assert p.returncode == 0, p.stderr
     page = (tmp_path / "fit.html").read_text()
     assert page.count("<table>") == 2 and "<td>enskog</td>" in page
     data = json.loads(out.read_text())
     assert set(data["params"]) == {"Z", "G", "F_eta", "F_k"}
-    assert {"enskog", "gzb", "fitted"} == set(data["deviations"])
+    assert {"enskog", "gzb", "fitted"} == set(data["deviations"]) == set(data["borders"])
+    # every closure has a finite border at these densities (all below n_eta), falling with f
+    for name in ("enskog", "gzb", "fitted"):
+        rc = data["borders"][name]["R_c"]
+        assert all(r is not None and r > 0 for r in rc), (name, rc)
+        assert all(a > b for a, b in zip(rc, rc[1:])), (name, rc)
+    assert (tmp_path / "borders.png").stat().st_size > 1000
     q = cli("hydro", "border", "--f", "0.5", "--closure", f"fitted:{out}", "--json")
     assert q.returncode == 0, q.stderr
     assert json.loads(q.stdout)["R_c"][0] > 0

@@ -244,6 +244,11 @@ rule closure_fit:
             caption="../report/closure_fit.rst",
             category="Closures",
         ),
+        phase=report(
+            "results/closures/phase_borders.png",
+            caption="../report/closure_borders.rst",
+            category="Closures",
+        ),
     params:
         box=" ".join(str(x) for x in config["closures"]["box"]),
         box_N=config["closures"]["box_N"],
@@ -254,5 +259,4 @@ rule closure_fit:
     shell:
         "{PLUGFLOW} closure-fit {input.meas} --compare {input.cmp} --box {params.box} "
         "--box-N {params.box_N} --out {output.json} --table {output.md} --html {output.html} "
-        "--plot {output.png} "
-        "--json > {log} 2>&1"
+        "--plot {output.png} --phase-plot {output.phase} --json > {log} 2>&1"
