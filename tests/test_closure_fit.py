@@ -116,7 +116,7 @@ def test_cli_fit_then_hydro_with_it(cli, tmp_path):
     for name in ("enskog", "gzb", "fitted"):
         rc = data["borders"][name]["R_c"]
         assert all(r is not None and r > 0 for r in rc), (name, rc)
-        assert all(a > b for a, b in zip(rc, rc[1:])), (name, rc)
+        assert all(np.diff(rc) < 0), (name, rc)
     assert (tmp_path / "borders.png").stat().st_size > 1000
     q = cli("hydro", "border", "--f", "0.5", "--closure", f"fitted:{out}", "--json")
     assert q.returncode == 0, q.stderr
