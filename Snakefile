@@ -39,6 +39,12 @@ include: "workflow/rules/lammps.smk"
 include: "workflow/rules/accuracy.smk"
 
 
+# Targets that only collect: never submitted to a cluster.
+localrules:
+    all,
+    accuracy,
+
+
 rule all:
     input:
         expand("results/{scene}/scene.json", scene=SCENES),

@@ -5,10 +5,12 @@ A LAMMPS run with ``--no-dump`` (config ``lammps.output: profiles``) writes only
 dump interval (10 samples each), with the number density, <v_x>, <v_x^2> and <v_y^2>. From the
 blocks after the run's steady-state time: n, u = <v_x> and T = (<v_x^2> - <v_x>^2 + <v_y^2>)/2,
 with block errors over ``blocks`` groups of blocks. This T subtracts the slab's mean velocity,
-not the local one at each disk (MODEL.md section 4): with slabs of 1 d the difference is
-(u' d)^2/24, below 1 % of T wherever the shear rate u' < sqrt(0.24 T) (checked against the
-post-hoc coarse-graining of the same runs by `plugflow compare`'s in-situ cross-check: n within
-1.9 %, u within 1.9-2.8 %). No snapshots, maps or x-dependence test: those need positions.
+not the local one at each disk (MODEL.md section 4): with slabs of 1 d the difference is (u'
+d)^2/24, below 1 % of T wherever the shear rate u' < sqrt(0.24 T). `plugflow compare` cross-
+checks the in-situ slabs against the post-hoc coarse-graining of trajectory runs: on the default
+scenes n within 1.7-2.0 % and u within 3.2-5.1 % rms of their maxima (the two grids differ: 1 d
+slabs centred on the axis, against H/round(H) slabs from the wall, and the velocity is steep
+near the walls). No snapshots, maps or x-dependence test: those need positions.
 """
 
 from __future__ import annotations
