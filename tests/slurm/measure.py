@@ -24,6 +24,9 @@ from pathlib import Path
 import h5py
 import numpy as np
 
+#: The Snakefile's `localrules`: they run in the Snakemake process, never as SLURM jobs (a dry
+#: run still prints them as `rule`).
+LOCAL_RULES = {"all", "accuracy"}
 #: Datasets that measure the machine, not the physics (events per wall-clock second).
 TIMING = ("collisions_per_second", "events_per_second")
 
@@ -171,7 +174,7 @@ def grouping(log: Path) -> dict:
                 cur[m.group(3)] += 1
             else:
                 cur = None
-                if not m.group(2):
+                if not m.group(2) and m.group(3) not in LOCAL_RULES:
                     single[m.group(3)] += 1
     by_group = {}
     for name, members in groups:
