@@ -43,7 +43,7 @@ lammps:
   seed: 1
   ranks: 1                # MPI ranks per run (mpiexec from the mpich wheel)
   threads: 1              # OpenMP threads per rank
-  output: trajectory      # trajectory (dump) | profiles (in-situ slab averages only, no dump)
+  output: trajectory      # trajectory (dump) | profiles (in-situ averages, no dump) | auto
   start: random           # random | hydro (start from the hydro profile)
 
 closures:

@@ -1,5 +1,6 @@
 import copy
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -115,3 +116,17 @@ def test_engines_can_be_switched_off(tmp_path):
     assert p.returncode == 0, p.stderr
     assert "hydro_scene" in p.stdout and "edmd_run" not in p.stdout
     assert "lammps_run" not in p.stdout
+
+
+@pytest.mark.parametrize("edmd, insitu", [(True, True), (False, False)])
+def test_lammps_output_auto_picks_per_sweep(tmp_path, edmd, insitu):
+    # auto: with the EDMD on the same scenes (snapshots, maps, x-test from it) LAMMPS keeps
+    # no trajectory and its profiles come from the in-situ slabs; without the EDMD it dumps
+    cfg = dict(GOOD, engines={"hydro": True, "edmd": edmd, "lammps": True},
+               lammps={"output": "auto"})
+    p = _snakemake(tmp_path, cfg)
+    assert p.returncode == 0, p.stderr
+    assert ("rule profiles_insitu:" in p.stdout) == insitu
+    dump = re.search(r"lammps/trajectory\.dump(?!\.meta)", p.stdout) is not None
+    assert dump != insitu
+    assert "lammps.output auto -> " + ("in-situ" if insitu else "trajectory") in p.stderr

@@ -71,7 +71,18 @@ rule edmd_run:
         "--json > {output.summary}.part 2> {log} && mv {output.summary}.part {output.summary}"
 
 
-LMP_INSITU = config["lammps"]["output"] == "profiles"
+# lammps.output auto: when the EDMD runs the same scenes, it already gives the snapshots, the
+# maps and the x-dependence test, so LAMMPS keeps no trajectory; without the EDMD it does.
+LMP_INSITU = config["lammps"]["output"] == "profiles" or (
+    config["lammps"]["output"] == "auto" and ENGINES["edmd"]
+)
+if config["lammps"]["output"] == "auto" and ENGINES["lammps"]:
+    print(
+        "plugflow: lammps.output auto -> "
+        + ("in-situ profiles (the EDMD gives snapshots, maps, x-test)" if LMP_INSITU else
+           "trajectory (no EDMD in this sweep)"),
+        file=sys.stderr,
+    )
 LMP_MAIN = "profiles_insitu.txt" if LMP_INSITU else "trajectory.dump"
 TRAJECTORY = {"edmd": "trajectory.h5", "lammps": LMP_MAIN}
 

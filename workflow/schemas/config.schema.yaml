@@ -82,9 +82,9 @@ properties:
     properties:
       output:
         type: string
-        enum: [trajectory, profiles]
+        enum: [trajectory, profiles, auto]
         default: trajectory
-        description: "trajectory (dump: snapshots, maps, x-dependence test) or profiles (in-situ slab averages only, no dump)"
+        description: "trajectory (dump: snapshots, maps, x-dependence test), profiles (in-situ slab averages only, no dump) or auto (profiles when the EDMD runs the same scenes)"
       overlap: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.5, default: 0.02,
                 description: "peak overlap / d at v_ref (sets k_n), allowed range (0, 0.5)"}
       v_ref: {type: number, exclusiveMinimum: 0, default: 40.0,
