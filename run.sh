@@ -14,7 +14,7 @@ VENV=${PLUGFLOW_VENV:-.venv}
 setup() {
     local stamp="$VENV/.plugflow-installed"
     local want
-    want=$(cat pyproject.toml setup.py | sha256sum | cut -d' ' -f1)
+    want=$( (cat pyproject.toml setup.py; echo "extras: test,cluster") | sha256sum | cut -d' ' -f1)
     if [[ -f "$stamp" && "$(cat "$stamp")" == "$want" ]]; then
         # sources of the C core may have changed: rebuild the extension in place (fast)
         "$VENV/bin/python" setup.py -q build_ext --inplace >/dev/null
@@ -24,7 +24,8 @@ setup() {
     "$PYTHON" -m venv "$VENV"
     # the same setuptools as the isolated build (pyproject.toml), for the in-place rebuilds
     "$VENV/bin/python" -m pip install -q --upgrade pip setuptools==80.9.0 wheel==0.45.1
-    "$VENV/bin/python" -m pip install -q -e ".[test]"
+    # the cluster extra too: its SLURM-profile test runs in the default suite
+    "$VENV/bin/python" -m pip install -q -e ".[test,cluster]"
     echo "$want" > "$stamp"
 }
 
@@ -47,8 +48,6 @@ case "$cmd" in
         ;;
     slurm-test)
         setup
-        "$VENV/bin/python" -c "import snakemake_executor_plugin_slurm" 2>/dev/null \
-            || "$VENV/bin/python" -m pip install -q -e ".[cluster]"
         PYTHON="$VENV/bin/python" SNAKEMAKE="$VENV/bin/snakemake" bash tests/slurm/test_slurm.sh
         ;;
     *)
