@@ -20,11 +20,37 @@ from plugflow.scene import filled_width
 X_DEPENDENT_CHI2 = 4.0
 
 
+def _profile_info(args, p, H_fill: float, frame_interval: float, engine: str, chi2, t0: float,
+                  label: str, **extra):
+    """Symmetrize if asked; the summary of `plugflow profiles --json` (the public keys)."""
+    from .coarse import plug_widths
+
+    asym = p.asymmetry()
+    if args.symmetrize:
+        p = p.symmetrized()
+    info = {
+        "steady_state_reached": p.steady, "averaging_window": list(p.t_window),
+        "frames": p.frames, "frame_interval": frame_interval,
+        "plug_width": plug_widths(p, H_fill), "x_dependence_chi2": chi2,
+        "x_dependent": None if chi2 is None else bool(chi2 > X_DEPENDENT_CHI2),
+        "asymmetry": asym, "symmetrized": bool(args.symmetrize), "engine": engine,
+        "coarse_graining": label, **extra, "cpu_seconds": time.process_time() - t0,
+    }
+    return p, info
+
+
+def _write_profiles(args, p, prov: dict, info: dict) -> None:
+    from .io import write_profiles
+
+    write_profiles(args.out, p, prov, extra={"summary": info})
+    if args.json:
+        json.dump(info, sys.stdout, indent=2, default=float)
+        sys.stdout.write("\n")
+
+
 def _profiles_insitu(args) -> int:
     """`plugflow profiles profiles_insitu.txt`: a LAMMPS run that kept no trajectory."""
-    from .coarse import plug_widths
     from .insitu import insitu_profiles
-    from .io import write_profiles
 
     if args.snapshot or args.map or args.kernel_width is not None or args.bins:
         print("plugflow profiles: in-situ profiles have fixed 1 d slabs and no positions: "
@@ -39,57 +65,35 @@ def _profiles_insitu(args) -> int:
         print(f"plugflow profiles: {exc}", file=sys.stderr)
         return 2
     meta = json.loads((work / "trajectory.dump.meta.json").read_text())
-    asym = p.asymmetry()
-    if args.symmetrize:
-        p = p.symmetrized()
-    info = {
-        "steady_state_reached": p.steady, "averaging_window": list(p.t_window),
-        "frames": p.frames, "frame_interval": meta["dump_dt"],
-        "plug_width": plug_widths(p, filled_width(meta["H"], meta["walls"])),
-        "x_dependence_chi2": None, "x_dependent": None,  # not testable without positions
-        "asymmetry": asym, "symmetrized": bool(args.symmetrize), "engine": "lammps",
-        "coarse_graining": p.grid, "source": "in-situ", "cpu_seconds": time.process_time() - t0,
-    }
+    # no x-dependence test without positions: chi2 None
+    p, info = _profile_info(args, p, filled_width(meta["H"], meta["walls"]), meta["dump_dt"],
+                            "lammps", None, t0, p.grid, source="in-situ")
     prov = {"engine": "lammps", "trajectory": None, "insitu": str(args.trajectory),
             "scene": meta["scene"]}
-    write_profiles(args.out, p, prov, extra={"summary": info})
-    if args.json:
-        json.dump(info, sys.stdout, indent=2, default=float)
-        sys.stdout.write("\n")
+    _write_profiles(args, p, prov, info)
     return 0
 
 
 def cmd_profiles(args) -> int:
-    from .coarse import Grid, coarse_grain, density_map, plug_widths
-    from .io import write_profiles
+    from .coarse import Grid, coarse_grain, density_map
     from .trajectory import open_trajectory
 
     if Path(args.trajectory).name == "profiles_insitu.txt":
         return _profiles_insitu(args)
     t0 = time.process_time()
     traj = open_trajectory(args.trajectory)
-    H_fill = filled_width(traj.H, traj.walls)
     if args.kernel_width is not None:
         grid = Grid(traj.H, kernel_width=args.kernel_width)
     else:
         grid = Grid(traj.H, bins=args.bins or max(8, int(round(traj.H))))
     p = coarse_grain(traj, grid)
-    asym = p.asymmetry()
-    if args.symmetrize:
-        p = p.symmetrized()
-    plug = plug_widths(p, H_fill)
     nx = max(2, int(round(traj.L / 4)))
     ny = max(2, int(round(traj.H / 4)))
     dens, ux, chi2 = density_map(traj, nx, ny, p.t_window[0])
-    info = {
-        "steady_state_reached": p.steady, "averaging_window": list(p.t_window),
-        "frames": p.frames, "frame_interval": traj.frame_interval, "plug_width": plug,
-        "x_dependence_chi2": chi2, "x_dependent": bool(chi2 > X_DEPENDENT_CHI2),
-        "asymmetry": asym, "symmetrized": bool(args.symmetrize), "engine": traj.engine,
-        "coarse_graining": grid.label, "cpu_seconds": time.process_time() - t0,
-    }
+    p, info = _profile_info(args, p, filled_width(traj.H, traj.walls), traj.frame_interval,
+                            traj.engine, chi2, t0, grid.label)
     prov = {"engine": traj.engine, "trajectory": str(args.trajectory), "scene": traj.scene}
-    write_profiles(args.out, p, prov, extra={"summary": info})
+    _write_profiles(args, p, prov, info)
     if args.snapshot:
         from .plots import snapshot
 
@@ -103,9 +107,6 @@ def cmd_profiles(args) -> int:
                  title=f"{traj.engine}: time-averaged maps, chi2 of x-variation = {chi2:.2f}"
                        + (" (x-dependent: 1D hydro does not apply)" if info["x_dependent"]
                           else ""))
-    if args.json:
-        json.dump(info, sys.stdout, indent=2, default=float)
-        sys.stdout.write("\n")
     return 0
 
 
