@@ -25,7 +25,9 @@ Example
 
 from __future__ import annotations
 
+import functools
 import math
+import os
 
 import numpy as np
 
@@ -241,6 +243,12 @@ def load_fitted(path) -> Fitted:
     return c
 
 
+@functools.lru_cache(maxsize=16)
+def _load_fitted_cached(path: str, stamp) -> Fitted:
+    """One object per file version, so that its n(h) table is built once per process."""
+    return load_fitted(path)
+
+
 _REGISTRY: dict[str, Closure] = {}
 
 
@@ -254,7 +262,12 @@ def get(name: str | Closure) -> Closure:
     if isinstance(name, Closure):
         return name
     if isinstance(name, str) and name.startswith("fitted:"):
-        return load_fitted(name[len("fitted:"):])
+        path = name[len("fitted:"):]
+        try:
+            stamp = os.stat(path).st_mtime_ns
+        except OSError:
+            stamp = None  # load_fitted names the missing file
+        return _load_fitted_cached(path, stamp)
     try:
         return _REGISTRY[name]
     except KeyError:
