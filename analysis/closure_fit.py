@@ -284,9 +284,21 @@ def plot(data: dict, channel: list[dict], path: str, fitted_path: str) -> None:
     plt.close(fig)
 
 
+def _finite(x):
+    """JSON has no NaN: a value that is not a finite number (e.g. G of an elastic box) is null."""
+    if isinstance(x, dict):
+        return {k: _finite(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_finite(v) for v in x]
+    if isinstance(x, (float, np.floating)):
+        return float(x) if math.isfinite(x) else None
+    return x
+
+
 def write(data: dict, path) -> None:
     with atomic_path(path) as tmp:
-        tmp.write_text(json.dumps(data, indent=1, default=float, allow_nan=False) + "\n")
+        tmp.write_text(json.dumps(_finite(data), indent=1, default=float, allow_nan=False)
+                       + "\n")
 
 
 def load_measurements(paths) -> list[dict]:

@@ -247,7 +247,7 @@ def box_measurements(area_fractions, N: int = 1000, r: float = 0.9, seed: int = 
         c = Simulation(pos, vel, L, L, r, 0.0, "periodic", 0.0, time=s.report_time)
         n_num = N / (L * L)
         Gs = []
-        for _ in range(steps):
+        for _ in range(steps if r < 1 else 0):  # elastic disks do not cool: no G
             c.reset_stats()
             e0, t1 = c.kinetic_energy(), c.report_time
             while c.kinetic_energy() > (1 - energy_loss) * e0:
@@ -260,6 +260,7 @@ def box_measurements(area_fractions, N: int = 1000, r: float = 0.9, seed: int = 
         out["area_fraction"].append(nu)
         out["n"].append(nu / (math.pi / (2 * math.sqrt(3))))
         out["Z"].append(Z)
-        out["G"].append(float(np.mean(Gs)))
-        out["G_err"].append(float(np.std(Gs, ddof=1) / math.sqrt(len(Gs))))
+        out["G"].append(float(np.mean(Gs)) if Gs else math.nan)
+        out["G_err"].append(float(np.std(Gs, ddof=1) / math.sqrt(len(Gs))) if len(Gs) > 1
+                            else math.nan)
     return out

@@ -123,3 +123,17 @@ def test_cli_fit_then_hydro_with_it(cli, tmp_path):
     assert json.loads(q.stdout)["R_c"][0] > 0
     r = cli("hydro", "border", "--f", "0.5", "--closure", "fitted:/nonexistent.json")
     assert r.returncode == 2 and "does not exist" in r.stderr
+
+
+def test_elastic_boxes_have_no_G_and_the_file_stays_json(tmp_path):
+    # r = 1: no dissipation, so no G to measure: null in the file, not a crash or a NaN
+    from analysis.closures import box_measurements
+
+    box = box_measurements([0.3, 0.5, 0.6], N=300, r=1.0, collisions=20_000)
+    assert all(g != g for g in box["G"])  # NaN
+    data = cf.fit([synthetic_channel(TRUE)], box, bulk_margin=1.0)
+    assert data["params"]["Z"]["points_by_source"]["box"] == 3
+    assert "box" not in data["params"]["G"]["points_by_source"]
+    out = tmp_path / "fit.json"
+    cf.write(data, out)
+    assert json.loads(out.read_text())["box"]["G"] == [None, None, None]
