@@ -192,31 +192,9 @@ def borders(fitted_path: str, fs=BORDER_F, tol: float = 1e-5) -> dict:
 
 def phase_plot(bords: dict, rows: list[dict], path: str) -> None:
     """The three phase borders with the MD scenes (filled: the MD shows a plug)."""
-    import matplotlib
+    from .plots import borders_with_md
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(5.5, 4.2))
-    for (name, b), col in zip(bords.items(), ("C0", "C1", "C2"), strict=True):
-        R = np.array([np.nan if x is None else x for x in b["R_c"]], float)
-        ax.semilogy(b["f"], R, "-", color=col, lw=2.2 if name == "fitted" else 1.3,
-                    label=f"$R_c(f)$ {name}")
-    for r in rows:
-        plug = r["w_md"] > 0
-        ax.plot(r["f"], r["R"], "o", ms=7, mfc="C3" if plug else "white", mec="C3",
-                label=f"EDMD ({'plug' if plug else 'no plug'})")
-    h, lab = ax.get_legend_handles_labels()
-    uniq = dict(zip(lab, h, strict=True))
-    ax.legend(uniq.values(), uniq.keys(), fontsize=7, loc="lower left")
-    ax.set_xlabel("mean density $f$ (filled width)")
-    ax.set_ylabel("$R$ (filled width)")
-    ax.text(0.97, 0.92, "plug above each border", transform=ax.transAxes, ha="right",
-            fontsize=8)
-    ax.set_xlim(0, 0.8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
+    borders_with_md({k: (b["f"], b["R_c"]) for k, b in bords.items()}, rows, path)
 
 
 def table(rows: list[dict], dev: dict) -> str:

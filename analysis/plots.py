@@ -107,10 +107,20 @@ def density_map(dens, ux, L, H, path, title=""):
 
 def md_in_phase_diagram(border_f, border_R, scenes, path, closure=""):
     """The hydro phase border with the MD scenes placed in it (filled: the MD shows a plug)."""
+    borders_with_md({closure: (border_f, border_R)}, scenes, path)
+
+
+def borders_with_md(borders: dict, scenes, path):
+    """Phase borders R_c(f), one per closure ({name: (f, R_c)}; None or NaN where none), with
+    the MD scenes (dicts with engine, f, R, w_md; filled marker: the MD shows a plug)."""
     fig, ax = plt.subplots(figsize=(5.5, 4.2))
-    f, R = np.asarray(border_f, float), np.asarray(border_R, float)
-    ok = np.isfinite(R) & (R > 0)
-    ax.semilogy(f[ok], R[ok], "k-", lw=2, label=f"$R_c(f)$ ({closure})")
+    for i, (name, (bf, bR)) in enumerate(borders.items()):
+        f = np.asarray(bf, float)
+        R = np.array([np.nan if x is None else x for x in bR], float)
+        ok = np.isfinite(R) & (R > 0)
+        style = dict(color="k", lw=2) if len(borders) == 1 else dict(
+            color=f"C{i}", lw=2.2 if name == "fitted" else 1.3)
+        ax.semilogy(f[ok], R[ok], "-", label=f"$R_c(f)$ ({name})", **style)
     for sc in scenes:
         plug = sc["w_md"] > 0
         mk = {"edmd": "o", "lammps": "s"}.get(sc["engine"], "^")
