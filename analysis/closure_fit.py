@@ -33,6 +33,8 @@ import numpy as np
 from plugflow.io import atomic_path
 from plugflow.scene import N_ETA, NU_MAX
 
+from .closures import FUNCTIONS, draw_closure, finish_panel
+
 KS = (1.0, 2.0, 3.0, 4.0, 6.0, 8.0)  # exponents tried for each correction exp(a nu^k)
 #: F_eta is fitted below this density only. Every closure of the model diverges at n_eta
 #: (the shared factor D), while the measured viscosity stays finite there (the plug creeps);
@@ -43,7 +45,7 @@ BOX_Z_ERROR = 0.01  # relative: the box virial Z matches Henderson's EOS to ~1 %
 
 def _points(channel: list[dict], box: dict | None, bulk_margin: float = 3.0) -> dict:
     """(n, X, X_err, source) per function, from the channel slabs and the boxes."""
-    pts = {k: [] for k in ("Z", "G", "F_eta", "F_k")}
+    pts = {k: [] for k, _ in FUNCTIONS}
     for m in channel:
         y = np.asarray(m["y"], float)
         H = y[-1] - y[0] + (y[1] - y[0])
@@ -232,12 +234,10 @@ def plot(data: dict, channel: list[dict], path: str, fitted_path: str) -> None:
     from hydro.closures import get
 
     pts = _points(channel, data.get("box"), data["bulk_margin"])
-    fig, axs = plt.subplots(1, 4, figsize=(15, 3.8))
+    fig, axs = plt.subplots(1, len(FUNCTIONS), figsize=(15, 3.8))
     nn = np.linspace(0.01, 0.97, 300)
     curves = {"enskog": get("enskog"), "gzb": get("gzb"), "fitted": get(f"fitted:{fitted_path}")}
-    for ax, key, lab in zip(axs, ("Z", "G", "F_eta", "F_k"),
-                            ("Z = p/(nT)", "G = Gamma/Gamma0", "F_eta = eta/eta0",
-                             "F_k = kappa/kappa0"), strict=True):
+    for ax, (key, lab) in zip(axs, FUNCTIONS, strict=True):
         for src, fmt, col in (("channel", "o", "C3"), ("box", "s", "k")):
             p = [q for q in pts[key] if q[3] == src]
             if p:
@@ -245,17 +245,14 @@ def plot(data: dict, channel: list[dict], path: str, fitted_path: str) -> None:
                 ax.errorbar(n, x, yerr=e, fmt=fmt, ms=3.5, color=col, mfc="white",
                             elinewidth=0.7, label=f"EDMD {src} (fitted points)")
         for (name, c), ls in zip(curves.items(), ("-", "--", "-"), strict=True):
-            x = nn[nn < N_ETA] if key == "F_eta" else nn  # F_eta diverges at n_eta
-            ax.semilogy(x, getattr(c, key)(x), ls, lw=2.2 if name == "fitted" else 1.2,
-                        color={"enskog": "C0", "gzb": "C1", "fitted": "C2"}[name], label=name)
+            draw_closure(ax, c, key, nn, ls=ls, lw=2.2 if name == "fitted" else 1.2,
+                         color={"enskog": "C0", "gzb": "C1", "fitted": "C2"}[name], label=name)
         par = data["params"].get(key)
         if par:
             ax.set_title(f"{key}: a = {par['a']:.3g} +- {par['a_err']:.2g}, k = {par['k']:g}, "
                          f"chi2/dof {par['chi2_dof']:.2g}", fontsize=8)
         ax.axvline(N_ETA, color="0.6", lw=0.8, ls=":")
-        ax.set_xlabel("$n/n_{max}$")
-        ax.set_ylabel(lab)
-        ax.set_xlim(0, 1)
+        finish_panel(ax, lab)
     axs[0].legend(fontsize=6)
     fig.tight_layout()
     fig.savefig(path, dpi=120)

@@ -166,9 +166,10 @@ def verdict(m: dict, bulk_margin: float = 3.0) -> dict:
         c = get(name)
         n = np.clip(m["n"], 1e-6, 0.999)
         row = {}
-        for key, fun in (("Z", c.Z), ("G", c.G), ("F_eta", c.F_eta), ("F_k", c.F_k)):
+        for key, _ in FUNCTIONS:
             if key not in m:
                 continue
+            fun = getattr(c, key)
             meas = np.asarray(m[key], dtype=float)
             ok = bulk & np.isfinite(meas) & (meas > 0) & (n < 0.99)
             if key == "F_eta":
@@ -181,6 +182,24 @@ def verdict(m: dict, bulk_margin: float = 3.0) -> dict:
     return res
 
 
+#: The scaled functions of MODEL.md section 2 that are measured, with their axis labels.
+FUNCTIONS = (("Z", "Z = p/(nT)"), ("G", "G = Gamma/Gamma0"), ("F_eta", "F_eta = eta/eta0"),
+             ("F_k", "F_k = kappa/kappa0"))
+
+
+def draw_closure(ax, closure, key: str, nn, **style) -> None:
+    """One closure's scaled function ``key`` against n (F_eta only below n_eta: it diverges)."""
+    x = nn[nn < N_ETA] if key == "F_eta" else nn
+    ax.plot(x, getattr(closure, key)(x), **style)
+
+
+def finish_panel(ax, label: str) -> None:
+    ax.set_yscale("log")
+    ax.set_xlabel("$n/n_{max}$")
+    ax.set_ylabel(label)
+    ax.set_xlim(0, 1)
+
+
 def plot(m: dict, path, box: dict | None = None) -> None:
     import matplotlib
 
@@ -189,11 +208,9 @@ def plot(m: dict, path, box: dict | None = None) -> None:
 
     from hydro.closures import available, get
 
-    fig, axs = plt.subplots(1, 4, figsize=(15, 3.6))
+    fig, axs = plt.subplots(1, len(FUNCTIONS), figsize=(15, 3.6))
     nn = np.linspace(0.01, 0.97, 300)
-    for ax, key, lab in zip(axs, ("Z", "G", "F_eta", "F_k"),
-                            ("Z = p/(nT)", "G = Gamma/Gamma0", "F_eta = eta/eta0",
-                             "F_k = kappa/kappa0"), strict=True):
+    for ax, (key, lab) in zip(axs, FUNCTIONS, strict=True):
         if m is not None and key in m:
             ax.errorbar(m["n"], m[key], yerr=m.get(key + "_err"), fmt="o", ms=4, color="C3",
                         elinewidth=0.8, label="EDMD channel (block errors)")
@@ -201,12 +218,8 @@ def plot(m: dict, path, box: dict | None = None) -> None:
             ax.errorbar(box["n"], box[key], yerr=box.get(key + "_err"), fmt="s", ms=5,
                         color="k", mfc="white", label="EDMD periodic box")
         for i, name in enumerate(available()):
-            x = nn[nn < N_ETA] if key == "F_eta" else nn  # F_eta diverges at n_eta
-            ax.plot(x, getattr(get(name), key)(x), "-", color=f"C{i}", label=name)
-        ax.set_yscale("log")
-        ax.set_xlabel("$n/n_{max}$")
-        ax.set_ylabel(lab)
-        ax.set_xlim(0, 1)
+            draw_closure(ax, get(name), key, nn, color=f"C{i}", label=name)
+        finish_panel(ax, lab)
     axs[0].legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
