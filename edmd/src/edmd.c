@@ -49,10 +49,11 @@ struct edmd {
     int walls;
     double t; /* current simulation time */
     disk_t *d;         /* per disk: state, collision count, cell list (one cache line) */
+    int *id;           /* the caller's index of each disk (disks are stored in cell order) */
     sched_t *q;        /* per disk: predicted events, queue key and links (one cache line) */
     /* calendar queue of the disks by key */
-    int nb, qcur;
-    int64_t qpops;
+    int nb;
+    int64_t kcur, kyear, qpops; /* current bucket, first bucket of the year, pops this year */
     double qw, qbase;
     int *bhead;
     /* cells */
@@ -91,22 +92,29 @@ static void *big_alloc(size_t bytes) {
 
 /* ---------------------------------------------------------------------------------------- */
 /* event queue: a calendar queue (R. Brown, CACM 31, 1220, 1988) over the one key per disk.
- * nb buckets of width qw cover [qbase, qbase + nb qw); later keys wait in an overflow list.
- * Updates are O(1) (unlink, link); the earliest key is found by scanning the first non-empty
- * bucket, which holds ~2 keys because qw is re-estimated from the event rate whenever the
- * window advances. The minimum is taken over (key, disk index), exactly as a heap would, so
- * the event order, and the trajectory, do not depend on the bucket width.                  */
+ * Key t lies in the absolute bucket k = floor((t - qbase) / qw), kept in list k mod nb: the nb
+ * lists are a circular "year" of nb qw. Popping scans the list of the current bucket kcur for
+ * the keys due in it (k <= kcur; later years' keys are skipped) and moves on when there are
+ * none, so updates are O(1) (unlink, link) and no key is ever moved again as time advances.
+ * qw aims at 2 due keys per bucket; it is re-estimated from the pops of each year and all keys
+ * are re-bucketed only when the event rate has changed by more than 2x. Keys that are infinite
+ * or absurdly far ahead wait in list nb. The minimum is taken over (key, disk index), exactly
+ * as a heap would, so the event order, and the trajectory, do not depend on the bucket width. */
 /* ---------------------------------------------------------------------------------------- */
+#define Q_FAR 1099511627776.0 /* 2^40 buckets ahead: list nb */
+
 static inline int key_less(const edmd_t *s, int a, int b) {
     return s->q[a].key < s->q[b].key || (s->q[a].key == s->q[b].key && a < b);
 }
 
+/* the position of key t in bucket units; monotone in t, so keys in a later bucket are larger */
+static inline double q_pos(const edmd_t *s, double t) { return (t - s->qbase) / s->qw; }
+
 static inline int bucket_of(const edmd_t *s, double t) {
-    double end = s->qbase + s->nb * s->qw;
-    if (!(t < end)) return s->nb; /* overflow (also INFINITY) */
-    double x = (t - s->qbase) / s->qw;
-    int b = (x <= (double)s->qcur) ? s->qcur : (int)x;
-    return b < s->nb ? b : s->nb - 1;
+    double x = q_pos(s, t), kc = (double)s->kcur;
+    if (!(x < kc + Q_FAR)) return s->nb; /* also INFINITY */
+    int64_t k = (x <= kc) ? s->kcur : (int64_t)x;
+    return (int)(k % s->nb);
 }
 
 static inline void q_unlink(edmd_t *s, int i) {
@@ -135,48 +143,23 @@ static void queue_update(edmd_t *s, int i) {
     q_link(s, i);
 }
 
-/* Start a new window at the earliest overflow key, with the bucket width re-estimated from the
- * events popped in the last window (aim: 2 keys per bucket). */
-static void q_advance(edmd_t *s) {
-    double tmin = INFINITY;
-    for (int i = s->bhead[s->nb]; i >= 0; i = s->q[i].qnext)
-        if (s->q[i].key < tmin) tmin = s->q[i].key;
-    double span = s->nb * s->qw;
-    if (s->qpops > 0)
-        s->qw = 2.0 * span / (double)s->qpops;
-    else
-        s->qw *= 4.0;
-    if (!(s->qw > 0.0) || !isfinite(s->qw)) s->qw = 1.0;
+/* new bucket width w, the year starting at time base; every key re-bucketed */
+static void q_rebucket(edmd_t *s, double w, double base) {
+    if (!(w > 0.0) || !isfinite(w)) w = 1.0;
+    s->qw = w;
+    s->qbase = base;
+    s->kcur = s->kyear = 0;
     s->qpops = 0;
-    s->qcur = 0;
-    s->qbase = isfinite(tmin) ? tmin : s->qbase + span;
-    int i = s->bhead[s->nb];
-    s->bhead[s->nb] = -1;
-    while (i >= 0) {
-        int nx = s->q[i].qnext;
+    for (int b = 0; b <= s->nb; b++) s->bhead[b] = -1;
+    for (int i = 0; i < s->n; i++) {
         s->q[i].qb = -1;
         q_link(s, i);
-        i = nx;
     }
 }
 
-/* the disk with the earliest (key, index); -1 if every key is infinite */
-static int q_top(edmd_t *s) {
-    for (int guard = 0; guard < 64; guard++) {
-        while (s->qcur < s->nb && s->bhead[s->qcur] < 0) s->qcur++;
-        if (s->qcur < s->nb) {
-            int best = s->bhead[s->qcur];
-            for (int i = s->q[best].qnext; i >= 0; i = s->q[i].qnext)
-                if (key_less(s, i, best)) best = i;
-            return best;
-        }
-        if (s->bhead[s->nb] < 0) return -1;
-        q_advance(s);
-    }
-    return -1;
-}
-
-static void q_init(edmd_t *s) {
+/* width from the keys: each disk has one key, on average mean(key - t) ahead, so the pops come
+ * at the rate n / mean(key - t); 2 of them per bucket */
+static void q_init(edmd_t *s, double base) {
     double sum = 0.0;
     int cnt = 0;
     for (int i = 0; i < s->n; i++)
@@ -184,16 +167,42 @@ static void q_init(edmd_t *s) {
             sum += s->q[i].key - s->t;
             cnt++;
         }
-    /* one event per disk every mean(d): the total rate is n / mean(d) */
-    s->qw = (cnt > 0 && sum > 0.0) ? 2.0 * (sum / cnt) / s->n : 1.0;
-    s->qbase = s->t;
-    s->qcur = 0;
+    q_rebucket(s, (cnt > 0 && sum > 0.0) ? 2.0 * (sum / cnt) / s->n : 1.0, base);
+}
+
+/* on to the next bucket; at the end of a year, adapt the width if the rate has changed */
+static void q_next_bucket(edmd_t *s) {
+    s->kcur++;
+    if (s->kcur - s->kyear < s->nb) return;
+    double per = (double)s->qpops / s->nb; /* keys popped per bucket in the year just ended */
+    s->kyear = s->kcur;
     s->qpops = 0;
-    for (int b = 0; b <= s->nb; b++) s->bhead[b] = -1;
-    for (int i = 0; i < s->n; i++) {
-        s->q[i].qb = -1;
-        q_link(s, i);
+    if (per < 1.0 || per > 4.0)
+        q_rebucket(s, per > 0.0 ? s->qw * 2.0 / per : s->qw * 4.0, s->t);
+    else if ((double)s->kcur > Q_FAR)
+        q_rebucket(s, s->qw, s->t); /* keep bucket numbers far from overflow */
+}
+
+/* the disk with the earliest (key, index); -1 if every key is infinite */
+static int q_top(edmd_t *s) {
+    for (int attempt = 0; attempt < 3; attempt++) {
+        for (int step = 0; step < s->nb; step++) {
+            double lim = (double)(s->kcur + 1);
+            int best = -1;
+            for (int i = s->bhead[s->kcur % s->nb]; i >= 0; i = s->q[i].qnext)
+                if (q_pos(s, s->q[i].key) < lim && (best < 0 || key_less(s, i, best))) best = i;
+            if (best >= 0) return best;
+            q_next_bucket(s);
+        }
+        /* a whole year without a key: the rate fell by far more than 2x, or every key is
+         * infinite or in list nb. Start again from the keys. */
+        double tmin = INFINITY;
+        for (int i = 0; i < s->n; i++)
+            if (s->q[i].key < tmin) tmin = s->q[i].key;
+        if (!isfinite(tmin)) return -1;
+        q_init(s, tmin); /* the earliest key is due in bucket 0 */
     }
+    return -1;
 }
 
 /* ---------------------------------------------------------------------------------------- */
@@ -710,21 +719,57 @@ int edmd_run(edmd_t *s, double t_stop, int64_t max_events) {
 /* ---------------------------------------------------------------------------------------- */
 /* setup                                                                                    */
 /* ---------------------------------------------------------------------------------------- */
-static void rebuild(edmd_t *s) {
+/* Store the disks in cell order (row by row; within a cell by the caller's index), so that the
+ * disks a prediction visits lie in three short runs of memory instead of up to ~20 random
+ * places: at N = 10^6 the records are far larger than the caches. The order is a function of
+ * the state alone, so a run restored from a checkpoint continues bit for bit. */
+static int renumber(edmd_t *s) {
+    int n = s->n, nc = s->nx * s->ny;
+    disk_t *nd = big_alloc((size_t)n * sizeof(disk_t));
+    int *nid = malloc((size_t)n * sizeof(int));
+    int *inv = malloc((size_t)n * sizeof(int));
+    int *start = calloc((size_t)nc + 1, sizeof(int));
+    if (!nd || !nid || !inv || !start) {
+        free(nd);
+        free(nid);
+        free(inv);
+        free(start);
+        return EDMD_ERR_ALLOC;
+    }
+    for (int i = 0; i < n; i++) {
+        inv[s->id[i]] = i;
+        start[cell_of(s, s->d[i].x, s->d[i].y) + 1]++;
+    }
+    for (int c = 0; c < nc; c++) start[c + 1] += start[c];
+    for (int e = 0; e < n; e++) {
+        int i = inv[e], k = start[cell_of(s, s->d[i].x, s->d[i].y)]++;
+        nd[k] = s->d[i];
+        nid[k] = e;
+    }
+    free(s->d);
+    free(s->id);
+    free(inv);
+    free(start);
+    s->d = nd;
+    s->id = nid;
+    return EDMD_OK;
+}
+
+static int rebuild(edmd_t *s) {
+    int rc = renumber(s);
+    if (rc != EDMD_OK) return rc;
     for (int c = 0; c < s->nx * s->ny; c++) s->head[c] = -1;
-    for (int i = 0; i < s->n; i++) cell_insert(s, i, cell_of(s, s->d[i].x, s->d[i].y));
+    for (int i = s->n - 1; i >= 0; i--) cell_insert(s, i, cell_of(s, s->d[i].x, s->d[i].y));
     for (int i = 0; i < s->n; i++) {
         s->q[i].ev = (event_t){INFINITY, EV_NONE, -1, 0};
         s->q[i].tcross = s->q[i].key = INFINITY;
         s->q[i].dcross = -1;
         s->q[i].qb = -1;
     }
-    for (int b = 0; b <= s->nb; b++) s->bhead[b] = -1;
-    s->qbase = s->t; /* provisional window; q_init sets the real one from the keys */
-    s->qw = 1.0;
-    s->qcur = 0;
+    q_rebucket(s, 1.0, s->t); /* provisional width; q_init sets the real one from the keys */
     for (int i = 0; i < s->n; i++) predict(s, i);
-    q_init(s);
+    q_init(s, s->t);
+    return EDMD_OK;
 }
 
 edmd_t *edmd_create(int n, double L, double H, int walls, double restitution, double gravity,
@@ -760,10 +805,11 @@ edmd_t *edmd_create(int n, double L, double H, int walls, double restitution, do
     s->d = big_alloc(nd * sizeof(disk_t));
     if (s->d) memset(s->d, 0, nd * sizeof(disk_t));
     s->q = big_alloc(nd * sizeof(sched_t));
+    s->id = malloc(nd * sizeof(int));
     s->nb = n > 16 ? n : 16;
     s->bhead = big_alloc(((size_t)s->nb + 1) * sizeof(int));
     s->head = big_alloc((size_t)s->nx * (size_t)s->ny * sizeof(int));
-    if (!s->d || !s->q || !s->bhead || !s->head) {
+    if (!s->d || !s->q || !s->id || !s->bhead || !s->head) {
         edmd_destroy(s);
         *err = EDMD_ERR_ALLOC;
         return NULL;
@@ -775,6 +821,7 @@ edmd_t *edmd_create(int n, double L, double H, int walls, double restitution, do
         s->d[i].vy = vel[2 * i + 1];
         s->d[i].tl = t0;
         s->d[i].tcoll = -INFINITY;
+        s->id[i] = i;
         if (!isfinite(s->d[i].x) || !isfinite(s->d[i].y) || !isfinite(s->d[i].vx) ||
             !isfinite(s->d[i].vy) || fabs(s->d[i].y) > 0.5 * H) {
             edmd_destroy(s);
@@ -783,7 +830,12 @@ edmd_t *edmd_create(int n, double L, double H, int walls, double restitution, do
         }
     }
     s->st.since = t0;
-    rebuild(s);
+    int rc = rebuild(s);
+    if (rc != EDMD_OK) {
+        edmd_destroy(s);
+        *err = rc;
+        return NULL;
+    }
     if (edmd_min_gap(s, t0) < -1e-9) {
         edmd_destroy(s);
         *err = EDMD_ERR_OVERLAP;
@@ -797,6 +849,7 @@ void edmd_destroy(edmd_t *s) {
     if (!s) return;
     free(s->d);
     free(s->q);
+    free(s->id);
     free(s->bhead);
     free(s->head);
     free(s->acc);
@@ -806,22 +859,26 @@ void edmd_destroy(edmd_t *s) {
 double edmd_time(const edmd_t *s) { return s->t; }
 int edmd_count(const edmd_t *s) { return s->n; }
 
-void edmd_state(const edmd_t *s, double t, double *pos, double *vel) {
+/* positions and velocities at time t, disk i written at place map[i] (NULL: at i) */
+static void state_to(const edmd_t *s, double t, const int *map, double *pos, double *vel) {
     for (int i = 0; i < s->n; i++) {
         double dt = t - s->d[i].tl;
         double x = s->d[i].x + (s->d[i].vx + 0.5 * s->g * dt) * dt;
         double y = s->d[i].y + s->d[i].vy * dt;
-        x = wrap_x(s, x);
-        y = wrap_y(s, y);
+        int e = map ? map[i] : i;
         if (pos) {
-            pos[2 * i] = x;
-            pos[2 * i + 1] = y;
+            pos[2 * e] = wrap_x(s, x);
+            pos[2 * e + 1] = wrap_y(s, y);
         }
         if (vel) {
-            vel[2 * i] = s->d[i].vx + s->g * dt;
-            vel[2 * i + 1] = s->d[i].vy;
+            vel[2 * e] = s->d[i].vx + s->g * dt;
+            vel[2 * e + 1] = s->d[i].vy;
         }
     }
+}
+
+void edmd_state(const edmd_t *s, double t, double *pos, double *vel) {
+    state_to(s, t, s->id, pos, vel);
 }
 
 int edmd_synchronize(edmd_t *s, double t) {
@@ -832,16 +889,15 @@ int edmd_synchronize(edmd_t *s, double t) {
         s->d[i].x = wrap_x(s, s->d[i].x); /* as edmd_state and edmd_create do */
         s->d[i].y = wrap_y(s, s->d[i].y);
     }
-    rebuild(s);
-    return EDMD_OK;
+    return rebuild(s);
 }
 
 void edmd_get_last_collision(const edmd_t *s, double *t_last) {
-    for (int i = 0; i < s->n; i++) t_last[i] = s->d[i].tcoll;
+    for (int i = 0; i < s->n; i++) t_last[s->id[i]] = s->d[i].tcoll;
 }
 
 void edmd_set_last_collision(edmd_t *s, const double *t_last) {
-    for (int i = 0; i < s->n; i++) s->d[i].tcoll = t_last[i];
+    for (int i = 0; i < s->n; i++) s->d[i].tcoll = t_last[s->id[i]];
 }
 
 void edmd_get_stats(const edmd_t *s, edmd_stats_t *out) { *out = s->st; }
@@ -869,7 +925,7 @@ void edmd_get_bins(const edmd_t *s, double *out) {
 double edmd_min_gap(const edmd_t *s, double t) {
     double *p = malloc((size_t)s->n * 2 * sizeof(double));
     if (!p) return NAN;
-    edmd_state(s, t, p, NULL);
+    state_to(s, t, NULL, p, NULL);
     double best = INFINITY;
     for (int i = 0; i < s->n; i++) {
         int c = cell_of(s, p[2 * i], p[2 * i + 1]), cx = c % s->nx, cy = c / s->nx;
