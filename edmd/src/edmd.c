@@ -38,10 +38,22 @@ typedef struct {
     double tcross;     /* time of the next cell crossing */
     event_t ev;        /* earliest predicted collision (pair or wall) */
     int dcross;        /* direction of the crossing */
-    int qb, qnext, qprev; /* calendar bucket and the neighbours in its list */
     int prev;          /* previous disk in the cell list */
+    int pad[4];
 } sched_t;
 _Static_assert(sizeof(sched_t) == 64, "sched_t should fill one cache line");
+
+/* a block of a calendar bucket: up to QSLOTS (key, disk) entries */
+enum { QSLOTS = 4 };
+typedef struct {
+    double key[QSLOTS];
+    int disk[QSLOTS];
+    int cnt;  /* entries in the bucket (first block) */
+    int next; /* next block of the bucket in the pool, -1 */
+    int tail; /* last block of the bucket in the pool, -1: the first block (first block) */
+    int pad;
+} qblock_t;
+_Static_assert(sizeof(qblock_t) == 64, "qblock_t should fill one cache line");
 
 struct edmd {
     int n;
@@ -55,7 +67,12 @@ struct edmd {
     int nb;
     int64_t kcur, kyear, qpops; /* current bucket, first bucket of the year, pops this year */
     double qw, qbase;
-    int *bhead;
+    qblock_t *qb;               /* first blocks of the nb + 1 buckets */
+    qblock_t *qpool;            /* further blocks */
+    int qpool_n, qpool_cap, qfree;
+    int qtop_b, qtop_p;         /* where q_top found the earliest key */
+    int qoff;                   /* keys are not entered (rebuild enters them all at once) */
+    int qerr;                   /* out of memory growing the pool */
     /* cells */
     int nx, ny;
     double cw, ch, ylo; /* cell width, height, y of the lower edge of row 0 */
@@ -92,20 +109,21 @@ static void *big_alloc(size_t bytes) {
 
 /* ---------------------------------------------------------------------------------------- */
 /* event queue: a calendar queue (R. Brown, CACM 31, 1220, 1988) over the one key per disk.
- * Key t lies in the absolute bucket k = floor((t - qbase) / qw), kept in list k mod nb: the nb
- * lists are a circular "year" of nb qw. Popping scans the list of the current bucket kcur for
- * the keys due in it (k <= kcur; later years' keys are skipped) and moves on when there are
- * none, so updates are O(1) (unlink, link) and no key is ever moved again as time advances.
+ * Key t lies in the absolute bucket k = floor((t - qbase) / qw), kept in bucket k mod nb: the nb
+ * buckets are a circular "year" of nb qw. Popping scans the current bucket kcur for the keys due
+ * in it (k <= kcur; later years' keys are skipped) and moves on when there are none.
+ * A bucket is an array of (key, disk) entries in 64-byte blocks: the first block of every
+ * bucket in one array (visited in order as time advances), further blocks from a pool. A new
+ * key is appended; the disk's old entry is left behind and dropped when it is met (its key is
+ * no longer the disk's key), so an update writes one place and nothing is unlinked, and the
+ * scan reads keys without visiting the disks. The disks of the next bucket are prefetched
+ * while the current one is processed.
  * qw aims at 2 due keys per bucket; it is re-estimated from the pops of each year and all keys
  * are re-bucketed only when the event rate has changed by more than 2x. Keys that are infinite
- * or absurdly far ahead wait in list nb. The minimum is taken over (key, disk index), exactly
+ * or absurdly far ahead wait in bucket nb. The minimum is taken over (key, disk index), exactly
  * as a heap would, so the event order, and the trajectory, do not depend on the bucket width. */
 /* ---------------------------------------------------------------------------------------- */
-#define Q_FAR 1099511627776.0 /* 2^40 buckets ahead: list nb */
-
-static inline int key_less(const edmd_t *s, int a, int b) {
-    return s->q[a].key < s->q[b].key || (s->q[a].key == s->q[b].key && a < b);
-}
+#define Q_FAR 1099511627776.0 /* 2^40 buckets ahead: bucket nb */
 
 /* the position of key t in bucket units; monotone in t, so keys in a later bucket are larger */
 static inline double q_pos(const edmd_t *s, double t) { return (t - s->qbase) / s->qw; }
@@ -117,44 +135,98 @@ static inline int bucket_of(const edmd_t *s, double t) {
     return (int)(k % s->nb);
 }
 
-static inline void q_unlink(edmd_t *s, int i) {
-    if (s->q[i].qb < 0) return;
-    sched_t *q = s->q;
-    if (q[i].qprev >= 0)
-        q[q[i].qprev].qnext = q[i].qnext;
-    else
-        s->bhead[q[i].qb] = q[i].qnext;
-    if (q[i].qnext >= 0) q[q[i].qnext].qprev = q[i].qprev;
-    s->q[i].qb = -1;
+/* the block holding entry p of bucket b */
+static inline qblock_t *q_blk(edmd_t *s, int b, int p) {
+    qblock_t *k = &s->qb[b];
+    for (int m = p / QSLOTS; m > 0; m--) k = &s->qpool[k->next];
+    return k;
 }
 
-static inline void q_link(edmd_t *s, int i) {
-    s->q[i].qb = bucket_of(s, s->q[i].key);
-    sched_t *q = s->q;
-    int h = q[i].qb;
-    q[i].qprev = -1;
-    q[i].qnext = s->bhead[h];
-    if (s->bhead[h] >= 0) q[s->bhead[h]].qprev = i;
-    s->bhead[h] = i;
+static int q_newblock(edmd_t *s) {
+    int k = s->qfree;
+    if (k >= 0) {
+        s->qfree = s->qpool[k].next;
+    } else {
+        if (s->qpool_n == s->qpool_cap) {
+            int cap = s->qpool_cap > 0 ? 2 * s->qpool_cap : 64;
+            qblock_t *p = realloc(s->qpool, (size_t)cap * sizeof(qblock_t));
+            if (!p) {
+                s->qerr = EDMD_ERR_ALLOC;
+                return -1;
+            }
+            s->qpool = p;
+            s->qpool_cap = cap;
+        }
+        k = s->qpool_n++;
+    }
+    s->qpool[k].next = -1;
+    return k;
 }
 
-static void queue_update(edmd_t *s, int i) {
-    q_unlink(s, i);
-    q_link(s, i);
+static void q_rebucket(edmd_t *s, double w, double base);
+
+/* enter disk i under its key */
+static void q_push(edmd_t *s, int i) {
+    double key = s->q[i].key;
+    int b = bucket_of(s, key);
+    qblock_t *f = &s->qb[b];
+    int p = f->cnt;
+    if (b == s->nb && p >= 2 * s->n + 64) { /* left-behind entries of keys that were infinite */
+        q_rebucket(s, s->qw, s->t);
+        return;
+    }
+    qblock_t *k = f;
+    if (p >= QSLOTS) {
+        if (p % QSLOTS == 0) {
+            int nk = q_newblock(s);
+            if (nk < 0) return;
+            f = &s->qb[b];
+            if (f->tail >= 0)
+                s->qpool[f->tail].next = nk;
+            else
+                f->next = nk;
+            f->tail = nk;
+        }
+        k = &s->qpool[f->tail];
+    }
+    k->key[p % QSLOTS] = key;
+    k->disk[p % QSLOTS] = i;
+    f->cnt = p + 1;
 }
 
-/* new bucket width w, the year starting at time base; every key re-bucketed */
+/* drop entry p of bucket b (the last entry takes its place) */
+static void q_remove(edmd_t *s, int b, int p) {
+    qblock_t *f = &s->qb[b];
+    int last = --f->cnt;
+    if (p != last) {
+        qblock_t *kp = q_blk(s, b, p), *kl = (last < QSLOTS) ? f : &s->qpool[f->tail];
+        kp->key[p % QSLOTS] = kl->key[last % QSLOTS];
+        kp->disk[p % QSLOTS] = kl->disk[last % QSLOTS];
+    }
+    if (last >= QSLOTS && last % QSLOTS == 0) { /* the last block is empty now */
+        int k = f->tail;
+        qblock_t *prev = q_blk(s, b, last - 1);
+        prev->next = -1;
+        f->tail = (prev == f) ? -1 : (int)(prev - s->qpool);
+        s->qpool[k].next = s->qfree;
+        s->qfree = k;
+    }
+}
+
+/* new bucket width w, the year starting at time base; every key entered once */
 static void q_rebucket(edmd_t *s, double w, double base) {
     if (!(w > 0.0) || !isfinite(w)) w = 1.0;
     s->qw = w;
     s->qbase = base;
     s->kcur = s->kyear = 0;
     s->qpops = 0;
-    for (int b = 0; b <= s->nb; b++) s->bhead[b] = -1;
-    for (int i = 0; i < s->n; i++) {
-        s->q[i].qb = -1;
-        q_link(s, i);
+    for (int b = 0; b <= s->nb; b++) {
+        s->qb[b].cnt = 0;
+        s->qb[b].next = s->qb[b].tail = -1;
     }
+    s->qpool_n = 0;
+    s->qfree = -1;
+    for (int i = 0; i < s->n; i++) q_push(s, i);
 }
 
 /* width from the keys: each disk has one key, on average mean(key - t) ahead, so the pops come
@@ -170,9 +242,20 @@ static void q_init(edmd_t *s, double base) {
     q_rebucket(s, (cnt > 0 && sum > 0.0) ? 2.0 * (sum / cnt) / s->n : 1.0, base);
 }
 
+/* start loading the disks of bucket k (their events come next) */
+static inline void q_prefetch(const edmd_t *s, int64_t k) {
+    const qblock_t *f = &s->qb[k % s->nb];
+    int m = f->cnt < QSLOTS ? f->cnt : QSLOTS;
+    for (int p = 0; p < m; p++) {
+        PREFETCH(&s->q[f->disk[p]]);
+        PREFETCH(&s->d[f->disk[p]]);
+    }
+}
+
 /* on to the next bucket; at the end of a year, adapt the width if the rate has changed */
 static void q_next_bucket(edmd_t *s) {
     s->kcur++;
+    q_prefetch(s, s->kcur + 1);
     if (s->kcur - s->kyear < s->nb) return;
     double per = (double)s->qpops / s->nb; /* keys popped per bucket in the year just ended */
     s->kyear = s->kcur;
@@ -183,19 +266,39 @@ static void q_next_bucket(edmd_t *s) {
         q_rebucket(s, s->qw, s->t); /* keep bucket numbers far from overflow */
 }
 
-/* the disk with the earliest (key, index); -1 if every key is infinite */
+/* the disk with the earliest (key, index), its entry remembered for q_consume; -1 if every key
+ * is infinite */
 static int q_top(edmd_t *s) {
     for (int attempt = 0; attempt < 3; attempt++) {
         for (int step = 0; step < s->nb; step++) {
+            int b = (int)(s->kcur % s->nb);
             double lim = (double)(s->kcur + 1);
-            int best = -1;
-            for (int i = s->bhead[s->kcur % s->nb]; i >= 0; i = s->q[i].qnext)
-                if (q_pos(s, s->q[i].key) < lim && (best < 0 || key_less(s, i, best))) best = i;
-            if (best >= 0) return best;
+            for (;;) {
+                qblock_t *k = &s->qb[b];
+                int cnt = k->cnt, best = -1, bd = 0;
+                double bk = 0.0;
+                for (int p = 0; p < cnt; p++) {
+                    if (p > 0 && p % QSLOTS == 0) k = &s->qpool[k->next];
+                    double key = k->key[p % QSLOTS];
+                    int d = k->disk[p % QSLOTS];
+                    if (q_pos(s, key) < lim && (best < 0 || key < bk || (key == bk && d < bd))) {
+                        best = p;
+                        bk = key;
+                        bd = d;
+                    }
+                }
+                if (best < 0) break;
+                if (s->q[bd].key == bk) {
+                    s->qtop_b = b;
+                    s->qtop_p = best;
+                    return bd;
+                }
+                q_remove(s, b, best); /* left behind by an update */
+            }
             q_next_bucket(s);
         }
         /* a whole year without a key: the rate fell by far more than 2x, or every key is
-         * infinite or in list nb. Start again from the keys. */
+         * infinite or in bucket nb. Start again from the keys. */
         double tmin = INFINITY;
         for (int i = 0; i < s->n; i++)
             if (s->q[i].key < tmin) tmin = s->q[i].key;
@@ -204,6 +307,9 @@ static int q_top(edmd_t *s) {
     }
     return -1;
 }
+
+/* take the entry q_top found out of the queue (before any new key is entered) */
+static inline void q_consume(edmd_t *s) { q_remove(s, s->qtop_b, s->qtop_p); }
 
 /* ---------------------------------------------------------------------------------------- */
 /* cells                                                                                    */
@@ -471,7 +577,7 @@ static void scan_walls(const edmd_t *s, int i, double T, event_t *e) {
 
 static inline void set_key(edmd_t *s, int i) {
     s->q[i].key = (s->q[i].ev.t < s->q[i].tcross) ? s->q[i].ev.t : s->q[i].tcross;
-    queue_update(s, i);
+    if (!s->qoff) q_push(s, i);
 }
 
 static double next_crossing(edmd_t *s, int i) {
@@ -673,9 +779,11 @@ int edmd_run(edmd_t *s, double t_stop, int64_t max_events) {
     int64_t done = 0;
     while (max_events <= 0 || done < max_events) {
         int i = q_top(s);
+        if (s->qerr) return s->qerr;
         if (i < 0) break;
         double t = s->q[i].key;
         if (!(t <= t_stop)) break;
+        q_consume(s);
         s->qpops++;
         if (t > s->t) s->t = t; /* never go back in time (round-off) */
         done++;
@@ -712,6 +820,7 @@ int edmd_run(edmd_t *s, double t_stop, int64_t max_events) {
             break;
         }
         if (!isfinite(s->d[i].vx) || !isfinite(s->d[i].vy)) return EDMD_ERR_NAN;
+        if (s->qerr) return s->qerr;
     }
     return (max_events > 0 && done >= max_events) ? EDMD_MAX_EVENTS : EDMD_OK;
 }
@@ -764,12 +873,12 @@ static int rebuild(edmd_t *s) {
         s->q[i].ev = (event_t){INFINITY, EV_NONE, -1, 0};
         s->q[i].tcross = s->q[i].key = INFINITY;
         s->q[i].dcross = -1;
-        s->q[i].qb = -1;
     }
-    q_rebucket(s, 1.0, s->t); /* provisional width; q_init sets the real one from the keys */
+    s->qoff = 1; /* predict every disk, then enter all keys with a width made from them */
     for (int i = 0; i < s->n; i++) predict(s, i);
+    s->qoff = 0;
     q_init(s, s->t);
-    return EDMD_OK;
+    return s->qerr;
 }
 
 edmd_t *edmd_create(int n, double L, double H, int walls, double restitution, double gravity,
@@ -807,9 +916,9 @@ edmd_t *edmd_create(int n, double L, double H, int walls, double restitution, do
     s->q = big_alloc(nd * sizeof(sched_t));
     s->id = malloc(nd * sizeof(int));
     s->nb = n > 16 ? n : 16;
-    s->bhead = big_alloc(((size_t)s->nb + 1) * sizeof(int));
+    s->qb = big_alloc(((size_t)s->nb + 1) * sizeof(qblock_t));
     s->head = big_alloc((size_t)s->nx * (size_t)s->ny * sizeof(int));
-    if (!s->d || !s->q || !s->id || !s->bhead || !s->head) {
+    if (!s->d || !s->q || !s->id || !s->qb || !s->head) {
         edmd_destroy(s);
         *err = EDMD_ERR_ALLOC;
         return NULL;
@@ -850,7 +959,8 @@ void edmd_destroy(edmd_t *s) {
     free(s->d);
     free(s->q);
     free(s->id);
-    free(s->bhead);
+    free(s->qb);
+    free(s->qpool);
     free(s->head);
     free(s->acc);
     free(s);
