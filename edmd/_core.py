@@ -17,6 +17,7 @@ ERRORS = {
     -3: "the initial configuration has overlapping disks",
     -4: "a disk left the channel through a wall",
     -5: "a velocity became NaN or infinite",
+    -6: "the event queue gave an event out of order (internal error)",
 }
 
 
@@ -63,6 +64,7 @@ _lib.edmd_reset_stats.argtypes = [_p]
 _lib.edmd_min_gap.restype = ctypes.c_double
 _lib.edmd_min_gap.argtypes = [_p, ctypes.c_double]
 
+_lib.edmd_check_order.argtypes = [_p, ctypes.c_int]
 _lib.edmd_set_bins.restype = ctypes.c_int
 _lib.edmd_set_bins.argtypes = [_p, ctypes.c_int]
 _lib.edmd_get_bins.argtypes = [_p, _dp]

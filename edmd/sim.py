@@ -217,6 +217,12 @@ class Simulation:
                                                               ["pair_collisions"]))))
         return events
 
+    def check_event_order(self, on: bool = True) -> None:
+        """Testing aid: verify at every event that the queue pops the disk with the smallest
+        (event time, index), by a scan of all disks (O(N) per event, so small runs only); a
+        violation stops the run with an EDMDError."""
+        lib.edmd_check_order(self._h, int(bool(on)))
+
     def synchronize(self, t: float | None = None) -> None:
         """Move every disk to time t (default: the report time) and rebuild the event queue.
 

@@ -43,17 +43,28 @@ typedef struct {
 } sched_t;
 _Static_assert(sizeof(sched_t) == 64, "sched_t should fill one cache line");
 
-/* a block of a calendar bucket: up to QSLOTS (key, disk) entries */
-enum { QSLOTS = 4 };
+/* event queue (see below): entries (key, disk) in lists of 64-byte blocks */
+/* QSLOTS entries per block; a rung has <= QFAN buckets of ~QPER entries; buckets of up to
+ * QTHRESH go to Bottom; QAHEAD: how many pops ahead the disks' records are requested */
+enum { QSLOTS = 5, QFAN = 1024, QPER = 8, QTHRESH = 48, QRUNGS = 8, QAHEAD = 5 };
 typedef struct {
     double key[QSLOTS];
     int disk[QSLOTS];
-    int cnt;  /* entries in the bucket (first block) */
-    int next; /* next block of the bucket in the pool, -1 */
-    int tail; /* last block of the bucket in the pool, -1: the first block (first block) */
-    int pad;
+    int next; /* next block of the list, -1 */
 } qblock_t;
 _Static_assert(sizeof(qblock_t) == 64, "qblock_t should fill one cache line");
+typedef struct {
+    int head, tail, cnt, fill; /* first and last block, entries, entries in the last block */
+} qlog_t;
+typedef struct {
+    double key;
+    int disk;
+} qent_t;
+typedef struct {
+    double start, w; /* bucket j covers [start + j w, start + (j + 1) w) */
+    int nbk, cur;    /* buckets; the one being consumed (spread further, or in Bottom) */
+    qlog_t bk[QFAN];
+} qrung_t;
 
 struct edmd {
     int n;
@@ -64,15 +75,19 @@ struct edmd {
     int *id;           /* the caller's index of each disk (disks are stored in cell order) */
     sched_t *q;        /* per disk: predicted events, queue key and links (one cache line) */
     /* calendar queue of the disks by key */
-    int nb;
-    int64_t kcur, kyear, qpops; /* current bucket, first bucket of the year, pops this year */
-    double qw, qbase;
-    qblock_t *qb;               /* first blocks of the nb + 1 buckets */
-    qblock_t *qpool;            /* further blocks */
+    /* event queue: ladder of (key, disk) entries */
+    qblock_t *qpool;         /* blocks of all lists */
     int qpool_n, qpool_cap, qfree;
-    int qtop_b, qtop_p;         /* where q_top found the earliest key */
-    int qoff;                   /* keys are not entered (rebuild enters them all at once) */
-    int qerr;                   /* out of memory growing the pool */
+    qlog_t qtop, qinf;       /* Top (keys >= top_start), infinite keys */
+    double top_start;
+    qrung_t *rung;           /* QRUNGS rungs, nr in use */
+    int nr;
+    qent_t *bot;             /* Bottom: sorted; [bot_pos, bot_n) still to come */
+    int bot_pos, bot_n, bot_cap;
+    int qoff;                /* keys are not entered (rebuild enters them all at once) */
+    int qrebuild;            /* too many left-behind infinite keys: enter all keys afresh */
+    int qerr;                /* out of memory growing the queue */
+    int check_order;         /* edmd_check_order */
     /* cells */
     int nx, ny;
     double cw, ch, ylo; /* cell width, height, y of the lower edge of row 0 */
@@ -108,39 +123,23 @@ static void *big_alloc(size_t bytes) {
 
 
 /* ---------------------------------------------------------------------------------------- */
-/* event queue: a calendar queue (R. Brown, CACM 31, 1220, 1988) over the one key per disk.
- * Key t lies in the absolute bucket k = floor((t - qbase) / qw), kept in bucket k mod nb: the nb
- * buckets are a circular "year" of nb qw. Popping scans the current bucket kcur for the keys due
- * in it (k <= kcur; later years' keys are skipped) and moves on when there are none.
- * A bucket is an array of (key, disk) entries in 64-byte blocks: the first block of every
- * bucket in one array (visited in order as time advances), further blocks from a pool. A new
- * key is appended; the disk's old entry is left behind and dropped when it is met (its key is
- * no longer the disk's key), so an update writes one place and nothing is unlinked, and the
- * scan reads keys without visiting the disks. The disks of the next bucket are prefetched
- * while the current one is processed.
- * qw aims at 2 due keys per bucket; it is re-estimated from the pops of each year and all keys
- * are re-bucketed only when the event rate has changed by more than 2x. Keys that are infinite
- * or absurdly far ahead wait in bucket nb. The minimum is taken over (key, disk index), exactly
- * as a heap would, so the event order, and the trajectory, do not depend on the bucket width. */
+/* event queue: a ladder queue (W. T. Tang, R. S. M. Goh, I. L.-J. Thng, ACM TOMACS 15, 175,
+ * 2005) of (key, disk) entries, one live entry per disk, with lazy deletion.
+ * - Top: an unsorted list of the keys beyond the ladder's range (appended in O(1)).
+ * - Rungs: rung 0 spreads a part of Top over up to QFAN buckets of equal width; a bucket of
+ *   rung r with more than QTHRESH entries is spread over the buckets of a finer rung r + 1
+ *   when its time comes; buckets are unsorted lists.
+ * - Bottom: the current bucket of the last rung, sorted by (key, disk); pops come from it.
+ * An update appends the disk's new key where it belongs and leaves the old entry behind; an
+ * entry whose key is no longer its disk's key is dropped when it reaches the front. So every
+ * update writes one place that is in cache (a bucket tail of <= QFAN buckets per rung, or Top's
+ * tail), entries move in streaming passes (Top -> rung 0 -> ... -> Bottom, each pass reading
+ * and appending in order), and the next events' disks are known in advance and prefetched.
+ * The order is exactly by (key, disk index), as a heap would give: buckets split time by a
+ * monotone function of the key, so the event order, and the trajectory, do not depend on how
+ * the keys are spread. Infinite keys wait in a list of their own.                          */
 /* ---------------------------------------------------------------------------------------- */
-#define Q_FAR 1099511627776.0 /* 2^40 buckets ahead: bucket nb */
-
-/* the position of key t in bucket units; monotone in t, so keys in a later bucket are larger */
-static inline double q_pos(const edmd_t *s, double t) { return (t - s->qbase) / s->qw; }
-
-static inline int bucket_of(const edmd_t *s, double t) {
-    double x = q_pos(s, t), kc = (double)s->kcur;
-    if (!(x < kc + Q_FAR)) return s->nb; /* also INFINITY */
-    int64_t k = (x <= kc) ? s->kcur : (int64_t)x;
-    return (int)(k % s->nb);
-}
-
-/* the block holding entry p of bucket b */
-static inline qblock_t *q_blk(edmd_t *s, int b, int p) {
-    qblock_t *k = &s->qb[b];
-    for (int m = p / QSLOTS; m > 0; m--) k = &s->qpool[k->next];
-    return k;
-}
+static inline void q_log_reset(qlog_t *g) { *g = (qlog_t){-1, -1, 0, 0}; }
 
 static int q_newblock(edmd_t *s) {
     int k = s->qfree;
@@ -148,12 +147,15 @@ static int q_newblock(edmd_t *s) {
         s->qfree = s->qpool[k].next;
     } else {
         if (s->qpool_n == s->qpool_cap) {
-            int cap = s->qpool_cap > 0 ? 2 * s->qpool_cap : 64;
-            qblock_t *p = realloc(s->qpool, (size_t)cap * sizeof(qblock_t));
+            /* on huge pages like the disks' records: blocks are visited at random */
+            int cap = s->qpool_cap > 0 ? 2 * s->qpool_cap : (s->n > 2048 ? s->n / 2 : 1024);
+            qblock_t *p = big_alloc((size_t)cap * sizeof(qblock_t));
             if (!p) {
                 s->qerr = EDMD_ERR_ALLOC;
                 return -1;
             }
+            if (s->qpool_n > 0) memcpy(p, s->qpool, (size_t)s->qpool_n * sizeof(qblock_t));
+            free(s->qpool);
             s->qpool = p;
             s->qpool_cap = cap;
         }
@@ -163,153 +165,269 @@ static int q_newblock(edmd_t *s) {
     return k;
 }
 
-static void q_rebucket(edmd_t *s, double w, double base);
+static void q_append(edmd_t *s, qlog_t *g, double key, int disk) {
+    if (g->tail < 0 || g->fill == QSLOTS) {
+        int k = q_newblock(s);
+        if (k < 0) return;
+        if (g->tail < 0)
+            g->head = k;
+        else
+            s->qpool[g->tail].next = k;
+        g->tail = k;
+        g->fill = 0;
+    }
+    qblock_t *b = &s->qpool[g->tail];
+    b->key[g->fill] = key;
+    b->disk[g->fill] = disk;
+    g->fill++;
+    g->cnt++;
+}
+
+/* give the blocks of list g back */
+static void q_release(edmd_t *s, qlog_t *g) {
+    if (g->head >= 0) {
+        s->qpool[g->tail].next = s->qfree;
+        s->qfree = g->head;
+    }
+    q_log_reset(g);
+}
+
+/* bucket of key in rung g, clamped to the rung (monotone in the key) */
+static inline int q_index(const qrung_t *g, double key) {
+    double x = (key - g->start) / g->w;
+    if (!(x > 0.0)) return 0;
+    if (x >= (double)g->nbk) return g->nbk - 1;
+    return (int)x;
+}
+
+static inline int q_ent_less(qent_t a, qent_t b) {
+    return a.key < b.key || (a.key == b.key && a.disk < b.disk);
+}
+
+static void q_bottom_insert(edmd_t *s, double key, int disk) {
+    if (s->bot_n == s->bot_cap) {
+        if (s->bot_pos > 0) { /* slide the live part down */
+            memmove(s->bot, s->bot + s->bot_pos, (size_t)(s->bot_n - s->bot_pos) * sizeof(qent_t));
+            s->bot_n -= s->bot_pos;
+            s->bot_pos = 0;
+        } else {
+            int cap = 2 * s->bot_cap;
+            qent_t *p = realloc(s->bot, (size_t)cap * sizeof(qent_t));
+            if (!p) {
+                s->qerr = EDMD_ERR_ALLOC;
+                return;
+            }
+            s->bot = p;
+            s->bot_cap = cap;
+        }
+    }
+    qent_t e = {key, disk};
+    int lo = s->bot_pos, hi = s->bot_n; /* first entry not less than e */
+    while (lo < hi) {
+        int mid = (lo + hi) / 2;
+        if (q_ent_less(s->bot[mid], e))
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    memmove(s->bot + lo + 1, s->bot + lo, (size_t)(s->bot_n - lo) * sizeof(qent_t));
+    s->bot[lo] = e;
+    s->bot_n++;
+}
 
 /* enter disk i under its key */
 static void q_push(edmd_t *s, int i) {
     double key = s->q[i].key;
-    int b = bucket_of(s, key);
-    qblock_t *f = &s->qb[b];
-    int p = f->cnt;
-    if (b == s->nb && p >= 2 * s->n + 64) { /* left-behind entries of keys that were infinite */
-        q_rebucket(s, s->qw, s->t);
+    if (!(key < INFINITY)) {
+        if (s->qinf.cnt > 2 * s->n + 64) { /* mostly left-behind entries: start afresh */
+            s->qrebuild = 1;
+            return;
+        }
+        q_append(s, &s->qinf, key, i);
         return;
     }
-    qblock_t *k = f;
-    if (p >= QSLOTS) {
-        if (p % QSLOTS == 0) {
-            int nk = q_newblock(s);
-            if (nk < 0) return;
-            f = &s->qb[b];
-            if (f->tail >= 0)
-                s->qpool[f->tail].next = nk;
-            else
-                f->next = nk;
-            f->tail = nk;
+    if (s->nr == 0 || key >= s->top_start) {
+        q_append(s, &s->qtop, key, i);
+        return;
+    }
+    for (int r = 0; r < s->nr; r++) {
+        qrung_t *g = &s->rung[r];
+        int j = q_index(g, key);
+        if (j > g->cur) {
+            q_append(s, &g->bk[j], key, i);
+            return;
         }
-        k = &s->qpool[f->tail];
+        /* j <= cur: in the bucket now spread over rung r + 1 (or in Bottom) */
     }
-    k->key[p % QSLOTS] = key;
-    k->disk[p % QSLOTS] = i;
-    f->cnt = p + 1;
+    q_bottom_insert(s, key, i);
 }
 
-/* drop entry p of bucket b (the last entry takes its place) */
-static void q_remove(edmd_t *s, int b, int p) {
-    qblock_t *f = &s->qb[b];
-    int last = --f->cnt;
-    if (p != last) {
-        qblock_t *kp = q_blk(s, b, p), *kl = (last < QSLOTS) ? f : &s->qpool[f->tail];
-        kp->key[p % QSLOTS] = kl->key[last % QSLOTS];
-        kp->disk[p % QSLOTS] = kl->disk[last % QSLOTS];
+static int q_ent_cmp(const void *a, const void *b) {
+    qent_t x = *(const qent_t *)a, y = *(const qent_t *)b;
+    return q_ent_less(x, y) ? -1 : q_ent_less(y, x) ? 1 : 0;
+}
+
+/* Bottom := the entries of list g, sorted */
+static int q_to_bottom(edmd_t *s, qlog_t *g) {
+    if (g->cnt > s->bot_cap) {
+        int cap = s->bot_cap;
+        while (cap < g->cnt) cap *= 2;
+        qent_t *p = realloc(s->bot, (size_t)cap * sizeof(qent_t));
+        if (!p) return s->qerr = EDMD_ERR_ALLOC;
+        s->bot = p;
+        s->bot_cap = cap;
     }
-    if (last >= QSLOTS && last % QSLOTS == 0) { /* the last block is empty now */
-        int k = f->tail;
-        qblock_t *prev = q_blk(s, b, last - 1);
-        prev->next = -1;
-        f->tail = (prev == f) ? -1 : (int)(prev - s->qpool);
-        s->qpool[k].next = s->qfree;
-        s->qfree = k;
+    int m = 0;
+    for (int k = g->head; k >= 0; k = s->qpool[k].next) {
+        int f = (k == g->tail) ? g->fill : QSLOTS;
+        const qblock_t *b = &s->qpool[k];
+        for (int p = 0; p < f; p++) {
+            qent_t e = {b->key[p], b->disk[p]};
+            int j = m++;
+            if (m <= 64)
+                for (; j > 0 && q_ent_less(e, s->bot[j - 1]); j--) s->bot[j] = s->bot[j - 1];
+            s->bot[j] = e;
+        }
+    }
+    if (m > 64) qsort(s->bot, (size_t)m, sizeof(qent_t), q_ent_cmp);
+    s->bot_pos = 0;
+    s->bot_n = m;
+    q_release(s, g);
+    return EDMD_OK;
+}
+
+/* spread list src over a new rung (index s->nr) covering [start, start + nbk w) */
+static void q_spread(edmd_t *s, qlog_t *src, double start, double w, int nbk) {
+    qrung_t *g = &s->rung[s->nr++];
+    g->start = start;
+    g->w = (w > 0.0 && isfinite(w)) ? w : 1.0;
+    g->nbk = nbk;
+    g->cur = -1;
+    for (int j = 0; j < nbk; j++) q_log_reset(&g->bk[j]);
+    for (int k = src->head; k >= 0; k = s->qpool[k].next) {
+        int f = (k == src->tail) ? src->fill : QSLOTS;
+        if (s->qpool[k].next >= 0) PREFETCH(&s->qpool[s->qpool[k].next]);
+        for (int p = 0; p < f; p++) {
+            double key = s->qpool[k].key[p];
+            q_append(s, &g->bk[q_index(g, key)], key, s->qpool[k].disk[p]);
+        }
+    }
+    q_release(s, src);
+}
+
+static inline int q_fan(int cnt) {
+    int nbk = cnt / QPER;
+    return nbk < 2 ? 2 : nbk > QFAN ? QFAN : nbk;
+}
+
+/* Rung 0 from Top: the keys up to twice their mean distance from the earliest; the rest stays
+ * in Top. This bounds the time the ladder spans, and so how many left-behind entries it holds
+ * (the keys of a run have a long tail: disks that will not meet anything for a long time). */
+static void q_from_top(edmd_t *s) {
+    double lo = INFINITY, hi = -INFINITY, sum = 0.0;
+    for (int k = s->qtop.head; k >= 0; k = s->qpool[k].next) {
+        int f = (k == s->qtop.tail) ? s->qtop.fill : QSLOTS;
+        for (int p = 0; p < f; p++) {
+            double key = s->qpool[k].key[p];
+            if (key < lo) lo = key;
+            if (key > hi) hi = key;
+            sum += key;
+        }
+    }
+    double mean = sum / s->qtop.cnt, cut = lo + 2.0 * (mean - lo);
+    qlog_t all = s->qtop;
+    q_log_reset(&s->qtop);
+    if (!(cut < hi)) {
+        s->top_start = nextafter(hi, INFINITY);
+    } else { /* keys >= top_start go back to Top */
+        s->top_start = cut;
+        qlog_t keep;
+        q_log_reset(&keep);
+        for (int k = all.head; k >= 0; k = s->qpool[k].next) {
+            int f = (k == all.tail) ? all.fill : QSLOTS;
+            for (int p = 0; p < f; p++) {
+                double key = s->qpool[k].key[p];
+                q_append(s, key >= cut ? &s->qtop : &keep, key, s->qpool[k].disk[p]);
+            }
+        }
+        q_release(s, &all);
+        all = keep;
+        hi = cut;
+    }
+    int nbk = q_fan(all.cnt);
+    q_spread(s, &all, lo, (hi - lo) / nbk, nbk);
+}
+
+/* fill Bottom from the ladder; 0 if no finite key is left */
+static int q_refill(edmd_t *s) {
+    for (;;) {
+        if (s->qerr) return 0;
+        if (s->nr == 0) {
+            if (s->qtop.cnt == 0) return 0;
+            q_from_top(s);
+            continue;
+        }
+        qrung_t *g = &s->rung[s->nr - 1];
+        int j = g->cur + 1;
+        while (j < g->nbk && g->bk[j].cnt == 0) j++;
+        if (j >= g->nbk) { /* rung used up; so is the parent's bucket it was spread from */
+            s->nr--;
+            continue;
+        }
+        g->cur = j;
+        qlog_t *src = &g->bk[j];
+        if (src->cnt <= QTHRESH || s->nr == QRUNGS) {
+            q_to_bottom(s, src);
+            for (int k = j + 1; k < g->nbk && k < j + 4; k++) /* the next bucket's first block */
+                if (g->bk[k].cnt > 0) {
+                    PREFETCH(&s->qpool[g->bk[k].head]);
+                    break;
+                }
+            return s->bot_n > 0;
+        }
+        int nbk = q_fan(src->cnt);
+        q_spread(s, src, g->start + j * g->w, g->w / nbk, nbk);
     }
 }
 
-/* new bucket width w, the year starting at time base; every key entered once */
-static void q_rebucket(edmd_t *s, double w, double base) {
-    if (!(w > 0.0) || !isfinite(w)) w = 1.0;
-    s->qw = w;
-    s->qbase = base;
-    s->kcur = s->kyear = 0;
-    s->qpops = 0;
-    for (int b = 0; b <= s->nb; b++) {
-        s->qb[b].cnt = 0;
-        s->qb[b].next = s->qb[b].tail = -1;
-    }
+/* empty queue, then every disk's key entered */
+static void q_init(edmd_t *s) {
     s->qpool_n = 0;
     s->qfree = -1;
+    q_log_reset(&s->qtop);
+    q_log_reset(&s->qinf);
+    s->nr = 0;
+    s->top_start = INFINITY;
+    s->bot_pos = s->bot_n = 0;
+    s->qrebuild = 0;
     for (int i = 0; i < s->n; i++) q_push(s, i);
 }
 
-/* width from the keys: each disk has one key, on average mean(key - t) ahead, so the pops come
- * at the rate n / mean(key - t); 2 of them per bucket */
-static void q_init(edmd_t *s, double base) {
-    double sum = 0.0;
-    int cnt = 0;
-    for (int i = 0; i < s->n; i++)
-        if (isfinite(s->q[i].key)) {
-            sum += s->q[i].key - s->t;
-            cnt++;
-        }
-    q_rebucket(s, (cnt > 0 && sum > 0.0) ? 2.0 * (sum / cnt) / s->n : 1.0, base);
+/* request disk i's two records (its event comes QAHEAD pops later) */
+static inline void q_prefetch_disk(const edmd_t *s, int i) {
+    PREFETCH(&s->q[i]);
+    PREFETCH(&s->d[i]);
 }
 
-/* start loading the disks of bucket k (their events come next) */
-static inline void q_prefetch(const edmd_t *s, int64_t k) {
-    const qblock_t *f = &s->qb[k % s->nb];
-    int m = f->cnt < QSLOTS ? f->cnt : QSLOTS;
-    for (int p = 0; p < m; p++) {
-        PREFETCH(&s->q[f->disk[p]]);
-        PREFETCH(&s->d[f->disk[p]]);
-    }
-}
-
-/* on to the next bucket; at the end of a year, adapt the width if the rate has changed */
-static void q_next_bucket(edmd_t *s) {
-    s->kcur++;
-    q_prefetch(s, s->kcur + 1);
-    if (s->kcur - s->kyear < s->nb) return;
-    double per = (double)s->qpops / s->nb; /* keys popped per bucket in the year just ended */
-    s->kyear = s->kcur;
-    s->qpops = 0;
-    if (per < 1.0 || per > 4.0)
-        q_rebucket(s, per > 0.0 ? s->qw * 2.0 / per : s->qw * 4.0, s->t);
-    else if ((double)s->kcur > Q_FAR)
-        q_rebucket(s, s->qw, s->t); /* keep bucket numbers far from overflow */
-}
-
-/* the disk with the earliest (key, index), its entry remembered for q_consume; -1 if every key
- * is infinite */
+/* the disk with the earliest (key, index); -1 if every key is infinite. q_consume takes it. */
 static int q_top(edmd_t *s) {
-    for (int attempt = 0; attempt < 3; attempt++) {
-        for (int step = 0; step < s->nb; step++) {
-            int b = (int)(s->kcur % s->nb);
-            double lim = (double)(s->kcur + 1);
-            for (;;) {
-                qblock_t *k = &s->qb[b];
-                int cnt = k->cnt, best = -1, bd = 0;
-                double bk = 0.0;
-                for (int p = 0; p < cnt; p++) {
-                    if (p > 0 && p % QSLOTS == 0) k = &s->qpool[k->next];
-                    double key = k->key[p % QSLOTS];
-                    int d = k->disk[p % QSLOTS];
-                    if (q_pos(s, key) < lim && (best < 0 || key < bk || (key == bk && d < bd))) {
-                        best = p;
-                        bk = key;
-                        bd = d;
-                    }
-                }
-                if (best < 0) break;
-                if (s->q[bd].key == bk) {
-                    s->qtop_b = b;
-                    s->qtop_p = best;
-                    return bd;
-                }
-                q_remove(s, b, best); /* left behind by an update */
+    if (s->qrebuild) q_init(s);
+    for (;;) {
+        while (s->bot_pos < s->bot_n) {
+            qent_t e = s->bot[s->bot_pos];
+            if (s->q[e.disk].key == e.key) {
+                if (s->bot_pos + QAHEAD < s->bot_n)
+                    q_prefetch_disk(s, s->bot[s->bot_pos + QAHEAD].disk);
+                return e.disk;
             }
-            q_next_bucket(s);
+            s->bot_pos++; /* left behind by an update */
         }
-        /* a whole year without a key: the rate fell by far more than 2x, or every key is
-         * infinite or in bucket nb. Start again from the keys. */
-        double tmin = INFINITY;
-        for (int i = 0; i < s->n; i++)
-            if (s->q[i].key < tmin) tmin = s->q[i].key;
-        if (!isfinite(tmin)) return -1;
-        q_init(s, tmin); /* the earliest key is due in bucket 0 */
+        if (!q_refill(s)) return -1;
+        for (int p = 0; p < QAHEAD && p < s->bot_n; p++) q_prefetch_disk(s, s->bot[p].disk);
     }
-    return -1;
 }
 
-/* take the entry q_top found out of the queue (before any new key is entered) */
-static inline void q_consume(edmd_t *s) { q_remove(s, s->qtop_b, s->qtop_p); }
+static inline void q_consume(edmd_t *s) { s->bot_pos++; }
 
 /* ---------------------------------------------------------------------------------------- */
 /* cells                                                                                    */
@@ -782,9 +900,11 @@ int edmd_run(edmd_t *s, double t_stop, int64_t max_events) {
         if (s->qerr) return s->qerr;
         if (i < 0) break;
         double t = s->q[i].key;
+        if (s->check_order)
+            for (int j = 0; j < s->n; j++)
+                if (s->q[j].key < t || (s->q[j].key == t && j < i)) return EDMD_ERR_ORDER;
         if (!(t <= t_stop)) break;
         q_consume(s);
-        s->qpops++;
         if (t > s->t) s->t = t; /* never go back in time (round-off) */
         done++;
         s->st.events += 1.0;
@@ -877,7 +997,7 @@ static int rebuild(edmd_t *s) {
     s->qoff = 1; /* predict every disk, then enter all keys with a width made from them */
     for (int i = 0; i < s->n; i++) predict(s, i);
     s->qoff = 0;
-    q_init(s, s->t);
+    q_init(s);
     return s->qerr;
 }
 
@@ -915,10 +1035,11 @@ edmd_t *edmd_create(int n, double L, double H, int walls, double restitution, do
     if (s->d) memset(s->d, 0, nd * sizeof(disk_t));
     s->q = big_alloc(nd * sizeof(sched_t));
     s->id = malloc(nd * sizeof(int));
-    s->nb = n > 16 ? n : 16;
-    s->qb = big_alloc(((size_t)s->nb + 1) * sizeof(qblock_t));
+    s->rung = malloc(QRUNGS * sizeof(qrung_t));
+    s->bot_cap = 256;
+    s->bot = malloc((size_t)s->bot_cap * sizeof(qent_t));
     s->head = big_alloc((size_t)s->nx * (size_t)s->ny * sizeof(int));
-    if (!s->d || !s->q || !s->id || !s->qb || !s->head) {
+    if (!s->d || !s->q || !s->id || !s->rung || !s->bot || !s->head) {
         edmd_destroy(s);
         *err = EDMD_ERR_ALLOC;
         return NULL;
@@ -959,7 +1080,8 @@ void edmd_destroy(edmd_t *s) {
     free(s->d);
     free(s->q);
     free(s->id);
-    free(s->qb);
+    free(s->rung);
+    free(s->bot);
     free(s->qpool);
     free(s->head);
     free(s->acc);
@@ -1011,6 +1133,8 @@ void edmd_set_last_collision(edmd_t *s, const double *t_last) {
 }
 
 void edmd_get_stats(const edmd_t *s, edmd_stats_t *out) { *out = s->st; }
+
+void edmd_check_order(edmd_t *s, int on) { s->check_order = on != 0; }
 
 void edmd_reset_stats(edmd_t *s) {
     memset(&s->st, 0, sizeof s->st);

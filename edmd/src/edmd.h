@@ -36,7 +36,8 @@ enum {
     EDMD_ERR_ARGS = -2,
     EDMD_ERR_OVERLAP = -3,     /* initial configuration overlaps */
     EDMD_ERR_ESCAPED = -4,     /* a disk left the channel (should never happen) */
-    EDMD_ERR_NAN = -5
+    EDMD_ERR_NAN = -5,
+    EDMD_ERR_ORDER = -6        /* edmd_check_order: an event came out of the queue too early */
 };
 
 /* Statistics accumulated since creation or the last edmd_reset_stats. */
@@ -95,6 +96,11 @@ void edmd_get_bins(const edmd_t *s, double *out);  /* nbin x EDMD_ACC_FIELDS dou
 /* Smallest pair distance (and wall-disk distance) minus the diameter, over all neighbours, at
  * time t >= edmd_time: negative means overlap. */
 double edmd_min_gap(const edmd_t *s, double t);
+
+/* For tests of the event queue: with on != 0, edmd_run checks at every event, by a scan of all
+ * disks, that the disk it pops has the smallest (key, index), as a binary heap would give, and
+ * stops with EDMD_ERR_ORDER otherwise. O(n) per event. */
+void edmd_check_order(edmd_t *s, int on);
 
 #ifdef __cplusplus
 }
