@@ -107,3 +107,11 @@ def test_the_callers_disk_order_is_kept():
     s.run(t_end=10.0)
     v = s.velocities
     assert np.array_equal(v[1], [0.0, 0.0]) and np.array_equal(v[0], [1.0, 0.0])
+
+
+def test_a_run_asked_for_k_events_does_k_events():
+    # a bucket whose entries were all left behind must not look like an empty queue (in small
+    # systems left-behind entries are dropped as they move, so a bucket can empty out)
+    s = Simulation.random(900, 30.0, 30.0, 0.9, 1.0, "rough", 1e-4, seed=3)
+    for _ in range(4):
+        assert s.run(max_events=50_000) == 50_000

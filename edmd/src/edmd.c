@@ -39,7 +39,7 @@ typedef struct {
     event_t ev;        /* earliest predicted collision (pair or wall) */
     int dcross;        /* direction of the crossing */
     int prev;          /* previous disk in the cell list */
-    int pad[4];
+    int pad[4];        /* to a full cache line */
 } sched_t;
 _Static_assert(sizeof(sched_t) == 64, "sched_t should fill one cache line");
 
@@ -61,7 +61,7 @@ typedef struct {
     int disk;
 } qent_t;
 typedef struct {
-    double start, w; /* bucket j covers [start + j w, start + (j + 1) w) */
+    double start, w, rw; /* bucket j covers [start + j w, start + (j + 1) w); rw = 1 / w */
     int nbk, cur;    /* buckets; the one being consumed (spread further, or in Bottom) */
     qlog_t bk[QFAN];
 } qrung_t;
@@ -73,8 +73,7 @@ struct edmd {
     double t; /* current simulation time */
     disk_t *d;         /* per disk: state, collision count, cell list (one cache line) */
     int *id;           /* the caller's index of each disk (disks are stored in cell order) */
-    sched_t *q;        /* per disk: predicted events, queue key and links (one cache line) */
-    /* calendar queue of the disks by key */
+    sched_t *q;        /* per disk: predicted events and queue key (one cache line) */
     /* event queue: ladder of (key, disk) entries */
     qblock_t *qpool;         /* blocks of all lists */
     int qpool_n, qpool_cap, qfree;
@@ -85,6 +84,8 @@ struct edmd {
     qent_t *bot;             /* Bottom: sorted; [bot_pos, bot_n) still to come */
     int bot_pos, bot_n, bot_cap;
     int qoff;                /* keys are not entered (rebuild enters them all at once) */
+    int qdrop;               /* drop left-behind entries whenever they are moved: only when
+                              * the disks' records are in cache (small n), else a miss each */
     int qrebuild;            /* too many left-behind infinite keys: enter all keys afresh */
     int qerr;                /* out of memory growing the queue */
     int check_order;         /* edmd_check_order */
@@ -194,7 +195,7 @@ static void q_release(edmd_t *s, qlog_t *g) {
 
 /* bucket of key in rung g, clamped to the rung (monotone in the key) */
 static inline int q_index(const qrung_t *g, double key) {
-    double x = (key - g->start) / g->w;
+    double x = (key - g->start) * g->rw;
     if (!(x > 0.0)) return 0;
     if (x >= (double)g->nbk) return g->nbk - 1;
     return (int)x;
@@ -283,6 +284,7 @@ static int q_to_bottom(edmd_t *s, qlog_t *g) {
         const qblock_t *b = &s->qpool[k];
         for (int p = 0; p < f; p++) {
             qent_t e = {b->key[p], b->disk[p]};
+            if (s->qdrop && s->q[e.disk].key != e.key) continue;
             int j = m++;
             if (m <= 64)
                 for (; j > 0 && q_ent_less(e, s->bot[j - 1]); j--) s->bot[j] = s->bot[j - 1];
@@ -301,6 +303,7 @@ static void q_spread(edmd_t *s, qlog_t *src, double start, double w, int nbk) {
     qrung_t *g = &s->rung[s->nr++];
     g->start = start;
     g->w = (w > 0.0 && isfinite(w)) ? w : 1.0;
+    g->rw = 1.0 / g->w;
     g->nbk = nbk;
     g->cur = -1;
     for (int j = 0; j < nbk; j++) q_log_reset(&g->bk[j]);
@@ -309,7 +312,9 @@ static void q_spread(edmd_t *s, qlog_t *src, double start, double w, int nbk) {
         if (s->qpool[k].next >= 0) PREFETCH(&s->qpool[s->qpool[k].next]);
         for (int p = 0; p < f; p++) {
             double key = s->qpool[k].key[p];
-            q_append(s, &g->bk[q_index(g, key)], key, s->qpool[k].disk[p]);
+            int d = s->qpool[k].disk[p];
+            if (s->qdrop && s->q[d].key != key) continue; /* left behind: drop it now */
+            q_append(s, &g->bk[q_index(g, key)], key, d);
         }
     }
     q_release(s, src);
@@ -383,7 +388,8 @@ static int q_refill(edmd_t *s) {
                     PREFETCH(&s->qpool[g->bk[k].head]);
                     break;
                 }
-            return s->bot_n > 0;
+            if (s->bot_n > 0) return 1;
+            continue; /* every entry was left behind */
         }
         int nbk = q_fan(src->cnt);
         q_spread(s, src, g->start + j * g->w, g->w / nbk, nbk);
@@ -1036,6 +1042,7 @@ edmd_t *edmd_create(int n, double L, double H, int walls, double restitution, do
     s->q = big_alloc(nd * sizeof(sched_t));
     s->id = malloc(nd * sizeof(int));
     s->rung = malloc(QRUNGS * sizeof(qrung_t));
+    s->qdrop = n <= 16384;
     s->bot_cap = 256;
     s->bot = malloc((size_t)s->bot_cap * sizeof(qent_t));
     s->head = big_alloc((size_t)s->nx * (size_t)s->ny * sizeof(int));

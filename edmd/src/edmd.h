@@ -12,7 +12,7 @@
  * Pair collisions: relative motion is free (both disks fall alike), so the contact time is the
  * root of a quadratic. Wall-disk collisions: the fixed disk does not fall, so the contact time is
  * the first root of a quartic, searched only up to the particle's next cell crossing.
- * Events: one per particle (its earliest), kept in a calendar queue (O(1) updates);
+ * Events: one per particle (its earliest), kept in a ladder queue (O(1) amortized updates);
  * an event with a partner carries the partner's collision count at prediction, and is discarded
  * as stale when popped if that count changed. Cells of side >= 1 with cell-crossing events.
  * Inelastic collapse: TC model (a collision is elastic if either partner collided less than tc
