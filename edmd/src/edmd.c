@@ -526,19 +526,32 @@ static inline double wrap_dy(const edmd_t *s, double dy) {
     return dy;
 }
 
-/* contact time of the pair (i, j) from time s->t; both advanced to s->t (lazily, copies) */
-static double pair_time(const edmd_t *s, int i, int j) {
-    double t = s->t;
-    double dti = t - s->d[i].tl, dtj = t - s->d[j].tl;
-    double xi = s->d[i].x + (s->d[i].vx + 0.5 * s->g * dti) * dti, yi = s->d[i].y + s->d[i].vy * dti;
-    double xj = s->d[j].x + (s->d[j].vx + 0.5 * s->g * dtj) * dtj, yj = s->d[j].y + s->d[j].vy * dtj;
-    double dx = wrap_dx(s, xi - xj), dy = wrap_dy(s, yi - yj);
-    double dvx = (s->d[i].vx + s->g * dti) - (s->d[j].vx + s->g * dtj), dvy = s->d[i].vy - s->d[j].vy;
+/* disk i's position and velocity at time s->t (lazily: the stored state is not changed) */
+typedef struct {
+    double x, y, vx, vy;
+} kin_t;
+
+static inline kin_t kin_now(const edmd_t *s, int i) {
+    double dt = s->t - s->d[i].tl;
+    return (kin_t){s->d[i].x + (s->d[i].vx + 0.5 * s->g * dt) * dt, s->d[i].y + s->d[i].vy * dt,
+                   s->d[i].vx + s->g * dt, s->d[i].vy};
+}
+
+/* contact time from time s->t of a disk in state a (at s->t) with disk j (advanced lazily);
+ * INFINITY if none, or if it cannot come before s->t + R: the root c / (-b + sqrt(disc)) is at
+ * least c / (-2 b), so when c (1 - 1e-9) >= -2 b R the root, as computed in floating point
+ * (within a few ulp), is >= R and the caller's test s->t + dt < s->t + R would fail anyway;
+ * skipping the square root then changes no result, bit for bit. */
+static inline double pair_time(const edmd_t *s, kin_t a, int j, double R) {
+    kin_t b_ = kin_now(s, j);
+    double dx = wrap_dx(s, a.x - b_.x), dy = wrap_dy(s, a.y - b_.y);
+    double dvx = a.vx - b_.vx, dvy = a.vy - b_.vy;
     double b = dx * dvx + dy * dvy;
     if (b >= 0.0) return INFINITY; /* separating */
     double v2 = dvx * dvx + dvy * dvy;
     double c = dx * dx + dy * dy - 1.0;
     if (c <= 0.0) return 0.0; /* round-off overlap while approaching: collide now */
+    if (c * (1.0 - 1e-9) >= -2.0 * b * R) return INFINITY;
     double disc = b * b - v2 * c;
     if (disc <= 0.0) return INFINITY;
     return c / (-b + sqrt(disc)); /* smaller root, stable form */
@@ -656,10 +669,10 @@ static double cell_time(const edmd_t *s, int i, int *dir) {
 }
 
 /* pair events of disk i with the disks of one cell */
-static inline void scan_cell(const edmd_t *s, int i, int cell, event_t *e) {
+static inline void scan_cell(const edmd_t *s, int i, kin_t a, int cell, event_t *e) {
     for (int j = s->head[cell]; j >= 0; j = s->d[j].next) {
         if (j == i) continue;
-        double dt = pair_time(s, i, j);
+        double dt = pair_time(s, a, j, e->t - s->t);
         if (s->t + dt < e->t) *e = (event_t){s->t + dt, EV_PAIR, j, s->d[j].count};
     }
 }
@@ -735,7 +748,8 @@ static void predict(edmd_t *s, int i) {
         int j = s->head[cells[k]];
         if (j >= 0) PREFETCH(&s->d[j]);
     }
-    for (int k = 0; k < nc; k++) scan_cell(s, i, cells[k], &e);
+    kin_t a = kin_now(s, i);
+    for (int k = 0; k < nc; k++) scan_cell(s, i, a, cells[k], &e);
     scan_walls(s, i, tcell, &e);
     s->q[i].ev = e;
     set_key(s, i);
@@ -752,16 +766,17 @@ static void predict_after_crossing(edmd_t *s, int i, int dir) {
     }
     double tcell = next_crossing(s, i);
     int c = s->d[i].cell, cx = c % s->nx, cy = c / s->nx;
+    kin_t a = kin_now(s, i);
     if (dir == DIR_XP || dir == DIR_XM) {
         int col = (cx + (dir == DIR_XP ? 1 : -1) + s->nx) % s->nx;
         for (int oy = -1; oy <= 1; oy++) {
             int ry = row_index(s, cy + oy);
-            if (ry >= 0) scan_cell(s, i, ry * s->nx + col, &e);
+            if (ry >= 0) scan_cell(s, i, a, ry * s->nx + col, &e);
         }
     } else {
         int ry = row_index(s, cy + (dir == DIR_YP ? 1 : -1));
         if (ry >= 0)
-            for (int ox = -1; ox <= 1; ox++) scan_cell(s, i, ry * s->nx + (cx + ox + s->nx) % s->nx, &e);
+            for (int ox = -1; ox <= 1; ox++) scan_cell(s, i, a, ry * s->nx + (cx + ox + s->nx) % s->nx, &e);
     }
     if (s->walls == EDMD_WALL_ROUGH) scan_walls(s, i, tcell, &e);
     s->q[i].ev = e;
