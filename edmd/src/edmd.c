@@ -85,7 +85,8 @@ struct edmd {
     int bot_pos, bot_n, bot_cap;
     int qoff;                /* keys are not entered (rebuild enters them all at once) */
     int qdrop;               /* drop left-behind entries whenever they are moved: only when
-                              * the disks' records are in cache (small n), else a miss each */
+                              * the disks' records fit in L2 (n <= 16384: 2 MiB), else the
+                              * check costs a cache miss each */
     int qrebuild;            /* too many left-behind infinite keys: enter all keys afresh */
     int qerr;                /* out of memory growing the queue */
     int check_order;         /* edmd_check_order */
@@ -184,6 +185,11 @@ static void q_append(edmd_t *s, qlog_t *g, double key, int disk) {
     g->cnt++;
 }
 
+/* for each entry of list g: slot p of block k */
+#define Q_FOR_EACH(s, g, k, p)                                                                    \
+    for (int k = (g)->head; k >= 0; k = (s)->qpool[k].next)                                       \
+        for (int p = 0, p##_end = (k == (g)->tail) ? (g)->fill : QSLOTS; p < p##_end; p++)
+
 /* give the blocks of list g back */
 static void q_release(edmd_t *s, qlog_t *g) {
     if (g->head >= 0) {
@@ -279,17 +285,13 @@ static int q_to_bottom(edmd_t *s, qlog_t *g) {
         s->bot_cap = cap;
     }
     int m = 0;
-    for (int k = g->head; k >= 0; k = s->qpool[k].next) {
-        int f = (k == g->tail) ? g->fill : QSLOTS;
-        const qblock_t *b = &s->qpool[k];
-        for (int p = 0; p < f; p++) {
-            qent_t e = {b->key[p], b->disk[p]};
-            if (s->qdrop && s->q[e.disk].key != e.key) continue;
-            int j = m++;
-            if (m <= 64)
-                for (; j > 0 && q_ent_less(e, s->bot[j - 1]); j--) s->bot[j] = s->bot[j - 1];
-            s->bot[j] = e;
-        }
+    Q_FOR_EACH(s, g, k, p) {
+        qent_t e = {s->qpool[k].key[p], s->qpool[k].disk[p]};
+        if (s->qdrop && s->q[e.disk].key != e.key) continue;
+        int j = m++;
+        if (m <= 64) /* insertion sort while small */
+            for (; j > 0 && q_ent_less(e, s->bot[j - 1]); j--) s->bot[j] = s->bot[j - 1];
+        s->bot[j] = e;
     }
     if (m > 64) qsort(s->bot, (size_t)m, sizeof(qent_t), q_ent_cmp);
     s->bot_pos = 0;
@@ -307,15 +309,11 @@ static void q_spread(edmd_t *s, qlog_t *src, double start, double w, int nbk) {
     g->nbk = nbk;
     g->cur = -1;
     for (int j = 0; j < nbk; j++) q_log_reset(&g->bk[j]);
-    for (int k = src->head; k >= 0; k = s->qpool[k].next) {
-        int f = (k == src->tail) ? src->fill : QSLOTS;
-        if (s->qpool[k].next >= 0) PREFETCH(&s->qpool[s->qpool[k].next]);
-        for (int p = 0; p < f; p++) {
-            double key = s->qpool[k].key[p];
-            int d = s->qpool[k].disk[p];
-            if (s->qdrop && s->q[d].key != key) continue; /* left behind: drop it now */
-            q_append(s, &g->bk[q_index(g, key)], key, d);
-        }
+    Q_FOR_EACH(s, src, k, p) {
+        double key = s->qpool[k].key[p];
+        int d = s->qpool[k].disk[p];
+        if (s->qdrop && s->q[d].key != key) continue; /* left behind: drop it now */
+        q_append(s, &g->bk[q_index(g, key)], key, d);
     }
     q_release(s, src);
 }
@@ -330,14 +328,11 @@ static inline int q_fan(int cnt) {
  * (the keys of a run have a long tail: disks that will not meet anything for a long time). */
 static void q_from_top(edmd_t *s) {
     double lo = INFINITY, hi = -INFINITY, sum = 0.0;
-    for (int k = s->qtop.head; k >= 0; k = s->qpool[k].next) {
-        int f = (k == s->qtop.tail) ? s->qtop.fill : QSLOTS;
-        for (int p = 0; p < f; p++) {
-            double key = s->qpool[k].key[p];
-            if (key < lo) lo = key;
-            if (key > hi) hi = key;
-            sum += key;
-        }
+    Q_FOR_EACH(s, &s->qtop, k, p) {
+        double key = s->qpool[k].key[p];
+        if (key < lo) lo = key;
+        if (key > hi) hi = key;
+        sum += key;
     }
     double mean = sum / s->qtop.cnt, cut = lo + 2.0 * (mean - lo);
     qlog_t all = s->qtop;
@@ -348,12 +343,9 @@ static void q_from_top(edmd_t *s) {
         s->top_start = cut;
         qlog_t keep;
         q_log_reset(&keep);
-        for (int k = all.head; k >= 0; k = s->qpool[k].next) {
-            int f = (k == all.tail) ? all.fill : QSLOTS;
-            for (int p = 0; p < f; p++) {
-                double key = s->qpool[k].key[p];
-                q_append(s, key >= cut ? &s->qtop : &keep, key, s->qpool[k].disk[p]);
-            }
+        Q_FOR_EACH(s, &all, k, p) {
+            double key = s->qpool[k].key[p];
+            q_append(s, key >= cut ? &s->qtop : &keep, key, s->qpool[k].disk[p]);
         }
         q_release(s, &all);
         all = keep;
@@ -1015,7 +1007,7 @@ static int rebuild(edmd_t *s) {
         s->q[i].tcross = s->q[i].key = INFINITY;
         s->q[i].dcross = -1;
     }
-    s->qoff = 1; /* predict every disk, then enter all keys with a width made from them */
+    s->qoff = 1; /* predict every disk, then enter all keys at once */
     for (int i = 0; i < s->n; i++) predict(s, i);
     s->qoff = 0;
     q_init(s);
