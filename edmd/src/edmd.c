@@ -978,13 +978,14 @@ static int renumber(edmd_t *s) {
         free(start);
         return EDMD_ERR_ALLOC;
     }
-    for (int i = 0; i < n; i++) {
+    for (int i = 0; i < n; i++) { /* each disk's cell, kept in the record for rebuild */
         inv[s->id[i]] = i;
-        start[cell_of(s, s->d[i].x, s->d[i].y) + 1]++;
+        s->d[i].cell = cell_of(s, s->d[i].x, s->d[i].y);
+        start[s->d[i].cell + 1]++;
     }
     for (int c = 0; c < nc; c++) start[c + 1] += start[c];
     for (int e = 0; e < n; e++) {
-        int i = inv[e], k = start[cell_of(s, s->d[i].x, s->d[i].y)]++;
+        int i = inv[e], k = start[s->d[i].cell]++;
         nd[k] = s->d[i];
         nid[k] = e;
     }
@@ -1001,7 +1002,7 @@ static int rebuild(edmd_t *s) {
     int rc = renumber(s);
     if (rc != EDMD_OK) return rc;
     for (int c = 0; c < s->nx * s->ny; c++) s->head[c] = -1;
-    for (int i = s->n - 1; i >= 0; i--) cell_insert(s, i, cell_of(s, s->d[i].x, s->d[i].y));
+    for (int i = s->n - 1; i >= 0; i--) cell_insert(s, i, s->d[i].cell); /* set by renumber */
     for (int i = 0; i < s->n; i++) {
         s->q[i].ev = (event_t){INFINITY, EV_NONE, -1, 0};
         s->q[i].tcross = s->q[i].key = INFINITY;
