@@ -46,13 +46,13 @@ _Static_assert(sizeof(sched_t) == 64, "sched_t should fill one cache line");
 /* event queue (see below): entries (key, disk) in lists of 64-byte blocks */
 /* QSLOTS entries per block; a rung has <= QFAN buckets of ~QPER entries; buckets of up to
  * QTHRESH go to Bottom; QAHEAD: how many pops ahead the disks' records are requested */
-enum { QSLOTS = 5, QFAN = 1024, QPER = 8, QTHRESH = 48, QRUNGS = 8, QAHEAD = 5 };
+enum { QSLOTS = 21, QFAN = 1024, QPER = 8, QTHRESH = 48, QRUNGS = 8, QAHEAD = 5 };
 typedef struct {
     double key[QSLOTS];
     int disk[QSLOTS];
     int next; /* next block of the list, -1 */
 } qblock_t;
-_Static_assert(sizeof(qblock_t) == 64, "qblock_t should fill one cache line");
+_Static_assert(sizeof(qblock_t) == 256, "qblock_t should fill four cache lines");
 typedef struct {
     int head, tail, cnt, fill; /* first and last block, entries, entries in the last block */
 } qlog_t;
@@ -83,6 +83,7 @@ struct edmd {
     int nr;
     qent_t *bot;             /* Bottom: sorted; [bot_pos, bot_n) still to come */
     int bot_pos, bot_n, bot_cap;
+    int bot_pf;              /* the disks of entries below bot_pf have been prefetched */
     int qoff;                /* keys are not entered (rebuild enters them all at once) */
     int qdrop;               /* drop left-behind entries whenever they are moved: only when
                               * the disks' records fit in L2 (n <= 16384: 2 MiB), else the
@@ -147,10 +148,11 @@ static int q_newblock(edmd_t *s) {
     int k = s->qfree;
     if (k >= 0) {
         s->qfree = s->qpool[k].next;
+        if (s->qfree >= 0) PREFETCH(&s->qpool[s->qfree]); /* the next one asked for: a miss */
     } else {
         if (s->qpool_n == s->qpool_cap) {
             /* on huge pages like the disks' records: blocks are visited at random */
-            int cap = s->qpool_cap > 0 ? 2 * s->qpool_cap : (s->n > 2048 ? s->n / 2 : 1024);
+            int cap = s->qpool_cap > 0 ? 2 * s->qpool_cap : (s->n > 2048 ? 2 * s->n / QSLOTS : 256);
             qblock_t *p = big_alloc((size_t)cap * sizeof(qblock_t));
             if (!p) {
                 s->qerr = EDMD_ERR_ALLOC;
@@ -211,12 +213,19 @@ static inline int q_ent_less(qent_t a, qent_t b) {
     return a.key < b.key || (a.key == b.key && a.disk < b.disk);
 }
 
+/* slide Bottom's live part down to index 0 */
+static void q_bottom_compact(edmd_t *s) {
+    if (s->bot_pos == 0) return;
+    memmove(s->bot, s->bot + s->bot_pos, (size_t)(s->bot_n - s->bot_pos) * sizeof(qent_t));
+    s->bot_n -= s->bot_pos;
+    s->bot_pf = s->bot_pf > s->bot_pos ? s->bot_pf - s->bot_pos : 0;
+    s->bot_pos = 0;
+}
+
 static void q_bottom_insert(edmd_t *s, double key, int disk) {
     if (s->bot_n == s->bot_cap) {
-        if (s->bot_pos > 0) { /* slide the live part down */
-            memmove(s->bot, s->bot + s->bot_pos, (size_t)(s->bot_n - s->bot_pos) * sizeof(qent_t));
-            s->bot_n -= s->bot_pos;
-            s->bot_pos = 0;
+        if (s->bot_pos > 0) {
+            q_bottom_compact(s);
         } else {
             int cap = 2 * s->bot_cap;
             qent_t *p = realloc(s->bot, (size_t)cap * sizeof(qent_t));
@@ -240,6 +249,7 @@ static void q_bottom_insert(edmd_t *s, double key, int disk) {
     memmove(s->bot + lo + 1, s->bot + lo, (size_t)(s->bot_n - lo) * sizeof(qent_t));
     s->bot[lo] = e;
     s->bot_n++;
+    if (lo < s->bot_pf) s->bot_pf++; /* the disk just predicted is in cache */
 }
 
 /* enter disk i under its key */
@@ -274,28 +284,30 @@ static int q_ent_cmp(const void *a, const void *b) {
     return q_ent_less(x, y) ? -1 : q_ent_less(y, x) ? 1 : 0;
 }
 
-/* Bottom := the entries of list g, sorted */
+/* the entries of list g, sorted, appended to Bottom (their keys are all later than Bottom's) */
 static int q_to_bottom(edmd_t *s, qlog_t *g) {
-    if (g->cnt > s->bot_cap) {
+    q_bottom_compact(s);
+    int live = s->bot_n;
+    if (live + g->cnt > s->bot_cap) {
         int cap = s->bot_cap;
-        while (cap < g->cnt) cap *= 2;
+        while (cap < live + g->cnt) cap *= 2;
         qent_t *p = realloc(s->bot, (size_t)cap * sizeof(qent_t));
         if (!p) return s->qerr = EDMD_ERR_ALLOC;
         s->bot = p;
         s->bot_cap = cap;
     }
+    qent_t *b = s->bot + live;
     int m = 0;
     Q_FOR_EACH(s, g, k, p) {
         qent_t e = {s->qpool[k].key[p], s->qpool[k].disk[p]};
         if (s->qdrop && s->q[e.disk].key != e.key) continue;
         int j = m++;
         if (m <= 64) /* insertion sort while small */
-            for (; j > 0 && q_ent_less(e, s->bot[j - 1]); j--) s->bot[j] = s->bot[j - 1];
-        s->bot[j] = e;
+            for (; j > 0 && q_ent_less(e, b[j - 1]); j--) b[j] = b[j - 1];
+        b[j] = e;
     }
-    if (m > 64) qsort(s->bot, (size_t)m, sizeof(qent_t), q_ent_cmp);
-    s->bot_pos = 0;
-    s->bot_n = m;
+    if (m > 64) qsort(b, (size_t)m, sizeof(qent_t), q_ent_cmp);
+    s->bot_n = live + m;
     q_release(s, g);
     return EDMD_OK;
 }
@@ -355,7 +367,7 @@ static void q_from_top(edmd_t *s) {
     q_spread(s, &all, lo, (hi - lo) / nbk, nbk);
 }
 
-/* fill Bottom from the ladder; 0 if no finite key is left */
+/* append the next bucket of the ladder to Bottom; 0 if no finite key is left in the ladder */
 static int q_refill(edmd_t *s) {
     for (;;) {
         if (s->qerr) return 0;
@@ -380,8 +392,7 @@ static int q_refill(edmd_t *s) {
                     PREFETCH(&s->qpool[g->bk[k].head]);
                     break;
                 }
-            if (s->bot_n > 0) return 1;
-            continue; /* every entry was left behind */
+            return 1; /* (possibly nothing, if every entry was left behind) */
         }
         int nbk = q_fan(src->cnt);
         q_spread(s, src, g->start + j * g->w, g->w / nbk, nbk);
@@ -396,7 +407,7 @@ static void q_init(edmd_t *s) {
     q_log_reset(&s->qinf);
     s->nr = 0;
     s->top_start = INFINITY;
-    s->bot_pos = s->bot_n = 0;
+    s->bot_pos = s->bot_n = s->bot_pf = 0;
     s->qrebuild = 0;
     for (int i = 0; i < s->n; i++) q_push(s, i);
 }
@@ -411,17 +422,15 @@ static inline void q_prefetch_disk(const edmd_t *s, int i) {
 static int q_top(edmd_t *s) {
     if (s->qrebuild) q_init(s);
     for (;;) {
-        while (s->bot_pos < s->bot_n) {
-            qent_t e = s->bot[s->bot_pos];
-            if (s->q[e.disk].key == e.key) {
-                if (s->bot_pos + QAHEAD < s->bot_n)
-                    q_prefetch_disk(s, s->bot[s->bot_pos + QAHEAD].disk);
-                return e.disk;
-            }
-            s->bot_pos++; /* left behind by an update */
-        }
-        if (!q_refill(s)) return -1;
-        for (int p = 0; p < QAHEAD && p < s->bot_n; p++) q_prefetch_disk(s, s->bot[p].disk);
+        /* keep QAHEAD entries ahead in Bottom, across bucket boundaries, so that the disks'
+         * records are requested that many pops before they are needed */
+        if (s->bot_n - s->bot_pos <= QAHEAD && !q_refill(s) && s->bot_pos == s->bot_n) return -1;
+        for (; s->bot_pf < s->bot_n && s->bot_pf <= s->bot_pos + QAHEAD; s->bot_pf++)
+            q_prefetch_disk(s, s->bot[s->bot_pf].disk);
+        if (s->bot_pos == s->bot_n) continue; /* the bucket held only left-behind entries */
+        qent_t e = s->bot[s->bot_pos];
+        if (s->q[e.disk].key == e.key) return e.disk;
+        s->bot_pos++; /* left behind by an update */
     }
 }
 
