@@ -88,6 +88,8 @@ struct edmd {
     int qdrop;               /* drop left-behind entries whenever they are moved: only when
                               * the disks' records fit in L2 (n <= 16384: 2 MiB), else the
                               * check costs a cache miss each */
+    int qdeep;               /* prefetch the next events' neighbourhoods (n > 16384: the
+                              * records are not in L2) */
     int qrebuild;            /* too many left-behind infinite keys: enter all keys afresh */
     int qerr;                /* out of memory growing the queue */
     int check_order;         /* edmd_check_order */
@@ -106,8 +108,12 @@ struct edmd {
 
 #if defined(__GNUC__)
 #define PREFETCH(p) __builtin_prefetch((p))
+/* A function whose only effect is prefetches counts as pure to GCC, and a call of it whose
+ * result is unused is deleted: such functions are inlined before that analysis runs. */
+#define PREFETCHER static inline __attribute__((always_inline)) void
 #else
 #define PREFETCH(p) ((void)(p))
+#define PREFETCHER static inline void
 #endif
 
 /* Per-disk arrays are read in event order, i.e. at random: at N = 10^6 they span hundreds of
@@ -412,10 +418,62 @@ static void q_init(edmd_t *s) {
     for (int i = 0; i < s->n; i++) q_push(s, i);
 }
 
+static inline int row_index(const edmd_t *s, int cy) {
+    if (s->walls == EDMD_WALL_PERIODIC) return (cy + s->ny) % s->ny;
+    return (cy < 0 || cy >= s->ny) ? -1 : cy;
+}
+
 /* request disk i's two records (its event comes QAHEAD pops later) */
-static inline void q_prefetch_disk(const edmd_t *s, int i) {
+PREFETCHER q_prefetch_disk(const edmd_t *s, int i) {
     PREFETCH(&s->q[i]);
     PREFETCH(&s->d[i]);
+}
+
+/* The cell whose 3x3 neighbourhood disk i's next event reads: the one it enters if the event
+ * is a cell crossing, else its own. Reads i's two records. */
+static inline int q_event_cell(const edmd_t *s, int i) {
+    const sched_t *q = &s->q[i];
+    int c = s->d[i].cell;
+    if (q->tcross > q->ev.t) return c;
+    int cx = c % s->nx, cy = c / s->nx;
+    switch (q->dcross) {
+    case DIR_XP: cx = (cx + 1) % s->nx; break;
+    case DIR_XM: cx = (cx + s->nx - 1) % s->nx; break;
+    case DIR_YP: cy = cy + 1 < s->ny ? cy + 1 : (s->walls == EDMD_WALL_PERIODIC ? 0 : cy); break;
+    default: cy = cy > 0 ? cy - 1 : (s->walls == EDMD_WALL_PERIODIC ? s->ny - 1 : cy); break;
+    }
+    return cy * s->nx + cx;
+}
+
+/* Two pops before disk i's event (its records requested QAHEAD - 2 pops ago are in cache by
+ * now): request the cell heads of the neighbourhood the event reads, and the partner's records */
+PREFETCHER q_prefetch_heads(const edmd_t *s, int i) {
+    int c = q_event_cell(s, i), cx = c % s->nx, cy = c / s->nx;
+    int x0 = cx > 0 ? cx - 1 : 0, x1 = cx + 1 < s->nx ? cx + 1 : cx;
+    for (int oy = -1; oy <= 1; oy++) {
+        int ry = row_index(s, cy + oy);
+        if (ry < 0) continue;
+        PREFETCH(&s->head[ry * s->nx + x0]);
+        PREFETCH(&s->head[ry * s->nx + x1]);
+    }
+    if (s->q[i].ev.t < s->q[i].tcross && s->q[i].ev.type == EV_PAIR) {
+        PREFETCH(&s->d[s->q[i].ev.partner]);
+        PREFETCH(&s->q[s->q[i].ev.partner]);
+    }
+}
+
+/* One pop before disk i's event (the cell heads are in cache): request the first disk of each
+ * cell of that neighbourhood */
+PREFETCHER q_prefetch_cells(const edmd_t *s, int i) {
+    int c = q_event_cell(s, i), cx = c % s->nx, cy = c / s->nx;
+    for (int oy = -1; oy <= 1; oy++) {
+        int ry = row_index(s, cy + oy);
+        if (ry < 0) continue;
+        for (int ox = -1; ox <= 1; ox++) {
+            int j = s->head[ry * s->nx + (cx + ox + s->nx) % s->nx];
+            if (j >= 0) PREFETCH(&s->d[j]);
+        }
+    }
 }
 
 /* the disk with the earliest (key, index); -1 if every key is infinite. q_consume takes it. */
@@ -429,7 +487,13 @@ static int q_top(edmd_t *s) {
             q_prefetch_disk(s, s->bot[s->bot_pf].disk);
         if (s->bot_pos == s->bot_n) continue; /* the bucket held only left-behind entries */
         qent_t e = s->bot[s->bot_pos];
-        if (s->q[e.disk].key == e.key) return e.disk;
+        if (s->q[e.disk].key == e.key) {
+            if (s->qdeep) {
+                if (s->bot_pos + 2 < s->bot_n) q_prefetch_heads(s, s->bot[s->bot_pos + 2].disk);
+                if (s->bot_pos + 1 < s->bot_n) q_prefetch_cells(s, s->bot[s->bot_pos + 1].disk);
+            }
+            return e.disk;
+        }
         s->bot_pos++; /* left behind by an update */
     }
 }
@@ -676,11 +740,6 @@ static inline void scan_cell(const edmd_t *s, int i, kin_t a, int cell, event_t 
         double dt = pair_time(s, a, j, e->t - s->t);
         if (s->t + dt < e->t) *e = (event_t){s->t + dt, EV_PAIR, j, s->d[j].count};
     }
-}
-
-static inline int row_index(const edmd_t *s, int cy) {
-    if (s->walls == EDMD_WALL_PERIODIC) return (cy + s->ny) % s->ny;
-    return (cy < 0 || cy >= s->ny) ? -1 : cy;
 }
 
 /* wall events of disk i: flat walls exactly; rough-wall disks up to time T ahead */
@@ -1060,6 +1119,7 @@ edmd_t *edmd_create(int n, double L, double H, int walls, double restitution, do
     s->id = malloc(nd * sizeof(int));
     s->rung = malloc(QRUNGS * sizeof(qrung_t));
     s->qdrop = n <= 16384;
+    s->qdeep = !s->qdrop;
     s->bot_cap = 256;
     s->bot = malloc((size_t)s->bot_cap * sizeof(qent_t));
     s->head = big_alloc((size_t)s->nx * (size_t)s->ny * sizeof(int));
