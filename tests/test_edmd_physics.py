@@ -130,6 +130,33 @@ def test_rough_wall_disk_collision_under_gravity_exact():
     assert s.stats()["wall_collisions"] == 1
 
 
+def test_wall_disk_contact_found_when_the_approach_starts_tangential():
+    # A disk 0.0088 d from a wall disk moving exactly at right angles to the line of centres
+    # (the linear term of the contact quartic is exactly 0.0 in floating point), gravity
+    # bending it in: f(t) = |D(t)|^2 - 1 has a maximum at t = 0 and is concave at the root, so
+    # Newton approaches the root from the side where f < 0. This state came out of a Fig. 1
+    # channel run (N = 1000, seed 119), which the engine then looped on at t = 0.316 forever:
+    # the contact was put at the start of the bracket, the event found the disks apart and
+    # changed nothing, and the same contact was predicted again.
+    L, H, g = 10.0, 10.0, 1.0
+    Dx, Dy = -0.43612706281430036, 0.90962544574724191
+    v = np.array([0.17400251654547394, 0.083426872915735334])
+    assert Dx * v[0] + Dy * v[1] == 0.0
+    x0 = np.array([4.5 + Dx, -H / 2 + Dy])  # wall disk k = 4 of the lower wall: (4.5, -5)
+    s = Simulation(x0[None, :], v[None, :], L, H, 1.0, g, "rough", 0.0)
+    events = s.run(t_end=0.3, max_events=1000)
+    assert events < 1000  # no endless loop of events at one time
+    assert s.stats()["wall_collisions"] == 1
+    c = [0.25 * g * g, g * v[0], v @ v + g * Dx, 0.0, Dx * Dx + Dy * Dy - 1]
+    t = min(r.real for r in np.roots(c) if abs(r.imag) < 1e-12 and r.real > 0)
+    p = x0 + v * t + [0.5 * g * t * t, 0.0]
+    u = v + [g * t, 0.0]
+    n = (p - [4.5, -H / 2]) / np.linalg.norm(p - [4.5, -H / 2])
+    u = u - 2 * (u @ n) * n
+    # np.roots is accurate to ~1e-13 in t here (a simple root of a well-scaled quartic)
+    np.testing.assert_allclose(s.velocities[0], u + [g * (0.3 - t), 0.0], atol=1e-10)
+
+
 def test_bounce_back_wall_reverses_velocity():
     s = Simulation(np.array([[2.0, 3.0]]), np.array([[0.5, 1.0]]), 10.0, 10.0, 1.0, 0.0,
                    "bounce-back", 0.0)

@@ -679,7 +679,7 @@ static double quartic_first_root(double Dx, double Dy, double vx, double vy, dou
         double a = pts[i - 1], b = pts[i], fb = FQ(b);
         if (fa > 0.0 && fb <= 0.0) { /* monotone decreasing bracket: safeguarded Newton */
             double t = a;
-            for (int it = 0; it < 100; it++) {
+            for (int it = 0; it < 200 && b - a > 1e-15 * (1.0 + b); it++) {
                 double f = FQ(t), d = DQ(t);
                 double tn = (d < 0.0) ? t - f / d : 0.5 * (a + b);
                 if (!(tn > a && tn < b)) tn = 0.5 * (a + b);
@@ -687,9 +687,15 @@ static double quartic_first_root(double Dx, double Dy, double vx, double vy, dou
                     a = tn;
                 else
                     b = tn;
-                if (fabs(tn - t) <= 1e-15 * (1.0 + fabs(tn)) || b - a <= 1e-15 * (1.0 + b)) {
-                    t = tn;
-                    break;
+                if (fabs(tn - t) <= 1e-15 * (1.0 + fabs(tn))) {
+                    /* Newton has converged, maybe from the side where f <= 0 (then a never
+                     * moved: returning it would put the contact early, even at the start);
+                     * close the bracket round tn */
+                    double h = 4e-15 * (1.0 + fabs(tn));
+                    if (tn - h > a && FQ(tn - h) > 0.0) a = tn - h;
+                    if (tn + h < b && FQ(tn + h) <= 0.0) b = tn + h;
+                    if (b - a <= 1e-14 * (1.0 + b)) break;
+                    tn = 0.5 * (a + b); /* not closed (a flat stretch of f): go on bisecting */
                 }
                 t = tn;
             }
