@@ -18,6 +18,8 @@ ERRORS = {
     -4: "a disk left the channel through a wall",
     -5: "a velocity became NaN or infinite",
     -6: "the event queue gave an event out of order (internal error)",
+    -7: "time stopped advancing: over 100 N + 1000 events in a row at one time (internal "
+        "error: please report the scene and seed)",
 }
 
 

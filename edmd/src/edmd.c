@@ -93,6 +93,7 @@ struct edmd {
     int qrebuild;            /* too many left-behind infinite keys: enter all keys afresh */
     int qerr;                /* out of memory growing the queue */
     int check_order;         /* edmd_check_order */
+    int64_t same_t;          /* events in a row at the current time */
     /* cells */
     int nx, ny;
     double cw, ch, ylo; /* cell width, height, y of the lower edge of row 0 */
@@ -992,7 +993,12 @@ int edmd_run(edmd_t *s, double t_stop, int64_t max_events) {
                 if (s->q[j].key < t || (s->q[j].key == t && j < i)) return EDMD_ERR_ORDER;
         if (!(t <= t_stop)) break;
         q_consume(s);
-        if (t > s->t) s->t = t; /* never go back in time (round-off) */
+        if (t > s->t) { /* never go back in time (round-off) */
+            s->t = t;
+            s->same_t = 0;
+        } else if (++s->same_t > 100 * (int64_t)s->n + 1000) {
+            return EDMD_ERR_STUCK;
+        }
         done++;
         s->st.events += 1.0;
         if (s->q[i].tcross <= s->q[i].ev.t) {

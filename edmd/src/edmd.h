@@ -37,7 +37,9 @@ enum {
     EDMD_ERR_OVERLAP = -3,     /* initial configuration overlaps */
     EDMD_ERR_ESCAPED = -4,     /* a disk left the channel (should never happen) */
     EDMD_ERR_NAN = -5,
-    EDMD_ERR_ORDER = -6        /* edmd_check_order: an event came out of the queue too early */
+    EDMD_ERR_ORDER = -6,       /* edmd_check_order: an event came out of the queue too early */
+    EDMD_ERR_STUCK = -7        /* time stopped: over 100 n + 1000 events in a row at one time
+                                * (an event that changes nothing predicted again; a bug) */
 };
 
 /* Statistics accumulated since creation or the last edmd_reset_stats. */
