@@ -446,27 +446,32 @@ static inline int q_event_cell(const edmd_t *s, int i) {
     return cy * s->nx + cx;
 }
 
+static inline int q_is_pair(const edmd_t *s, int i) {
+    return s->q[i].ev.t < s->q[i].tcross && s->q[i].ev.type == EV_PAIR;
+}
+
 /* Two pops before disk i's event (its records requested QAHEAD - 2 pops ago are in cache by
- * now): request the cell heads of the neighbourhood the event reads, and the partner's records */
+ * now): request the cell heads of the neighbourhood the event reads (for a collision, of both
+ * partners': 5 x 5 cells around i), and the partner's records */
 PREFETCHER q_prefetch_heads(const edmd_t *s, int i) {
+    int pair = q_is_pair(s, i), w = pair ? 2 : 1;
     int c = q_event_cell(s, i), cx = c % s->nx, cy = c / s->nx;
-    int x0 = cx > 0 ? cx - 1 : 0, x1 = cx + 1 < s->nx ? cx + 1 : cx;
-    for (int oy = -1; oy <= 1; oy++) {
+    int x0 = cx >= w ? cx - w : 0, x1 = cx + w < s->nx ? cx + w : s->nx - 1;
+    for (int oy = -w; oy <= w; oy++) {
         int ry = row_index(s, cy + oy);
         if (ry < 0) continue;
         PREFETCH(&s->head[ry * s->nx + x0]);
         PREFETCH(&s->head[ry * s->nx + x1]);
     }
-    if (s->q[i].ev.t < s->q[i].tcross && s->q[i].ev.type == EV_PAIR) {
+    if (pair) {
         PREFETCH(&s->d[s->q[i].ev.partner]);
         PREFETCH(&s->q[s->q[i].ev.partner]);
     }
 }
 
-/* One pop before disk i's event (the cell heads are in cache): request the first disk of each
- * cell of that neighbourhood */
-PREFETCHER q_prefetch_cells(const edmd_t *s, int i) {
-    int c = q_event_cell(s, i), cx = c % s->nx, cy = c / s->nx;
+/* the first disk of each cell of the 3 x 3 around cell c (the heads are in cache) */
+PREFETCHER q_prefetch_around(const edmd_t *s, int c) {
+    int cx = c % s->nx, cy = c / s->nx;
     for (int oy = -1; oy <= 1; oy++) {
         int ry = row_index(s, cy + oy);
         if (ry < 0) continue;
@@ -476,6 +481,10 @@ PREFETCHER q_prefetch_cells(const edmd_t *s, int i) {
         }
     }
 }
+
+/* One pop before disk i's event: request the first disk of each cell of the neighbourhood
+ * its prediction will read */
+PREFETCHER q_prefetch_cells(const edmd_t *s, int i) { q_prefetch_around(s, q_event_cell(s, i)); }
 
 /* the disk with the earliest (key, index); -1 if every key is infinite. q_consume takes it. */
 static int q_top(edmd_t *s) {
@@ -1016,6 +1025,7 @@ int edmd_run(edmd_t *s, double t_stop, int64_t max_events) {
                 predict(s, i);
                 break;
             }
+            if (s->qdeep) q_prefetch_around(s, s->d[e.partner].cell); /* for its prediction */
             collide_pair(s, i, e.partner);
             predict(s, i);
             predict(s, e.partner);
