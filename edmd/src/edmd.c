@@ -1001,13 +1001,12 @@ int edmd_run(edmd_t *s, double t_stop, int64_t max_events) {
             for (int j = 0; j < s->n; j++)
                 if (s->q[j].key < t || (s->q[j].key == t && j < i)) return EDMD_ERR_ORDER;
         if (!(t <= t_stop)) break;
-        q_consume(s);
-        if (t > s->t) { /* never go back in time (round-off) */
-            s->t = t;
+        if (t > s->t)
             s->same_t = 0;
-        } else if (++s->same_t > 100 * (int64_t)s->n + 1000) {
-            return EDMD_ERR_STUCK;
-        }
+        else if (++s->same_t > 100 * (int64_t)s->n + 1000)
+            return EDMD_ERR_STUCK; /* (before the event is taken: the state stays consistent) */
+        q_consume(s);
+        if (t > s->t) s->t = t; /* never go back in time (round-off) */
         done++;
         s->st.events += 1.0;
         if (s->q[i].tcross <= s->q[i].ev.t) {
