@@ -43,7 +43,7 @@ typedef struct {
 } sched_t;
 _Static_assert(sizeof(sched_t) == 64, "sched_t should fill one cache line");
 
-/* event queue (see below): entries (key, disk) in lists of 64-byte blocks */
+/* event queue (see below): entries (key, disk) in lists of 256-byte blocks */
 /* QSLOTS entries per block; a rung has <= QFAN buckets of ~QPER entries; buckets of up to
  * QTHRESH go to Bottom; QAHEAD: how many pops ahead the disks' records are requested */
 enum { QSLOTS = 21, QFAN = 1024, QPER = 8, QTHRESH = 48, QRUNGS = 8, QAHEAD = 5 };
