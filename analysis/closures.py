@@ -92,7 +92,7 @@ def measure(path, t_start: float | None = None, blocks: int = 8) -> dict:
     weight = g * (cum - 0.5 * n * h - 0.5 * cum[-1])
     sxy = mean["sxy_kin"] + mean["sxy_col"]
     syy = mean["syy_kin"] + mean["syy_col"]
-    du = np.gradient(mean["u"], ys)
+    du, du_err = block_gradient(arr["u"], ys)
     T = mean["T"]
     out = {
         "y": ys, "n": n / N_MAX, "n_err": err["n"] / N_MAX, "T": T, "T_err": err["T"],
@@ -106,22 +106,48 @@ def measure(path, t_start: float | None = None, blocks: int = 8) -> dict:
         "F_eta": np.abs(weight) / np.maximum(np.abs(du), 1e-300) / (0.5 * np.sqrt(T / math.pi)),
         "t_window": [float(times[first]), float(times[-1])], "blocks": nbk, "r": r,
     }
-    # F_eta is meaningless where the shear rate is not resolved (the plug, the centre)
-    du_err = np.gradient(np.sqrt(np.sum((arr["u"] - mean["u"]) ** 2, axis=0) / (nbk - 1)
-                                 / nbk), ys)
-    out["F_eta"] = np.where(np.abs(du) > 3 * np.abs(du_err) + 1e-12, out["F_eta"], np.nan)
+    # F_eta is a measurement only where the shear rate is resolved (|u'| > 3 sigma); elsewhere
+    # (the plug, the centre) the data give a lower bound, eta >= |sigma_xy| / (|u'| + 3 sigma)
+    out["shear_rate_err"] = du_err
+    resolved = np.abs(du) > 3 * du_err
+    eta0 = 0.5 * np.sqrt(T / math.pi)
+    out["F_eta_lower_bound"] = np.where(resolved, np.nan,
+                                        np.abs(weight) / (np.abs(du) + 3 * du_err) / eta0)
+    out["F_eta"] = np.where(resolved, out["F_eta"], np.nan)
     # errors of the scaled functions from the block errors of what they are made of (the
     # weight is known exactly up to the density's error, which is far smaller than these)
     rel_T = err["T"] / np.maximum(T, 1e-300)
-    out["Z_err"] = np.abs(out["Z"]) * np.sqrt((out["p_err"] / np.maximum(np.abs(syy), 1e-300))
-                                              ** 2 + rel_T**2 + (err["n"] / n) ** 2)
-    out["G_err"] = np.abs(out["G"]) * np.sqrt(
-        (err["gam"] / np.maximum(np.abs(mean["gam"]), 1e-300)) ** 2 + (1.5 * rel_T) ** 2
-        + (2 * err["n"] / n) ** 2)
+    # Z and G: the scatter of the per-block values (p, n, T and Gamma of one block are
+    # correlated, which a propagation of their separate errors would miss)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        Z_b = (arr["syy_kin"] + arr["syy_col"]) / (arr["n"] * arr["T"])
+        G_b = (arr["gam"] / (math.sqrt(math.pi) * (1 - r * r) * arr["n"] ** 2 * arr["T"] ** 1.5)
+               if r < 1 else np.full_like(Z_b, np.nan))
+    out["Z_err"] = Z_b.std(0, ddof=1) / math.sqrt(nbk)
+    out["G_err"] = G_b.std(0, ddof=1) / math.sqrt(nbk)
     out["F_eta_err"] = np.abs(out["F_eta"]) * np.sqrt(
         (du_err / np.maximum(np.abs(du), 1e-300)) ** 2 + (0.5 * rel_T) ** 2)
     out.update(_heat_conductivity(arr, ys, weight, h, T))
     return out
+
+
+def block_gradient(u_blocks, ys):
+    """du/dy (or any profile's gradient) and its standard error from the scatter of the block estimates of du/dy.
+
+    ``u_blocks`` holds one velocity profile per block (rows). The error is that of the
+    derived quantity itself, the block-to-block scatter of the finite-difference gradient
+    over sqrt(blocks), not the gradient of the error of u (which vanishes wherever the error
+    of u is uniform).
+
+    >>> ys = np.arange(5.0)
+    >>> du, err = block_gradient(np.array([2 * ys, 2 * ys + [0, 1, 0, 1, 0]]), ys)
+    >>> du.round(3).tolist(), err.round(3).tolist()
+    ([2.5, 2.0, 2.0, 2.0, 1.5], [0.5, 0.0, 0.0, 0.0, 0.5])
+    """
+    u_blocks = np.atleast_2d(np.asarray(u_blocks, dtype=float))
+    du_b = np.gradient(u_blocks, ys, axis=1)
+    nbk = du_b.shape[0]
+    return du_b.mean(0), du_b.std(0, ddof=1) / math.sqrt(nbk)
 
 
 def _centre_cumulative(src, ys, h):
@@ -214,6 +240,9 @@ def plot(m: dict, path, box: dict | None = None) -> None:
         if m is not None and key in m:
             ax.errorbar(m["n"], m[key], yerr=m.get(key + "_err"), fmt="o", ms=4, color="C3",
                         elinewidth=0.8, label="EDMD channel (block errors)")
+            if key + "_lower_bound" in m:
+                ax.plot(m["n"], m[key + "_lower_bound"], "^", ms=4, color="C3", mfc="white",
+                        label="lower bound (|u'| < 3 sigma)")
         if box is not None and key in box:
             ax.errorbar(box["n"], box[key], yerr=box.get(key + "_err"), fmt="s", ms=5,
                         color="k", mfc="white", label="EDMD periodic box")

@@ -6,7 +6,7 @@ import json
 import numpy as np
 import pytest
 
-from analysis.closures import measure, verdict
+from analysis.closures import block_gradient, measure, verdict
 from edmd.run import run_scene
 
 SCENE = {"N": 600, "f": 0.5, "L_over_H": 1.25, "r": 0.9, "gravity": 1.0, "walls": "rough",
@@ -32,6 +32,39 @@ def test_balances_close_in_the_bulk(measured):
     # x-momentum: the measured shear stress carries the weight of the disks above the centre
     d = np.abs(m["sigma_xy"] - m["sigma_xy_weight"])[bulk]
     assert np.all(d < 3 * m["sigma_xy_err"][bulk] + 0.02 * np.abs(m["sigma_xy_weight"]).max())
+
+
+def test_gradient_error_is_the_scatter_of_the_gradient():
+    # Synthetic blocks: u = 3 y plus independent noise of sigma 0.2 per slab and block. The
+    # error block_gradient reports must be the standard deviation of the mean gradient over
+    # many realisations (sigma / (sqrt(2) dy sqrt(blocks)) in the interior). The gradient of
+    # the error of u, which is uniform here, would be ~0 and fail this by orders of magnitude.
+    rng = np.random.default_rng(7)
+    ys = np.arange(20.0)
+    blocks, sigma = 8, 0.2
+    means, errs = [], []
+    for _ in range(4000):
+        u = 3.0 * ys + rng.normal(0.0, sigma, (blocks, ys.size))
+        du, err = block_gradient(u, ys)
+        means.append(du)
+        errs.append(err)
+    spread = np.std(means, axis=0)
+    typical = np.sqrt(np.mean(np.square(errs), axis=0))
+    # 4000 realisations: the spread is known to ~1.1 %, the rms of the estimated error to
+    # ~0.5 %; 5 % leaves room for both and fails on any factor-of-two slip
+    np.testing.assert_allclose(typical, spread, rtol=0.05)
+    np.testing.assert_allclose(spread[1:-1], sigma / (np.sqrt(2) * np.sqrt(blocks)), rtol=0.05)
+
+
+def test_unresolved_shear_rates_are_bounds_not_values(measured):
+    _, m = measured
+    resolved = np.abs(m["shear_rate"]) > 3 * m["shear_rate_err"]
+    # F_eta only where the shear rate is resolved, a lower bound everywhere else
+    assert np.all(np.isfinite(m["F_eta"]) == resolved)
+    assert np.all(np.isfinite(m["F_eta_lower_bound"]) == ~resolved)
+    # the centre slab carries no shear (u' ~ 0 by symmetry): a bound there, never a value
+    centre = int(np.argmin(np.abs(m["y"])))
+    assert not resolved[centre]
 
 
 def test_measured_functions_and_verdict(measured, cli, tmp_path):
