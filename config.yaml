@@ -18,6 +18,7 @@ engines:
 hydro:
   gap: 0.0                # solid-phase density gap (MODEL.md "gap" option)
   tol: 1.0e-5             # solve_bvp tolerance (see the tolerance study in hydro/README.md)
+  boundary: auto          # wall conditions: auto (bounce-back: no-slip; rough: kinetic) | no-slip | kinetic
   branch_f: [0.5]         # densities of the bifurcation diagrams w(R)
 
 edmd:

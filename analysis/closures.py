@@ -132,7 +132,7 @@ def measure(path, t_start: float | None = None, blocks: int = 8) -> dict:
 
 
 def block_gradient(u_blocks, ys):
-    """du/dy (or any profile's gradient) and its standard error from the scatter of the block estimates of du/dy.
+    """du/dy (or any profile's gradient) and its standard error, from the block scatter.
 
     ``u_blocks`` holds one velocity profile per block (rows). The error is that of the
     derived quantity itself, the block-to-block scatter of the finite-difference gradient

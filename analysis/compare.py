@@ -15,7 +15,8 @@ from .coarse import Profiles
 
 def compare(p: Profiles, hyd: dict, H_hydro: float, plug: dict) -> dict:
     inside = np.abs(p.y) <= 0.5 * H_hydro
-    out = {"phases_hydro": hyd["phases"], "plug_width_hydro": hyd["plug_width"],
+    out = {"boundary": hyd.get("boundary", "no-slip"),
+           "phases_hydro": hyd["phases"], "plug_width_hydro": hyd["plug_width"],
            "plug_width_md_area_fraction": plug["area_fraction"],
            "plug_width_md_shear": plug["shear"]}
     for k in ("n", "u", "T"):

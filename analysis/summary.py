@@ -8,7 +8,8 @@ from pathlib import Path
 
 from plugflow.io import atomic_path
 
-COLUMNS = ["engine", "r", "f", "N", "L/H", "R", "steady", "phases (hydro)", "w hydro / d",
+COLUMNS = ["engine", "r", "f", "N", "L/H", "R", "steady", "hydro walls", "phases (hydro)",
+           "w hydro / d",
            "w MD (nu >= 0.71) / d", "w MD (shear) / d", "n rms rel.", "u rms rel.",
            "T rms rel.", "Q MD", "Q hydro", "MD CPU s", "peak overlap / d", "profiles from",
            "note"]
@@ -33,7 +34,8 @@ def summary_table(paths, out) -> list:
         cost = md.get("md_cpu_seconds")
         rows.append([
             d["engine"], sc["r"], sc["f"], sc["N"], sc["L_over_H"], sc["hydro"]["R"],
-            md["steady_state_reached"], cmp_.get("phases_hydro"), cmp_.get("plug_width_hydro"),
+            md["steady_state_reached"], cmp_.get("boundary"), cmp_.get("phases_hydro"),
+            cmp_.get("plug_width_hydro"),
             f"{pw['area_fraction']:.3g} ± {pw['area_fraction_err']:.2g}",
             f"{pw['shear']:.3g} ± {pw['shear_err']:.2g}", cmp_.get("n_rms_relative"),
             cmp_.get("u_rms_relative"), cmp_.get("T_rms_relative"), cmp_.get("flow_rate_md"),

@@ -35,6 +35,7 @@ from .solver import (
     plug_at_R,
     plug_at_width,
 )
+from .walls import NO_SLIP, Wall
 
 #: A plug branch ends when its centre is this close to close packing (T -> 0 there).
 CLOSE_PACKED = 1e-6
@@ -177,8 +178,12 @@ def refined_folds(solve_at, s, lam, sols, lam_of=lambda sol: sol.R):
 
 def plug_branch(f: float, closure="enskog", gap: float = 0.0, w_stop: float = 0.9,
                 R_max: float = 1e6, w_start: float = 2e-3, dw: float = 2e-3,
-                tol: float = DEFAULT_TOL, max_nodes: int = BRANCH_MAX_NODES) -> Branch:
+                tol: float = DEFAULT_TOL, max_nodes: int = BRANCH_MAX_NODES,
+                wall: Wall = NO_SLIP) -> Branch:
     """The two-phase branch R(w) at density f, from w = ``w_start`` until w_stop or R_max.
+
+    ``wall``: the boundary conditions (:mod:`hydro.walls`); with kinetic conditions the branch
+    is that of fixed eps (R varied through r at fixed H, as in the seed's Fig. 3).
 
     >>> b = plug_branch(0.5, gap=0.022, w_stop=0.1)
     >>> len(b.folds), bool(b.stable[0]), bool(b.stable[-1])  # unstable small plugs, then stable
@@ -190,7 +195,7 @@ def plug_branch(f: float, closure="enskog", gap: float = 0.0, w_stop: float = 0.
         w_start, dw = min(w_start, gap / 10), min(dw, gap / 10)
 
     def solve_at(w, guess):
-        return plug_at_width(w, f, c, gap, tol, max_nodes, guess=guess)
+        return plug_at_width(w, f, c, gap, tol, max_nodes, guess=guess, wall=wall)
 
     def stop(sol):
         return sol.R > R_max or sol.n_max_profile > 1.0 - CLOSE_PACKED
@@ -225,7 +230,8 @@ def _stability(s, lam):
 
 
 def solve(R: float, f: float, closure="enskog", gap: float = 0.0, tol: float = DEFAULT_TOL,
-          max_nodes: int = DEFAULT_MAX_NODES, branch: Branch | None = None) -> list:
+          max_nodes: int = DEFAULT_MAX_NODES, branch: Branch | None = None,
+          wall: Wall = NO_SLIP) -> list:
     """Every steady state at (R, f): the one-phase state if R <= R_c(f), and each plug state
     where the plug branch R(w) crosses R (found on the traced branch, then solved at fixed R).
 
@@ -242,7 +248,7 @@ def solve(R: float, f: float, closure="enskog", gap: float = 0.0, tol: float = D
     """
     c = get(closure)
     out: list[HydroSolution] = []
-    b = border_point(f, c, tol, max_nodes)
+    b = border_point(f, c, tol, max_nodes, wall=wall)
     if b.status == "no_solution":
         b.message += ("; plug states at f >= n_eta are not computed (the plug branch is traced "
                       "from the phase border, which does not exist here)")
@@ -256,20 +262,20 @@ def solve(R: float, f: float, closure="enskog", gap: float = 0.0, tol: float = D
         return [b]
     R_c = b.R
     if R <= R_c:
-        s = one_phase(R, f, c, tol, max_nodes, gap=gap)
+        s = one_phase(R, f, c, tol, max_nodes, gap=gap, wall=wall)
         if not s.converged and R > 0.5 * R_c:
             # near the border the continuation from the border solution is the better start
-            s = one_phase(R, f, c, tol, max_nodes, guess=b, gap=gap)
+            s = one_phase(R, f, c, tol, max_nodes, guess=b, gap=gap, wall=wall)
         s.stable = True
         out.append(s)
     if branch is None:
-        branch = plug_branch(f, c, gap, R_max=max(10 * R, 1e3), tol=tol)
+        branch = plug_branch(f, c, gap, R_max=max(10 * R, 1e3), tol=tol, wall=wall)
     w, lam = branch.s, branch.lam
     for i in range(len(w) - 1):
         if (lam[i] - R) * (lam[i + 1] - R) <= 0 and lam[i] != lam[i + 1]:
             t = (R - lam[i]) / (lam[i + 1] - lam[i])
             g = branch.solutions[i] if t < 0.5 else branch.solutions[i + 1]
-            s = plug_at_R(R, f, g, c, gap, tol, max_nodes)
+            s = plug_at_R(R, f, g, c, gap, tol, max_nodes, wall=wall)
             if s.converged and any(abs(s.plug_width - o.plug_width) < 1e-6
                                    for o in out if o.phases == 2):
                 continue

@@ -46,16 +46,31 @@ def _clean(x):
     return x
 
 
+def _wall(args):
+    """The boundary conditions a command was asked for (--boundary, --eps, --wall-spacing)."""
+    from .walls import NO_SLIP, kinetic
+
+    if args.boundary == "no-slip":
+        return NO_SLIP
+    if args.eps is None:
+        raise ValueError("--boundary kinetic needs --eps (the wall's roughness d/H enters the "
+                         "slip condition)")
+    return kinetic(args.eps, args.wall_spacing)
+
+
 def cmd_solve(args) -> int:
     from .branch import solve
     from .io import write_solutions
 
-    sols = solve(args.R, args.f, args.closure, args.gap, args.tol)
+    wall = _wall(args)
+    sols = solve(args.R, args.f, args.closure, args.gap, args.tol, wall=wall)
     data = _clean({"R": args.R, "f": args.f, "closure": args.closure, "gap": args.gap,
-                   "eps": args.eps, "solutions": [s.summary(args.eps) for s in sols]})
+                   "eps": args.eps, **wall.describe(),
+                   "solutions": [s.summary(args.eps) for s in sols]})
     if args.out:
         write_solutions(args.out, sols, eps=args.eps,
-                        meta={"closure": args.closure, "gap": args.gap, "R": args.R, "f": args.f})
+                        meta={"closure": args.closure, "gap": args.gap, "R": args.R, "f": args.f,
+                              **wall.describe()})
     if args.json:
         _print(data)
     else:
@@ -70,9 +85,11 @@ def cmd_solve(args) -> int:
 def cmd_border(args) -> int:
     from .solver import border
 
-    sols = border(args.f, args.closure, args.tol)
+    wall = _wall(args)
+    sols = border(args.f, args.closure, args.tol, wall=wall)
     data = _clean({"f": list(args.f), "R_c": [s.R if s.converged else float("nan") for s in sols],
-                   "status": [s.status for s in sols], "closure": args.closure})
+                   "status": [s.status for s in sols], "closure": args.closure,
+                   **wall.describe()})
     if args.out:
         write_json(args.out, data)
     if args.plot:
@@ -89,9 +106,11 @@ def cmd_branch(args) -> int:
     from .branch import bistable_window, plug_branch
     from .solver import border_point
 
-    b = plug_branch(args.f, args.closure, args.gap, R_max=args.R_max, tol=args.tol)
-    bp = border_point(args.f, args.closure, args.tol)
+    wall = _wall(args)
+    b = plug_branch(args.f, args.closure, args.gap, R_max=args.R_max, tol=args.tol, wall=wall)
+    bp = border_point(args.f, args.closure, args.tol, wall=wall)
     data = b.as_dict()
+    data.update(wall.describe())
     win = bistable_window(b, bp.R) if bp.converged else None
     data.update(f=args.f, closure=args.closure, gap=args.gap,
                 R_c=bp.R if bp.converged else None,
@@ -114,19 +133,24 @@ def cmd_scene(args) -> int:
     from .branch import solve
     from .io import write_solutions
     from .plots import profiles
+    from .walls import WallError, for_scene
 
     with open(args.scene) as fh:
         scene = json.load(fh)
     hp = scene["hydro"]
-    sols = solve(hp["R"], hp["f"], args.closure, args.gap, args.tol)
+    try:
+        wall = for_scene(scene["walls"], args.boundary, hp["eps"], scene.get("L"))
+    except WallError as exc:
+        raise WallError(f"{args.scene}: {exc}") from None
+    sols = solve(hp["R"], hp["f"], args.closure, args.gap, args.tol, wall=wall)
     meta = {"closure": args.closure, "gap": args.gap, "R": hp["R"], "f": hp["f"],
-            "H": hp["H"], "wall_convention": scene["walls"]}
+            "H": hp["H"], "wall_convention": scene["walls"], **wall.describe()}
     write_solutions(args.out, sols, eps=hp["eps"], meta=meta)
     if args.plot:
         profiles(sols, hp["eps"], args.plot,
                  title=f"hydro: R = {hp['R']:.4g}, f = {hp['f']:.4g} ({args.closure})")
     if args.json:
-        _print(_clean({"solutions": [s.summary(hp["eps"]) for s in sols]}))
+        _print(_clean({**wall.describe(), "solutions": [s.summary(hp["eps"]) for s in sols]}))
     # "no_solution" is a result (written, with its reason); only a failed solve fails the job
     return 0 if sols and not any(s.status == "failed" for s in sols) else 1
 
@@ -157,6 +181,14 @@ def register_cli(sub) -> None:
                        help="solve_bvp tolerance (see the tolerance study in hydro/README.md)")
         p.add_argument("--json", action="store_true", help="print JSON")
 
+    def walls(p):
+        p.add_argument("--boundary", choices=("no-slip", "kinetic"), default="no-slip",
+                       help="wall conditions: no-slip (u = 0, T' = 0; bounce-back walls) or "
+                            "kinetic (slip and slip heating of a wall of fixed disks; needs "
+                            "--eps), docs/MODEL.md section 2a")
+        p.add_argument("--wall-spacing", dest="wall_spacing", type=float, default=1.0,
+                       help="centre spacing of the wall disks in d (kinetic walls)")
+
     s = hs.add_parser("solve", help="every steady state at (R, f)")
     s.add_argument("--f", type=float, required=True, help="mean density / close packing")
     s.add_argument("--R", type=float, required=True, help="heat-loss parameter")
@@ -164,6 +196,7 @@ def register_cli(sub) -> None:
     s.add_argument("--gap", type=float, default=0.0, help="solid-phase density gap")
     s.add_argument("--out", help="write the solutions to this HDF5 file")
     common(s)
+    walls(s)
     s.set_defaults(func=cmd_solve)
 
     b = hs.add_parser("border", help="phase border R_c(f)")
@@ -172,7 +205,9 @@ def register_cli(sub) -> None:
                    help="accepted for symmetry; the border is a one-phase property")
     b.add_argument("--out", help="write the JSON here")
     b.add_argument("--plot", help="write the phase diagram (PNG) here")
+    b.add_argument("--eps", type=float, default=None, help="Knudsen parameter (kinetic walls)")
     common(b)
+    walls(b)
     b.set_defaults(func=cmd_border)
 
     r = hs.add_parser("branch", help="plug branch w(R) through its folds")
@@ -181,7 +216,9 @@ def register_cli(sub) -> None:
     r.add_argument("--R-max", dest="R_max", type=float, default=1e6)
     r.add_argument("--out", help="write the JSON here")
     r.add_argument("--plot", help="write the bifurcation diagram (PNG) here")
+    r.add_argument("--eps", type=float, default=None, help="Knudsen parameter (kinetic walls)")
     common(r)
+    walls(r)
     r.set_defaults(func=cmd_branch)
 
     c = hs.add_parser("scene", help="hydro profiles for one scene JSON of the pipeline")
@@ -189,6 +226,9 @@ def register_cli(sub) -> None:
     c.add_argument("--out", required=True, help="HDF5 output")
     c.add_argument("--plot", help="profile figure (PNG)")
     c.add_argument("--gap", type=float, default=0.0)
+    c.add_argument("--boundary", choices=("auto", "no-slip", "kinetic"), default="auto",
+                   help="wall conditions: auto (the scene's wall model: no-slip for bounce-back, "
+                        "kinetic for rough walls), no-slip or kinetic")
     common(c)
     c.set_defaults(func=cmd_scene)
 

@@ -80,4 +80,5 @@ def load_hydro(path, H_hydro: float, g: float = 1.0):
             "u": grp["u"][()] * math.sqrt(g * H_hydro), "T": grp["T"][()] * g * H_hydro,
             "plug_width": best[0] * H_hydro, "phases": int(grp.attrs["phases"]),
             "closure": str(h5.attrs.get("closure", "")),
+            "boundary": str(h5.attrs.get("boundary", "no-slip")),
         }

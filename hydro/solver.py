@@ -49,6 +49,7 @@ from scipy.integrate import solve_bvp
 from plugflow.scene import N_ETA
 
 from .closures import Closure, get
+from .walls import NO_SLIP, Wall
 
 #: Default solve_bvp tolerance and node budget; see the tolerance study in hydro/README.md.
 DEFAULT_TOL = 1e-5
@@ -98,6 +99,7 @@ class HydroSolution:
     nodes: int = 0
     seconds: float = 0.0
     stable: bool | None = None
+    boundary: str = "no-slip"
     _raw: object = field(default=None, repr=False, compare=False)
 
     @property
@@ -161,10 +163,13 @@ class HydroSolution:
             "tau0": self.tau0,
             "Pi": self.Pi,
             "flow_rate_scaled": self.flow_rate,
+            "boundary": self.boundary,
+            "v_wall": float(self.v[-1]),
         }
         if eps is not None:
             out.update(eps=eps, u0=self.v0 / math.sqrt(eps), T0=self.tau0 / eps,
                        P=self.Pi / eps, T_wall=float(self.tau[-1]) / eps,
+                       u_wall=float(self.v[-1]) / math.sqrt(eps),
                        flow_rate=self.flow_rate / math.sqrt(eps))
         else:
             out.update(u0=None, T0=None, P=None)
@@ -238,13 +243,14 @@ def uniform_guess(R: float, f: float, closure="enskog", nodes: int = 41):
     return x, Y, f * tau0 * float(c.Z(fa))
 
 
-def _one_phase_raw(R, f, c, x, Y, Pi, tol, max_nodes, border=False):
+def _one_phase_raw(R, f, c, x, Y, Pi, tol, max_nodes, border=False, wall: Wall = NO_SLIP):
     def fun(s, Yv, p):
         Pi_, R_ = (p[0], p[1]) if border else (p[0], R)
         return np.vstack(_fluid_rhs(c, Yv[0], Yv[1], Yv[2], Pi_, R_))
 
     def bc(ya, yb, p):
-        res = [ya[1], ya[2], yb[1], yb[2] - 0.5 * f, yb[3]]
+        res = [ya[1], ya[2], *wall.residuals(yb[0], yb[1], yb[2], yb[3], p[0]),
+               yb[2] - 0.5 * f]
         if border:
             res.append(ya[0] * c.h(N_ETA) - p[0])  # tau(0) = Pi / h(n_eta): n(0) = n_eta
         return np.array(res)
@@ -260,7 +266,7 @@ def _mirror(x, rows):
     return y, [np.concatenate([r[::-1], r[1:]]) for r in rows]
 
 
-def _one_phase_result(raw, R, f, c, gap, t0, border=False) -> HydroSolution:
+def _one_phase_result(raw, R, f, c, gap, t0, border=False, wall: Wall = NO_SLIP) -> HydroSolution:
     Pi = float(raw.p[0])
     R_ = float(raw.p[1]) if border else R
     tau = raw.y[0]
@@ -275,17 +281,20 @@ def _one_phase_result(raw, R, f, c, gap, t0, border=False) -> HydroSolution:
         status="converged" if ok else "failed", message=msg, phases=1, R=R_, f=f,
         closure=c.name, gap=gap, y=y, n=n_, v=v_, tau=tau_, Pi=Pi,
         residual=float(np.max(raw.rms_residuals)) if raw.rms_residuals is not None else np.nan,
-        nodes=len(raw.x), seconds=time.perf_counter() - t0, _raw=raw,
+        nodes=len(raw.x), seconds=time.perf_counter() - t0, boundary=wall.kind, _raw=raw,
     )
 
 
 def one_phase(R: float, f: float, closure="enskog", tol: float = DEFAULT_TOL,
               max_nodes: int = DEFAULT_MAX_NODES, guess: HydroSolution | None = None,
-              gap: float = 0.0) -> HydroSolution:
+              gap: float = 0.0, wall: Wall = NO_SLIP,
+              _continuation: bool = True) -> HydroSolution:
     """The one-phase steady state at (R, f): fluid everywhere, n < n_eta.
 
     Starts from ``guess`` (a neighbouring solution) or from the small-R asymptotics
-    (:func:`uniform_guess`); if that fails, continues in R from a small R upward.
+    (:func:`uniform_guess`); if that fails, continues in R from a small R upward. With kinetic
+    wall conditions (:mod:`hydro.walls`) that need it, it continues in the wall's eps from the
+    no-slip state.
 
     >>> s = one_phase(10.0, 0.3)
     >>> s.status, round(s.mass, 6)
@@ -296,13 +305,22 @@ def one_phase(R: float, f: float, closure="enskog", tol: float = DEFAULT_TOL,
     t0 = time.perf_counter()
     if guess is not None:
         x, Y = _resample(guess._raw.x, guess._raw.y)
-        raw = _one_phase_raw(R, f, c, x, Y, guess.Pi, tol, max_nodes)
+        raw = _one_phase_raw(R, f, c, x, Y, guess.Pi, tol, max_nodes, wall=wall)
     else:
         x, Y, Pi = uniform_guess(R, f, c)
-        raw = _one_phase_raw(R, f, c, x, Y, Pi, tol, max_nodes)
-    res = _one_phase_result(raw, R, f, c, gap, t0)
+        raw = _one_phase_raw(R, f, c, x, Y, Pi, tol, max_nodes, wall=wall)
+    res = _one_phase_result(raw, R, f, c, gap, t0, wall=wall)
     if res.converged or "above the phase border" in res.message:
         return res
+    if wall.kind != "no-slip":
+        if not _continuation:
+            return res
+        start = one_phase(R, f, c, tol, max_nodes, guess=guess, gap=gap)
+        if not start.converged:
+            return start
+        return _continue_in_wall(
+            start, wall, lambda w, g: one_phase(R, f, c, tol, max_nodes, guess=g, gap=gap,
+                                                wall=w, _continuation=False))
     # continuation in R from the small-R limit, where the asymptotic guess is exact
     R_k = min(R, 1.0)
     x, Y, Pi = uniform_guess(R_k, f, c)
@@ -331,11 +349,13 @@ def one_phase(R: float, f: float, closure="enskog", tol: float = DEFAULT_TOL,
 # phase border
 # --------------------------------------------------------------------------------------------
 def border_point(f: float, closure="enskog", tol: float = DEFAULT_TOL,
-                 max_nodes: int = DEFAULT_MAX_NODES, guess: HydroSolution | None = None):
+                 max_nodes: int = DEFAULT_MAX_NODES, guess: HydroSolution | None = None,
+                 wall: Wall = NO_SLIP):
     """R_c(f): the R at which the one-phase maximum (centre) density reaches n_eta.
 
     Returns the border solution (its ``R`` is R_c). For f >= n_eta no one-phase state exists
-    at any R (the mean density alone exceeds n_eta): status ``"no_solution"``.
+    at any R (the mean density alone exceeds n_eta): status ``"no_solution"``. With kinetic
+    wall conditions R_c depends on the wall's eps too.
     """
     _check(None, f, 0.0)
     c = get(closure)
@@ -346,26 +366,26 @@ def border_point(f: float, closure="enskog", tol: float = DEFAULT_TOL,
                              "state has a plug", 1, 0.0, f, c.name, 0.0, y, y * 0 + f, y * 0,
                              y * 0, float("nan"))
     if guess is None:
-        guess = _approach_border(f, c, tol, max_nodes)
+        guess = _approach_border(f, c, tol, max_nodes, wall)
         if not guess.converged:
             return guess
     x, Y = _resample(guess._raw.x, guess._raw.y)
-    raw = _one_phase_raw(guess.R, f, c, x, Y, guess.Pi, tol, max_nodes, border=True)
-    return _one_phase_result(raw, None, f, c, 0.0, t0, border=True)
+    raw = _one_phase_raw(guess.R, f, c, x, Y, guess.Pi, tol, max_nodes, border=True, wall=wall)
+    return _one_phase_result(raw, None, f, c, 0.0, t0, border=True, wall=wall)
 
 
-def _approach_border(f, c, tol, max_nodes):
+def _approach_border(f, c, tol, max_nodes, wall: Wall = NO_SLIP):
     """One-phase solutions at growing R until the centre density nears n_eta.
 
     The last one below the border, with R extrapolated linearly in n_centre, is the guess for
     the border problem.
     """
     R, prev = 1.0, None
-    sol = one_phase(R, f, c, tol, max_nodes)
+    sol = one_phase(R, f, c, tol, max_nodes, wall=wall)
     while sol.converged and sol.n.max() < N_ETA - 0.02:
         prev = sol
         R *= 2.0
-        sol = one_phase(R, f, c, tol, max_nodes, guess=prev)
+        sol = one_phase(R, f, c, tol, max_nodes, guess=prev, wall=wall)
         if R > 1e12:
             sol.status, sol.message = "failed", "no border found below R = 1e12"
             return sol
@@ -376,7 +396,7 @@ def _approach_border(f, c, tol, max_nodes):
         lo, hi = prev, R
         for _ in range(40):
             Rm = math.sqrt(lo.R * hi)
-            s = one_phase(Rm, f, c, tol, max_nodes, guess=lo)
+            s = one_phase(Rm, f, c, tol, max_nodes, guess=lo, wall=wall)
             if s.converged:
                 lo = s
                 if s.n.max() > N_ETA - 0.02:
@@ -387,7 +407,8 @@ def _approach_border(f, c, tol, max_nodes):
     return sol
 
 
-def border(fs, closure="enskog", tol: float = DEFAULT_TOL, max_nodes: int = DEFAULT_MAX_NODES):
+def border(fs, closure="enskog", tol: float = DEFAULT_TOL, max_nodes: int = DEFAULT_MAX_NODES,
+           wall: Wall = NO_SLIP):
     """R_c for each f (continuation in f from one border point to the next).
 
     Returns a list of border solutions in the order of ``fs``.
@@ -401,11 +422,11 @@ def border(fs, closure="enskog", tol: float = DEFAULT_TOL, max_nodes: int = DEFA
         s = None
         if prev is not None and f < N_ETA:
             guess = prev
-            s = border_point(f, closure, tol, max_nodes, guess=guess)
+            s = border_point(f, closure, tol, max_nodes, guess=guess, wall=wall)
             if not s.converged:
                 s = None
         if s is None:
-            s = border_point(f, closure, tol, max_nodes)
+            s = border_point(f, closure, tol, max_nodes, wall=wall)
         out[i] = s
         if s.converged:
             prev = s
@@ -416,7 +437,7 @@ def border(fs, closure="enskog", tol: float = DEFAULT_TOL, max_nodes: int = DEFA
 # two phases: plug on [0, y_i], fluid on [y_i, 1/2], both mapped onto s in [0, 1]
 # rows: 0 tau_p, 1 q_p, 2 m_p | 3 tau_f, 4 q_f, 5 m_f, 6 v_f
 # --------------------------------------------------------------------------------------------
-def _two_phase_raw(f, c, gap, s, Y, p0, tol, max_nodes, R=None, y_i=None):
+def _two_phase_raw(f, c, gap, s, Y, p0, tol, max_nodes, R=None, y_i=None, wall=NO_SLIP):
     """Solve with either R fixed (unknowns Pi, y_i) or y_i fixed (unknowns Pi, R)."""
 
     def unpack(p):
@@ -436,14 +457,15 @@ def _two_phase_raw(f, c, gap, s, Y, p0, tol, max_nodes, R=None, y_i=None):
             ya[1], ya[2],                           # symmetry at the centre
             yb[0] - tau_i, ya[3] - tau_i,           # interface density on both sides
             ya[4] - yb[1], ya[5] - yb[2],           # heat flux and stress continuous
-            yb[4], yb[5] - 0.5 * f, yb[6],          # wall: no flux, mass, no slip
+            *wall.residuals(yb[3], yb[4], yb[5], yb[6], Pi),   # wall: heat flux, slip
+            yb[5] - 0.5 * f,                        # mass
         ])
 
     with np.errstate(all="ignore"):
         return solve_bvp(fun, bc, s, Y, p=p0, tol=tol, max_nodes=max_nodes)
 
 
-def _two_phase_result(raw, f, c, gap, t0, R=None, y_i=None) -> HydroSolution:
+def _two_phase_result(raw, f, c, gap, t0, R=None, y_i=None, wall=NO_SLIP) -> HydroSolution:
     Pi = float(raw.p[0])
     R_, yi = (R, float(raw.p[1])) if R is not None else (float(raw.p[1]), y_i)
     s = raw.x
@@ -468,7 +490,7 @@ def _two_phase_result(raw, f, c, gap, t0, R=None, y_i=None) -> HydroSolution:
         status="converged" if ok else "failed", message=msg, phases=2, R=float(R_), f=f,
         closure=c.name, gap=gap, y=y, n=n_, v=v_, tau=tau_, Pi=Pi, y_interface=float(yi),
         residual=float(np.max(raw.rms_residuals)) if raw.rms_residuals is not None else np.nan,
-        nodes=len(raw.x), seconds=time.perf_counter() - t0, _raw=raw,
+        nodes=len(raw.x), seconds=time.perf_counter() - t0, boundary=wall.kind, _raw=raw,
     )
 
 
@@ -485,7 +507,7 @@ def _two_phase_guess_from_border(b: HydroSolution, y_i: float, nodes: int = GUES
 
 def plug_at_width(w: float, f: float, closure="enskog", gap: float = 0.0,
                   tol: float = DEFAULT_TOL, max_nodes: int = DEFAULT_MAX_NODES,
-                  guess: HydroSolution | None = None) -> HydroSolution:
+                  guess: HydroSolution | None = None, wall: Wall = NO_SLIP) -> HydroSolution:
     """The two-phase state whose plug has total width ``w`` (units of H); R is the unknown.
 
     Parametrising by w is what lets :func:`hydro.branch.plug_branch` pass through folds of
@@ -498,7 +520,7 @@ def plug_at_width(w: float, f: float, closure="enskog", gap: float = 0.0,
     t0 = time.perf_counter()
     y_i = 0.5 * w
     if guess is None:
-        b = border_point(f, c, tol, max_nodes)
+        b = border_point(f, c, tol, max_nodes, wall=wall)
         if not b.converged:
             return b
         s, Y = _two_phase_guess_from_border(b, y_i)
@@ -506,16 +528,44 @@ def plug_at_width(w: float, f: float, closure="enskog", gap: float = 0.0,
     else:
         s, Y = _resample(guess._raw.x, guess._raw.y)
         p0 = [guess.Pi, guess.R]
-    raw = _two_phase_raw(f, c, gap, s, Y, p0, tol, max_nodes, y_i=y_i)
-    return _two_phase_result(raw, f, c, gap, t0, y_i=y_i)
+    raw = _two_phase_raw(f, c, gap, s, Y, p0, tol, max_nodes, y_i=y_i, wall=wall)
+    return _two_phase_result(raw, f, c, gap, t0, y_i=y_i, wall=wall)
 
 
 def plug_at_R(R: float, f: float, guess: HydroSolution, closure="enskog", gap: float = 0.0,
-              tol: float = DEFAULT_TOL, max_nodes: int = DEFAULT_MAX_NODES) -> HydroSolution:
+              tol: float = DEFAULT_TOL, max_nodes: int = DEFAULT_MAX_NODES,
+              wall: Wall = NO_SLIP) -> HydroSolution:
     """The two-phase state at fixed R nearest to ``guess`` (the plug width is the unknown)."""
     _check(R, f, gap)
     c = get(closure)
     t0 = time.perf_counter()
     s, Y = _resample(guess._raw.x, guess._raw.y)
-    raw = _two_phase_raw(f, c, gap, s, Y, [guess.Pi, guess.y_interface], tol, max_nodes, R=R)
-    return _two_phase_result(raw, f, c, gap, t0, R=R)
+    raw = _two_phase_raw(f, c, gap, s, Y, [guess.Pi, guess.y_interface], tol, max_nodes, R=R,
+                         wall=wall)
+    return _two_phase_result(raw, f, c, gap, t0, R=R, wall=wall)
+
+
+def _continue_in_wall(start: HydroSolution, wall: Wall, solve_with, steps: int = 40):
+    """Continuation from a no-slip state to ``wall`` through walls with eps -> lam eps.
+
+    ``solve_with(wall, guess)`` solves the problem with the given wall from a guess. lam
+    grows from 0 (no-slip, ``start``) to 1, the step halved when a solve fails.
+    """
+    lam, dlam, sol = 0.0, 0.25, start
+    for _ in range(steps):
+        trial_lam = min(1.0, lam + dlam)
+        trial = solve_with(wall.scaled(trial_lam), sol)
+        if trial.converged:
+            lam, sol = trial_lam, trial
+            if lam >= 1.0:
+                return sol
+            dlam = min(2 * dlam, 0.5)
+        else:
+            dlam *= 0.5
+            if dlam < 1e-3:
+                break
+    sol = trial if lam < 1.0 else sol
+    sol.status = "failed"
+    sol.message = (f"continuation from no-slip to the {wall.kind} wall stalled at "
+                   f"{lam:.3g} of its eps: {trial.message}")
+    return sol

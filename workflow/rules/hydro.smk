@@ -33,6 +33,7 @@ rule hydro_scene:
         closure=config["closure"],
         gap=HYDRO["gap"],
         tol=HYDRO["tol"],
+        boundary=HYDRO["boundary"],
     resources:
         **res("hydro_scene"),
     log:
@@ -41,7 +42,8 @@ rule hydro_scene:
         "results/" + SCENE + "/benchmarks/hydro.tsv"
     shell:
         "{PLUGFLOW} hydro scene {input} --out {output.h5} --plot {output.png} "
-        "--closure {params.closure} --gap {params.gap} --tol {params.tol} --json > {log} 2>&1"
+        "--closure {params.closure} --gap {params.gap} --tol {params.tol} "
+        "--boundary {params.boundary} --json > {log} 2>&1"
 
 
 rule hydro_border:

@@ -149,6 +149,11 @@ properties:
         maximum: 0.01
         default: 1.0e-5
         description: "solve_bvp tolerance, allowed range (0, 0.01]"
+      boundary:
+        type: string
+        enum: [auto, no-slip, kinetic]
+        default: auto
+        description: "wall conditions of each scene's hydro solution: auto (no-slip for bounce-back walls, kinetic for rough walls), no-slip or kinetic"
       border_f:
         type: array
         minItems: 2
