@@ -113,7 +113,7 @@ def cmd_profiles(args) -> int:
 def cmd_compare(args) -> int:
     from hydro.io import load_hydro
 
-    from .compare import compare, insitu_crosscheck
+    from .compare import compare, insitu_crosscheck, wall_conditions
     from .io import read_profiles
     from .plots import overlay
 
@@ -143,6 +143,8 @@ def cmd_compare(args) -> int:
                        "does not apply; see the 2D maps")
     else:
         out["comparison"] = compare(p, hyd, Hh, info["plug_width"])
+    if args.run_summary and info["engine"] == "edmd":
+        out["wall"] = wall_conditions(p, scene, float(run.get("pressure", float("nan"))))
     write_json(args.out, out)
     if args.plot:
         overlay(p, hyd if not info["x_dependent"] else None, args.plot,

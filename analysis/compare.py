@@ -12,13 +12,15 @@ import numpy as np
 
 from .coarse import Profiles
 
+#: The comparison's numbers whose spread over the width conventions is its systematic error
+SYSTEMATIC_KEYS = ("n_rms_relative", "u_rms_relative", "T_rms_relative", "flow_rate_hydro",
+                   "u_center_hydro", "T_center_hydro", "T_wall_hydro", "plug_width_hydro")
 
-def compare(p: Profiles, hyd: dict, H_hydro: float, plug: dict) -> dict:
+
+def _profiles_against(p: Profiles, hyd: dict, H_hydro: float) -> dict:
+    """rms differences, flow rates, centre-line and wall values: MD against one hydro state."""
     inside = np.abs(p.y) <= 0.5 * H_hydro
-    out = {"boundary": hyd.get("boundary", "no-slip"),
-           "phases_hydro": hyd["phases"], "plug_width_hydro": hyd["plug_width"],
-           "plug_width_md_area_fraction": plug["area_fraction"],
-           "plug_width_md_shear": plug["shear"]}
+    out = {"plug_width_hydro": hyd["plug_width"], "phases_hydro": hyd["phases"]}
     for k in ("n", "u", "T"):
         h = np.interp(p.y[inside], hyd["y"], hyd[k])
         m = getattr(p, k)[inside]
@@ -30,11 +32,67 @@ def compare(p: Profiles, hyd: dict, H_hydro: float, plug: dict) -> dict:
     y = p.y[inside]
     out["flow_rate_md"] = float(np.trapezoid(p.n[inside] * p.u[inside], y))
     out["flow_rate_hydro"] = float(np.trapezoid(np.interp(y, hyd["y"], hyd["n"] * hyd["u"]), y))
-    out["u_center_md"] = float(np.interp(0.0, p.y, p.u))
     out["u_center_hydro"] = float(np.interp(0.0, hyd["y"], hyd["u"]))
-    out["T_center_md"] = float(np.interp(0.0, p.y, p.T))
     out["T_center_hydro"] = float(np.interp(0.0, hyd["y"], hyd["T"]))
+    out["T_wall_hydro"] = float(hyd["T"][-1])
     return out
+
+
+def compare(p: Profiles, hyd: dict, H_hydro: float, plug: dict) -> dict:
+    """MD against the hydro state ``hyd`` (:func:`hydro.io.load_hydro`).
+
+    ``systematic``: for each of :data:`SYSTEMATIC_KEYS`, half the range of its values over the
+    width conventions in ``hyd["conventions"]`` (where the hydro's walls lie), the
+    comparison's systematic error; null where fewer than two conventions converged.
+    """
+    out = {"boundary": hyd.get("boundary", "no-slip"),
+           "plug_width_md_area_fraction": plug["area_fraction"],
+           "plug_width_md_shear": plug["shear"]}
+    out.update(_profiles_against(p, hyd, H_hydro))
+    out["u_center_md"] = float(np.interp(0.0, p.y, p.u))
+    out["T_center_md"] = float(np.interp(0.0, p.y, p.T))
+    # the MD's temperature in the slab next to each wall (its own width convention does not
+    # matter here: the first slab holding disks)
+    held = np.flatnonzero(p.n > 0.05 * np.max(p.n))
+    out["T_wall_md"] = float(0.5 * (p.T[held[0]] + p.T[held[-1]]))
+    per = {}
+    for name, hc in (hyd.get("conventions") or {}).items():
+        if hc is not None:
+            per[name] = _profiles_against(p, hc, hc["H"])
+    out["conventions"] = {name: {k: v[k] for k in SYSTEMATIC_KEYS} for name, v in per.items()}
+    out["systematic"] = {
+        k: (0.5 * (max(v[k] for v in per.values()) - min(v[k] for v in per.values()))
+            if len(per) >= 2 else None) for k in SYSTEMATIC_KEYS}
+    return out
+
+
+def wall_conditions(p: Profiles, scene: dict, wall_normal_stress: float, g: float = 1.0):
+    """The rough wall's slip law measured in the MD (docs/boundary_conditions.md).
+
+    S, the shear stress on each wall, is the weight it carries, g N / (2 L) (exact in a steady
+    state); N is the MD's wall normal stress. The slip u_s and temperature T_s are those of the
+    first layer of disks (the first slab, from each wall, holding over 5 % of the peak
+    density; both walls averaged). Returned: the measured S/N against the friction law's
+    Phi(u_s / sqrt(T_s)), and the measured u_s against the slip the law gives for the measured
+    S/N, sqrt(T_s) Phi^-1(S/N).
+    """
+    from hydro.walls import kinetic, rough_wall_spacing
+
+    if scene.get("walls") != "rough" or not np.isfinite(wall_normal_stress):
+        return None
+    law = kinetic(scene["hydro"]["eps"], rough_wall_spacing(scene["L"]))
+    S = g * scene["N"] / (2.0 * scene["L"])
+    held = np.flatnonzero(p.n > 0.05 * np.max(p.n))
+    lo, hi = held[0], held[-1]
+    u_s = 0.5 * (p.u[lo] + p.u[hi])
+    T_s = 0.5 * (p.T[lo] + p.T[hi])
+    s = u_s / np.sqrt(T_s)
+    ratio = S / wall_normal_stress
+    return {"shear_stress": S, "normal_stress": wall_normal_stress,
+            "friction_md": ratio, "friction_law": float(law.friction(s)),
+            "slip_md": float(u_s), "slip_law": float(np.sqrt(T_s) * law.slip_for(ratio)),
+            "T_layer": float(T_s), "layer_distance_from_wall_line": float(0.5 * scene["H"]
+                                                                      + p.y[lo])}
 
 
 def read_insitu(path, dt: float):

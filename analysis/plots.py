@@ -24,7 +24,14 @@ def overlay(p, hyd, path, title=""):
         ax.plot(p.y, m, "C0-", lw=1.2, label="MD (2$\\sigma$ band)")
         if hyd is not None:
             h = hyd["n"] * math.pi / 4 if k == "area_fraction" else hyd[k]
-            ax.plot(hyd["y"], h, "k--", lw=1.2, label=f"hydro ({hyd['closure']})")
+            walls = hyd.get("boundary", "no-slip")
+            ax.plot(hyd["y"], h, "k--", lw=1.2, label=f"hydro ({hyd['closure']}, {walls} walls)")
+            others = [c for c in (hyd.get("conventions") or {}).values()
+                      if c is not None and abs(c["H"] - hyd["y"][-1] * 2) > 1e-6]
+            for i, c in enumerate(others):  # the hydro's walls elsewhere: the systematic band
+                hc = c["n"] * math.pi / 4 if k == "area_fraction" else c[k]
+                ax.plot(c["y"], hc, color="0.55", lw=0.7, ls="-",
+                        label="hydro, other wall positions" if i == 0 else None)
         ax.set_xlabel("$y/d$")
         ax.set_ylabel(lab)
     axs[0].axhline(NU_ETA, color="0.6", ls=":", lw=1)

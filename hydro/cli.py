@@ -145,7 +145,22 @@ def cmd_scene(args) -> int:
     sols = solve(hp["R"], hp["f"], args.closure, args.gap, args.tol, wall=wall)
     meta = {"closure": args.closure, "gap": args.gap, "R": hp["R"], "f": hp["f"],
             "H": hp["H"], "wall_convention": scene["walls"], **wall.describe()}
-    write_solutions(args.out, sols, eps=hp["eps"], meta=meta)
+    # the same scene with the hydro's walls elsewhere (plugflow.scene.WIDTH_CONVENTIONS): the
+    # spread of these is the comparison's systematic error
+    from plugflow.scene import WIDTH_CONVENTIONS, Scene
+
+    geo = Scene(r=scene["r"], f=scene["f"], N=scene["N"], L_over_H=scene["L_over_H"],
+                walls=scene["walls"])
+    conventions = {}
+    for name, sub in WIDTH_CONVENTIONS.get(scene["walls"], {}).items():
+        hc = geo.hydro(geo.H - sub)
+        if abs(hc["H"] - hp["H"]) < 1e-9:
+            conventions[name] = (hc, sols)
+            continue
+        wc = for_scene(scene["walls"], args.boundary, hc["eps"], scene.get("L"))
+        conventions[name] = (hc, solve(hc["R"], hc["f"], args.closure, args.gap, args.tol,
+                                       wall=wc))
+    write_solutions(args.out, sols, eps=hp["eps"], meta=meta, conventions=conventions)
     if args.plot:
         profiles(sols, hp["eps"], args.plot,
                  title=f"hydro: R = {hp['R']:.4g}, f = {hp['f']:.4g} ({args.closure})")

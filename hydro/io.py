@@ -9,6 +9,9 @@ Layout of a file::
         u                 [sqrt(gH)] mean velocity (only if eps was given)
         T                 [gH]       granular temperature (only if eps was given)
         v, tau            eps-free profiles v = sqrt(eps) u, tau = eps T
+    /conventions/NAME/    (per-scene files) the compared state with the hydro's walls
+                          elsewhere (plugflow.scene.WIDTH_CONVENTIONS): attrs H, f, R, eps,
+                          status, phases, plug_width; y, n, u, T in units of that H
     /branch/              (optional) R, w, stable, folds
 """
 
@@ -30,8 +33,20 @@ def _attrs(obj, d: dict):
         obj.attrs[k] = v
 
 
-def write_solutions(path, solutions, eps: float | None = None, branch=None, meta=None) -> None:
-    """Write solutions (and optionally a branch) to ``path``; failed ones keep their status."""
+def _stable_widest(solutions):
+    """The state the MD is compared with: the stable converged state with the widest plug."""
+    ok = [s for s in solutions if s.converged and s.stable is not False]
+    return max(ok, key=lambda s: s.plug_width) if ok else None
+
+
+def write_solutions(path, solutions, eps: float | None = None, branch=None, meta=None,
+                    conventions=None) -> None:
+    """Write solutions (and optionally a branch) to ``path``; failed ones keep their status.
+
+    ``conventions``: {name: (hydro parameters {H, f, R, eps}, solutions)} of the same scene
+    with the hydro's walls elsewhere; for each, the compared state goes to
+    /conventions/NAME (y, n, u, T in units of that H; attrs H, f, R, eps, phases, plug_width).
+    """
     with atomic_path(path) as tmp, h5py.File(tmp, "w") as h5:
         _attrs(h5, {"plugflow_version": __version__, "eps": eps,
                     "units": "y in H, n in n_max, u in sqrt(gH), T in gH, P in n_max g H"})
@@ -48,6 +63,17 @@ def write_solutions(path, solutions, eps: float | None = None, branch=None, meta
             if eps is not None:
                 g.create_dataset("u", data=s.u(eps)).attrs["units"] = "sqrt(g H)"
                 g.create_dataset("T", data=s.T(eps)).attrs["units"] = "g H"
+        for name, (hc, sols) in (conventions or {}).items():
+            best = _stable_widest(sols)
+            g = h5.create_group(f"conventions/{name}")
+            _attrs(g, {k: hc[k] for k in ("H", "f", "R", "eps")})
+            g.attrs["status"] = "converged" if best is not None else "failed"
+            if best is None:
+                continue
+            _attrs(g, {"phases": best.phases, "plug_width": best.plug_width})
+            for key, data in (("y", best.y), ("n", best.n), ("u", best.u(hc["eps"])),
+                              ("T", best.T(hc["eps"]))):
+                g.create_dataset(key, data=data)
         if branch is not None:
             b = h5.create_group("branch")
             b.create_dataset("R", data=branch.lam)
@@ -81,4 +107,20 @@ def load_hydro(path, H_hydro: float, g: float = 1.0):
             "plug_width": best[0] * H_hydro, "phases": int(grp.attrs["phases"]),
             "closure": str(h5.attrs.get("closure", "")),
             "boundary": str(h5.attrs.get("boundary", "no-slip")),
+            "conventions": _conventions(h5, g, n_max),
         }
+
+
+def _conventions(h5, g: float, n_max: float) -> dict:
+    """The compared state of each width convention, in MD units as :func:`load_hydro`."""
+    out = {}
+    for name, grp in h5.get("conventions", {}).items():
+        if grp.attrs["status"] != "converged":
+            out[name] = None
+            continue
+        Hc = float(grp.attrs["H"])
+        out[name] = {"H": Hc, "y": grp["y"][()] * Hc, "n": grp["n"][()] * n_max,
+                     "u": grp["u"][()] * math.sqrt(g * Hc), "T": grp["T"][()] * g * Hc,
+                     "plug_width": float(grp.attrs["plug_width"]) * Hc,
+                     "phases": int(grp.attrs["phases"])}
+    return out

@@ -49,6 +49,20 @@ class SceneError(ValueError):
     """An unphysical or inconsistent scene parameter."""
 
 
+#: Other reasonable places for the hydrodynamics' walls, as the width each leaves between the
+#: wall lines (d subtracted from H), per wall model; their spread is the comparison's systematic
+#: error (docs/boundary_conditions.md). The first entry is the primary convention
+#: (:func:`filled_width`). Rough walls: the wall-disk tops (H - d), the closest approach of a
+#: flowing disk's centre, in a groove between two wall disks (H - sqrt(3) d), the centre of a
+#: disk resting on a wall disk's top (H - 2 d). Flat and bounce-back walls: the wall line (H),
+#: the closest approach of a centre (H - d).
+WIDTH_CONVENTIONS = {
+    "rough": {"H-d": 1.0, "H-sqrt3d": math.sqrt(3.0), "H-2d": 2.0},
+    "bounce-back": {"H": 0.0, "H-d": 1.0},
+    "flat": {"H": 0.0, "H-d": 1.0},
+}
+
+
 def filled_width(H: float, walls: str) -> float:
     """Width the flowing disks fill between wall lines H apart (see the module docstring)."""
     return H - 1.0 if walls == "rough" else H
@@ -130,9 +144,10 @@ class Scene:
         """Width filled by the flowing disks (see module docstring), in d."""
         return filled_width(self.H, self.walls)
 
-    def hydro(self) -> dict:
-        """(f, R, eps, H) in the wall convention used for comparison with hydrodynamics."""
-        Hh = self.H_hydro
+    def hydro(self, H_hydro: float | None = None) -> dict:
+        """(f, R, eps, H) in the wall convention used for comparison with hydrodynamics
+        (or with the hydro's walls ``H_hydro`` apart)."""
+        Hh = self.H_hydro if H_hydro is None else H_hydro
         return {
             "H": Hh,
             "f": self.N / (self.L * Hh * N_MAX),
@@ -153,4 +168,8 @@ class Scene:
             n_eta=N_ETA,
             hydro=self.hydro(),
         )
+        conv = WIDTH_CONVENTIONS.get(self.walls)
+        if conv:
+            out["hydro_conventions"] = {name: self.hydro(self.H - sub)
+                                        for name, sub in conv.items()}
         return out
