@@ -51,15 +51,29 @@ def compare(p: Profiles, hyd: dict, H_hydro: float, plug: dict) -> dict:
     out.update(_profiles_against(p, hyd, H_hydro))
     out["u_center_md"] = float(np.interp(0.0, p.y, p.u))
     out["T_center_md"] = float(np.interp(0.0, p.y, p.T))
+    # statistical errors of the MD's numbers, from the block errors of the profiles (slabs
+    # taken as independent: the block errors of neighbouring slabs are positively
+    # correlated, so the flow rate's error is a lower estimate by up to sqrt(slabs per
+    # correlation length), about 2 here)
+    inside = np.abs(p.y) <= 0.5 * H_hydro
+    dy = p.y[1] - p.y[0]
+    out["flow_rate_md_err"] = float(dy * np.sqrt(np.sum((p.n * p.u_err) ** 2
+                                                       + (p.u * p.n_err) ** 2, where=inside)))
+    out["u_center_md_err"] = float(np.interp(0.0, p.y, p.u_err))
+    out["T_center_md_err"] = float(np.interp(0.0, p.y, p.T_err))
     # the MD's temperature in the slab next to each wall (its own width convention does not
     # matter here: the first slab holding disks)
     held = np.flatnonzero(p.n > 0.05 * np.max(p.n))
     out["T_wall_md"] = float(0.5 * (p.T[held[0]] + p.T[held[-1]]))
+    out["T_wall_md_err"] = float(0.5 * np.hypot(p.T_err[held[0]], p.T_err[held[-1]]))
     per = {}
     for name, hc in (hyd.get("conventions") or {}).items():
         if hc is not None:
             per[name] = _profiles_against(p, hc, hc["H"])
     out["conventions"] = {name: {k: v[k] for k in SYSTEMATIC_KEYS} for name, v in per.items()}
+    # other closures and wall conditions, against the same MD (statistical errors as above)
+    out["variants"] = {name: (_profiles_against(p, hv, H_hydro) if hv is not None else None)
+                       for name, hv in (hyd.get("variants") or {}).items()}
     out["systematic"] = {
         k: (0.5 * (max(v[k] for v in per.values()) - min(v[k] for v in per.values()))
             if len(per) >= 2 else None) for k in SYSTEMATIC_KEYS}

@@ -160,7 +160,18 @@ def cmd_scene(args) -> int:
         wc = for_scene(scene["walls"], args.boundary, hc["eps"], scene.get("L"))
         conventions[name] = (hc, solve(hc["R"], hc["f"], args.closure, args.gap, args.tol,
                                        wall=wc))
-    write_solutions(args.out, sols, eps=hp["eps"], meta=meta, conventions=conventions)
+    variants = {}
+    if args.variants:
+        kinds = ["no-slip"] + (["kinetic"] if scene["walls"] == "rough" else [])
+        for cname in available():
+            for kind in kinds:
+                if cname == args.closure and kind == wall.kind:
+                    continue
+                wv = for_scene(scene["walls"], kind, hp["eps"], scene.get("L"))
+                variants[f"{cname}_{kind}"] = (hp, solve(hp["R"], hp["f"], cname, args.gap,
+                                                         args.tol, wall=wv))
+    write_solutions(args.out, sols, eps=hp["eps"], meta=meta, conventions=conventions,
+                    variants=variants)
     if args.plot:
         profiles(sols, hp["eps"], args.plot,
                  title=f"hydro: R = {hp['R']:.4g}, f = {hp['f']:.4g} ({args.closure})")
@@ -244,6 +255,9 @@ def register_cli(sub) -> None:
     c.add_argument("--boundary", choices=("auto", "no-slip", "kinetic"), default="auto",
                    help="wall conditions: auto (the scene's wall model: no-slip for bounce-back, "
                         "kinetic for rough walls), no-slip or kinetic")
+    c.add_argument("--variants", action="store_true",
+                   help="also solve with every built-in closure and wall condition (for the "
+                        "comparison table of compare.json 'variants')")
     common(c)
     c.set_defaults(func=cmd_scene)
 

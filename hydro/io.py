@@ -12,6 +12,8 @@ Layout of a file::
     /conventions/NAME/    (per-scene files) the compared state with the hydro's walls
                           elsewhere (plugflow.scene.WIDTH_CONVENTIONS): attrs H, f, R, eps,
                           status, phases, plug_width; y, n, u, T in units of that H
+    /variants/NAME/       (per-scene files) the same for other closures and wall conditions,
+                          NAME = {closure}_{boundary}
     /branch/              (optional) R, w, stable, folds
 """
 
@@ -40,12 +42,14 @@ def _stable_widest(solutions):
 
 
 def write_solutions(path, solutions, eps: float | None = None, branch=None, meta=None,
-                    conventions=None) -> None:
+                    conventions=None, variants=None) -> None:
     """Write solutions (and optionally a branch) to ``path``; failed ones keep their status.
 
     ``conventions``: {name: (hydro parameters {H, f, R, eps}, solutions)} of the same scene
     with the hydro's walls elsewhere; for each, the compared state goes to
     /conventions/NAME (y, n, u, T in units of that H; attrs H, f, R, eps, phases, plug_width).
+    ``variants``: the same for other closures and wall conditions ({closure}_{boundary}), in
+    /variants/NAME.
     """
     with atomic_path(path) as tmp, h5py.File(tmp, "w") as h5:
         _attrs(h5, {"plugflow_version": __version__, "eps": eps,
@@ -63,9 +67,11 @@ def write_solutions(path, solutions, eps: float | None = None, branch=None, meta
             if eps is not None:
                 g.create_dataset("u", data=s.u(eps)).attrs["units"] = "sqrt(g H)"
                 g.create_dataset("T", data=s.T(eps)).attrs["units"] = "g H"
-        for name, (hc, sols) in (conventions or {}).items():
+        groups = [("conventions", k, v) for k, v in (conventions or {}).items()]
+        groups += [("variants", k, v) for k, v in (variants or {}).items()]
+        for top, name, (hc, sols) in groups:
             best = _stable_widest(sols)
-            g = h5.create_group(f"conventions/{name}")
+            g = h5.create_group(f"{top}/{name}")
             _attrs(g, {k: hc[k] for k in ("H", "f", "R", "eps")})
             g.attrs["status"] = "converged" if best is not None else "failed"
             if best is None:
@@ -108,13 +114,15 @@ def load_hydro(path, H_hydro: float, g: float = 1.0):
             "closure": str(h5.attrs.get("closure", "")),
             "boundary": str(h5.attrs.get("boundary", "no-slip")),
             "conventions": _conventions(h5, g, n_max),
+            "variants": _conventions(h5, g, n_max, "variants"),
         }
 
 
-def _conventions(h5, g: float, n_max: float) -> dict:
-    """The compared state of each width convention, in MD units as :func:`load_hydro`."""
+def _conventions(h5, g: float, n_max: float, top: str = "conventions") -> dict:
+    """The compared state of each width convention (or variant), in MD units as
+    :func:`load_hydro`."""
     out = {}
-    for name, grp in h5.get("conventions", {}).items():
+    for name, grp in h5.get(top, {}).items():
         if grp.attrs["status"] != "converged":
             out[name] = None
             continue

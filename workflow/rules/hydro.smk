@@ -43,7 +43,7 @@ rule hydro_scene:
     shell:
         "{PLUGFLOW} hydro scene {input} --out {output.h5} --plot {output.png} "
         "--closure {params.closure} --gap {params.gap} --tol {params.tol} "
-        "--boundary {params.boundary} --json > {log} 2>&1"
+        "--boundary {params.boundary} --variants --json > {log} 2>&1"
 
 
 rule hydro_border:
