@@ -159,6 +159,13 @@ def cmd_summary(args) -> int:
 
     rows = summary_table(args.compare, args.out)
     print(f"summary of {len(rows)} run(s) written to {args.out}")
+    if args.markdown:
+        from plugflow.io import atomic_path
+
+        from .summary import comparison_markdown
+
+        with atomic_path(args.markdown) as tmp:
+            tmp.write_text(comparison_markdown(args.compare))
     return 0
 
 
@@ -364,4 +371,6 @@ def register_cli(sub) -> None:
     s = sub.add_parser("summary", help="table of every compared run (HTML)")
     s.add_argument("compare", nargs="+", help="comparison JSON files")
     s.add_argument("--out", required=True)
+    s.add_argument("--markdown", help="also write the comparison with every closure and wall "
+                                      "condition, one table per run (Markdown)")
     s.set_defaults(func=cmd_summary)

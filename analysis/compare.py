@@ -45,7 +45,7 @@ def compare(p: Profiles, hyd: dict, H_hydro: float, plug: dict) -> dict:
     width conventions in ``hyd["conventions"]`` (where the hydro's walls lie), the
     comparison's systematic error; null where fewer than two conventions converged.
     """
-    out = {"boundary": hyd.get("boundary", "no-slip"),
+    out = {"boundary": hyd.get("boundary", "no-slip"), "closure": hyd.get("closure"),
            "plug_width_md_area_fraction": plug["area_fraction"],
            "plug_width_md_shear": plug["shear"]}
     out.update(_profiles_against(p, hyd, H_hydro))

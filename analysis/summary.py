@@ -54,3 +54,49 @@ def summary_table(paths, out) -> list:
     with atomic_path(out) as tmp:
         tmp.write_text(doc)
     return rows
+
+
+def _pm(x, err=None, nd=3):
+    if x is None:
+        return "-"
+    return f"{x:.{nd}g}" + (f" ± {err:.2g}" if err is not None else "")
+
+
+def comparison_markdown(paths) -> str:
+    """Per scene and engine, MD against every hydro variant (closure x wall conditions).
+
+    Columns: u0, flow rate Q, T at the wall, plug width (MD: area-fraction criterion) and the
+    relative rms deviations of u and T. MD numbers carry their statistical errors; the scene's
+    own hydro state (first row of a block) its systematic error from the hydro's wall
+    position (``comparison.systematic``); the variants are solved at the primary width.
+    """
+    lines = []
+    for p in paths:
+        d = json.loads(Path(p).read_text())
+        sc, md, c = d["scene"], d["md"], d.get("comparison")
+        if not c:
+            continue
+        pw = md["plug_width"]
+        sy = c.get("systematic") or {}
+        lines += [f"**{d['engine']}: r = {sc['r']}, f = {sc['f']}, N = {sc['N']}, "
+                  f"L/H = {sc['L_over_H']}, {sc['walls']} walls** (R = {sc['hydro']['R']:.4g}, "
+                  f"hydro width {sc['hydro']['H']:.4g} d)", "",
+                  "| | u0 | Q | T wall | w / d | u rms rel. | T rms rel. |",
+                  "|---|---|---|---|---|---|---|",
+                  f"| MD ± stat. | {_pm(c['u_center_md'], c.get('u_center_md_err'))} | "
+                  f"{_pm(c['flow_rate_md'], c.get('flow_rate_md_err'), 4)} | "
+                  f"{_pm(c.get('T_wall_md'), c.get('T_wall_md_err'))} | "
+                  f"{_pm(pw['area_fraction'], pw['area_fraction_err'])} | | |"]
+        rows = [(f"hydro ({c.get('closure', '?')}, {c['boundary']}) ± sys.", c, sy)]
+        rows += [(f"hydro ({k.replace('_', ', ')})", v, {}) for k, v in
+                 sorted((c.get("variants") or {}).items()) if v is not None]
+        for label, v, e in rows:
+            lines.append(
+                f"| {label} | {_pm(v['u_center_hydro'], e.get('u_center_hydro'))} | "
+                f"{_pm(v['flow_rate_hydro'], e.get('flow_rate_hydro'), 4)} | "
+                f"{_pm(v.get('T_wall_hydro'), e.get('T_wall_hydro'))} | "
+                f"{_pm(v['plug_width_hydro'], e.get('plug_width_hydro'))} | "
+                f"{_pm(v['u_rms_relative'], e.get('u_rms_relative'), 2)} | "
+                f"{_pm(v['T_rms_relative'], e.get('T_rms_relative'), 2)} |")
+        lines.append("")
+    return "\n".join(lines)

@@ -1,0 +1,84 @@
+"""MD against hydrodynamics on a rough-walled EDMD channel: the comparison's keys (public
+interface), its systematic error from the hydro's wall position, and the physics the kinetic
+wall conditions must get right where the no-slip ones fail."""
+
+import json
+
+import pytest
+import yaml
+
+SCENE = {"N": 600, "f": 0.5, "L_over_H": 1.25, "r": 0.9, "gravity": 1.0, "walls": "rough",
+         "t_end": 300.0, "sample_interval": 2.0, "seed": 3, "tc": 1e-4}
+
+
+@pytest.fixture(scope="module")
+def compared(tmp_path_factory):
+    from conftest import run_cli as cli
+
+    d = tmp_path_factory.mktemp("cmp")
+    (d / "scene.yaml").write_text(yaml.safe_dump(SCENE))
+    steps = [
+        ("scene", "--r", 0.9, "--f", 0.5, "--N", 600, "--L-over-H", 1.25, "--walls", "rough",
+         "--out", d / "scene.json"),
+        ("edmd", "run", d / "scene.yaml", "--out", d / "run.h5", "--json", "--quiet"),
+        ("profiles", d / "run.h5", "--out", d / "profiles.h5"),
+        ("hydro", "scene", d / "scene.json", "--out", d / "hydro.h5", "--variants"),
+    ]
+    for args in steps:
+        p = cli(*args)
+        assert p.returncode == 0, (args, p.stderr)
+        if args[0] == "edmd":
+            (d / "run_summary.json").write_text(p.stdout)
+    p = cli("compare", d / "profiles.h5", "--hydro", d / "hydro.h5", "--scene",
+            d / "scene.json", "--run-summary", d / "run_summary.json", "--out", d / "cmp.json",
+            "--plot", d / "cmp.png")
+    assert p.returncode == 0, p.stderr
+    return d, json.loads((d / "cmp.json").read_text())
+
+
+def test_comparison_keys(compared):
+    _, out = compared
+    c = out["comparison"]
+    for k in ("u_rms_relative", "T_rms_relative", "n_rms_relative", "flow_rate_md",
+              "flow_rate_hydro", "u_center_md", "u_center_hydro", "boundary", "systematic"):
+        assert k in c
+    assert c["boundary"] == "kinetic"  # auto: the scene's rough wall
+    # the three rough-wall conventions (H - d, H - sqrt(3) d, H - 2 d) all solved
+    assert set(c["conventions"]) == {"H-d", "H-sqrt3d", "H-2d"}
+    assert all(c["systematic"][k] is not None and c["systematic"][k] >= 0
+               for k in ("u_center_hydro", "flow_rate_hydro", "u_rms_relative"))
+    assert set(c["variants"]) == {"enskog_no-slip", "gzb_kinetic", "gzb_no-slip"}
+
+
+def test_kinetic_walls_carry_the_flow_rate_no_slip_walls_miss(compared):
+    # The rough wall lets the flow slip: the no-slip hydro misses the MD's flow rate by about
+    # a factor of two on such channels, the kinetic conditions by a few per cent. The bound
+    # 15 % is far above the statistical error (~1 %) and the width-convention spread, and
+    # far below the no-slip miss (> 40 % on every rough-wall scene measured).
+    _, out = compared
+    c = out["comparison"]
+    md = c["flow_rate_md"]
+    assert abs(c["flow_rate_hydro"] - md) < 0.15 * md
+    assert abs(c["variants"]["enskog_no-slip"]["flow_rate_hydro"] - md) > 0.3 * md
+
+
+def test_wall_friction_measured(compared):
+    d, out = compared
+    w = out["wall"]
+    # S is the weight each wall carries, exactly g N / (2 L); N the wall normal stress
+    scene = json.loads((d / "scene.json").read_text())
+    assert w["shear_stress"] == pytest.approx(600 / (2 * scene["L"]), rel=1e-12)
+    assert w["friction_md"] == pytest.approx(w["shear_stress"] / w["normal_stress"])
+    # the MD's friction ratio is below what a wall of touching disks can hold at all
+    assert 0 < w["friction_md"] < 0.4115
+    assert w["slip_md"] > 0 and w["slip_law"] > 0
+
+
+def test_markdown_table(compared, cli, tmp_path):
+    d, _ = compared
+    p = cli("summary", d / "cmp.json", "--out", tmp_path / "s.html", "--markdown",
+            tmp_path / "s.md")
+    assert p.returncode == 0, p.stderr
+    text = (tmp_path / "s.md").read_text()
+    assert "| MD ± stat. |" in text and "hydro (enskog, kinetic) ± sys." in text
+    assert "hydro (gzb, no-slip)" in text
