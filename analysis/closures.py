@@ -38,7 +38,9 @@ from .trajectory import open_trajectory
 
 def measure(path, t_start: float | None = None, blocks: int = 8) -> dict:
     """Per-slab measurements with block errors from an EDMD trajectory with accumulators."""
-    from .coarse import Grid, frame_profiles, steady_start
+    from plugflow.steady import steady_start
+
+    from .coarse import Grid, frame_profiles
 
     traj = open_trajectory(path)
     with h5py.File(path, "r") as h5:

@@ -80,6 +80,30 @@ def compare(p: Profiles, hyd: dict, H_hydro: float, plug: dict) -> dict:
     return out
 
 
+def gibbs_wall_position(p: Profiles, H: float, fit=(3.0, 8.0)) -> float:
+    """Where a continuous density must end to hold the MD's mass: distance from the wall line.
+
+    The MD density, layered and falling to zero at the wall, is replaced by the straight line
+    fitted to it ``fit`` d from the wall (both walls averaged); the wall position z_w is where
+    that line, integrated from z_w to fit[1], holds the same number of disks as the MD profile
+    (a Gibbs dividing surface). Used to place the hydro's wall (docs/boundary_conditions.md).
+    """
+    z = p.y + 0.5 * H
+    n = 0.5 * (p.n + p.n[::-1])  # both walls
+    dz = z[1] - z[0]
+    sel = (z > fit[0]) & (z < fit[1])
+    c1, c0 = np.polyfit(z[sel], n[sel], 1)
+    near = z + 0.5 * dz <= fit[1] + 1e-9
+    mass = np.sum(n[near]) * dz
+    top = float(z[near][-1] + 0.5 * dz)
+    # int_zw^top (c0 + c1 z) dz = mass: a quadratic in zw
+    A = c0 * top + 0.5 * c1 * top * top - mass
+    if abs(c1) < 1e-12:
+        return float(top - mass / c0)
+    disc = c0 * c0 + 2 * c1 * A
+    return float((-c0 + np.sqrt(max(disc, 0.0))) / c1)
+
+
 def wall_conditions(p: Profiles, scene: dict, wall_normal_stress: float, g: float = 1.0):
     """The rough wall's slip law measured in the MD (docs/boundary_conditions.md).
 
@@ -103,6 +127,7 @@ def wall_conditions(p: Profiles, scene: dict, wall_normal_stress: float, g: floa
     s = u_s / np.sqrt(T_s)
     ratio = S / wall_normal_stress
     return {"shear_stress": S, "normal_stress": wall_normal_stress,
+            "wall_position_md": gibbs_wall_position(p, scene["H"]),
             "friction_md": ratio, "friction_law": float(law.friction(s)),
             "slip_md": float(u_s), "slip_law": float(np.sqrt(T_s) * law.slip_for(ratio)),
             "T_layer": float(T_s), "layer_distance_from_wall_line": float(0.5 * scene["H"]

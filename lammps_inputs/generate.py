@@ -1,6 +1,6 @@
 """Self-contained LAMMPS inputs for one scene (template ``channel.lmp`` + a data file).
 
-The initial state comes from :func:`edmd.sim.initial_state`, so LAMMPS and the EDMD start
+The initial state comes from :func:`plugflow.placement.initial_state`, so LAMMPS and the EDMD start
 from the same random placement and velocities for the same seed. Wall models:
 
 * ``rough`` (default): wall disks (type 2, frozen with ``fix freeze``, so a contact uses the
@@ -87,7 +87,7 @@ def write_inputs(scene: Scene, s: LammpsSettings, workdir, extend_to: float | No
     are placed with density ~ n(y) and given velocities u(y) + sqrt(T(y)) * normal noise, so the
     run starts near the hydrodynamic steady state.
     """
-    from edmd.sim import initial_state
+    from plugflow.placement import initial_state
 
     workdir = Path(workdir)
     workdir.mkdir(parents=True, exist_ok=True)

@@ -72,7 +72,7 @@ def read_thermo(logfile) -> dict:
 
 def finish_run(workdir) -> dict:
     """After a successful run: steady-state check, peak overlap, rename the trajectory."""
-    from analysis.coarse import steady_start
+    from plugflow.steady import steady_start
 
     workdir = Path(workdir)
     th = read_thermo(workdir / "log.lammps")

@@ -1,0 +1,117 @@
+"""Initial placement of the disks of a channel or box, shared by the EDMD and LAMMPS inputs.
+
+Pure numpy: a scene's starting state can be made (and LAMMPS inputs written) without the
+compiled event-driven engine. Positions are disk centres (d = 1), x in [0, L) periodic, y from
+the channel centre.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+class PlacementError(ValueError):
+    """The disks cannot be placed as asked (e.g. they do not fit)."""
+
+
+def accessible_y(H: float, walls: str) -> tuple[float, float]:
+    """Range of disk centres: rough walls keep them 1 d from the wall line, flat walls d/2."""
+    if walls == "rough":
+        return -0.5 * H + 1.0, 0.5 * H - 1.0
+    if walls == "bounce-back":
+        return -0.5 * H + 0.5, 0.5 * H - 0.5
+    return -0.5 * H, 0.5 * H
+
+
+def _lattice(L, H, walls, a):
+    """Sites of a triangular lattice with nearest distance >= a filling the accessible region."""
+    y0, y1 = accessible_y(H, walls)
+    nc = int(math.floor(L / a))
+    dy = a * math.sqrt(3) / 2
+    if walls == "periodic":
+        nr = int(math.floor(H / dy))
+        nr -= nr % 2  # an even number of rows keeps the shifted pattern periodic
+        sy = H / max(nr, 1)
+        ys = y0 + sy * (np.arange(nr) + 0.5)
+    else:
+        nr = int(math.floor((y1 - y0) / dy)) + 1
+        sy = (y1 - y0) / (nr - 1) if nr > 1 else 0.0
+        ys = y0 + sy * np.arange(nr) if nr > 1 else np.array([0.5 * (y0 + y1)])
+    if nc < 1 or nr < 1:
+        return np.empty((0, 2))
+    sx = L / nc
+    cols = np.arange(nc)
+    sites = [np.column_stack([(cols + 0.5 * (r % 2)) * sx, np.full(nc, ys[r])])
+             for r in range(nr)]
+    return np.vstack(sites)
+
+
+def random_positions(N, L, H, walls, rng, weight=None, spacing=None):
+    """N non-overlapping disk centres, uniformly random or with density ~ ``weight(y)``.
+
+    Random sequential addition jams near area fraction 0.55, so the disks are put on random
+    sites of a triangular lattice with the largest spacing a >= 1 that has room for N, each
+    jittered inside a disk of radius (a - 1)/2 (which keeps every distance >= 1). This works up
+    to the lattice's close packing; the dynamics then melts the lattice. With ``weight`` the
+    lattice is nearly close-packed and sites are drawn with probability ~ weight(y): the
+    density follows weight(y) only as far as free sites allow, so in dense scenes the start is
+    closer to uniform than the profile.
+    """
+    if weight is not None:
+        a = spacing or 1.02
+    else:
+        lo, hi = 1.0, max(L, H)
+        for _ in range(60):  # bisect the largest spacing with room for N
+            mid = 0.5 * (lo + hi)
+            if len(_lattice(L, H, walls, mid)) >= N:
+                lo = mid
+            else:
+                hi = mid
+        a = lo * (1 - 1e-9)
+    sites = _lattice(L, H, walls, a)
+    if len(sites) < N:
+        raise PlacementError(f"{N} disks do not fit in the channel L = {L:.3f}, H = {H:.3f} "
+                        f"({walls} walls): at most {len(sites)} at spacing {a:.3f}")
+    p = None
+    if weight is not None:
+        p = np.maximum(np.asarray(weight(sites[:, 1]), dtype=float), 0.0)
+        if not np.any(p > 0):
+            raise PlacementError("the density profile is zero everywhere")
+        p = p / p.sum()
+        if np.count_nonzero(p) < N:
+            p = 0.9 * p + 0.1 / len(p)
+    pick = rng.choice(len(sites), size=N, replace=False, p=p)
+    pos = sites[pick].copy()
+    jit = 0.5 * (a - 1.0) * (1 - 1e-9)
+    if jit > 0:
+        rad = jit * np.sqrt(rng.random(N))
+        ang = 2 * np.pi * rng.random(N)
+        pos[:, 0] += rad * np.cos(ang)
+        pos[:, 1] += rad * np.sin(ang)
+        y0, y1 = accessible_y(H, walls)
+        if walls != "periodic":
+            pos[:, 1] = np.clip(pos[:, 1], y0, y1)
+    pos[:, 0] %= L
+    return pos
+
+
+def initial_state(N, L, H, walls, rng, temperature=1.0, profile=None):
+    """Positions and velocities for a new run (shared by the EDMD and the LAMMPS inputs).
+
+    Without ``profile``: uniform random placement (:func:`random_positions`) and Maxwell
+    velocities at ``temperature`` with zero total momentum. With ``profile`` = (y, n, u, T) in
+    MD units: density ~ n(y) (as far as free lattice sites allow), velocities u(y) plus
+    sqrt(T(y)) times normal noise.
+    """
+    if profile is None:
+        pos = random_positions(N, L, H, walls, rng)
+        vel = rng.standard_normal((N, 2)) * math.sqrt(temperature)
+        return pos, vel - vel.mean(axis=0)
+    py, pn, pu, pT = (np.asarray(a, dtype=float) for a in profile)
+    pos = random_positions(N, L, H, walls, rng, weight=lambda y: np.interp(y, py, pn))
+    T = np.maximum(np.interp(pos[:, 1], py, pT), 1e-12)
+    vel = rng.standard_normal((N, 2)) * np.sqrt(T)[:, None]
+    vel[:, 0] += np.interp(pos[:, 1], py, pu)
+    return pos, vel
