@@ -134,6 +134,9 @@ def cmd_compare(args) -> int:
         meta = json.loads(Path(args.insitu).with_name("trajectory.dump.meta.json").read_text())
         info["insitu"] = insitu_crosscheck(p, args.insitu, meta["derived"]["dt"])
     out = {"engine": info["engine"], "md": info, "scene": scene}
+    # the EDMD's wall normal stress (its wall impulses), for P and the wall's friction law
+    P_md = (float(run["pressure"]) if args.run_summary and info["engine"] == "edmd"
+            and scene["walls"] != "periodic" and "pressure" in run else None)
     if hyd is None:
         out["comparison"] = None
         out["note"] = "no converged stable hydro state to compare with"
@@ -142,9 +145,9 @@ def cmd_compare(args) -> int:
         out["note"] = ("the MD flow varies along x beyond noise: the x-independent hydro "
                        "does not apply; see the 2D maps")
     else:
-        out["comparison"] = compare(p, hyd, Hh, info["plug_width"])
-    if args.run_summary and info["engine"] == "edmd":
-        out["wall"] = wall_conditions(p, scene, float(run.get("pressure", float("nan"))))
+        out["comparison"] = compare(p, hyd, Hh, info["plug_width"], wall_normal_stress=P_md)
+    if P_md is not None:
+        out["wall"] = wall_conditions(p, scene, P_md)
     write_json(args.out, out)
     if args.plot:
         overlay(p, hyd if not info["x_dependent"] else None, args.plot,
@@ -221,17 +224,29 @@ def cmd_accuracy(args) -> int:
     return 0
 
 
+def _read_box(path):
+    """The periodic-box measurements written by ``plugflow edmd box`` (None without a file)."""
+    if path is None:
+        return None
+    try:
+        box = json.loads(Path(path).read_text())
+    except (OSError, json.JSONDecodeError) as exc:
+        raise ValueError(f"{path}: not a readable box-measurement JSON file ({exc})") from None
+    missing = [k for k in ("area_fraction", "n", "Z", "G", "G_err", "r") if k not in box]
+    if missing:
+        raise ValueError(f"{path}: not a box-measurement file (missing {', '.join(missing)}; "
+                         "write it with plugflow edmd box)")
+    return box
+
+
 def cmd_closures(args) -> int:
     from .closures import measure, plot, to_json, verdict
 
     m = measure(args.trajectory, t_start=args.t_start)
     v = verdict(m)
 
-    box = None
-    if args.box:
-        from .closures import box_measurements
-
-        box = box_measurements(args.box, N=args.box_N, r=m["r"])
+    box = _read_box(args.box_file)
+    if box is not None:
         m["box"] = box
     with atomic_path(args.out) as tmp:
         tmp.write_text(to_json(dict(m, verdict=v)))
@@ -253,12 +268,7 @@ def cmd_closure_fit(args) -> int:
     except ValueError as exc:
         print(f"plugflow closure-fit: {exc}", file=sys.stderr)
         return 2
-    box = None
-    if args.box:
-        from .closures import box_measurements
-
-        print(f"boxes at area fractions {args.box} ...", file=sys.stderr, flush=True)
-        box = box_measurements(args.box, N=args.box_N, r=channel[0]["r"] if channel else 0.9)
+    box = _read_box(args.box_file)
     data = cf.fit(channel, box, sources=[str(p) for p in args.measurements])
     if not any(data["params"].values()):
         print("plugflow closure-fit: too few usable points to fit anything", file=sys.stderr)
@@ -344,10 +354,9 @@ def register_cli(sub) -> None:
     cl.add_argument("--plot", help="PNG: measured functions against the closures")
     cl.add_argument("--t-start", type=float, default=None, help="start of the average")
     cl.add_argument("--json", action="store_true", help="print the verdict")
-    cl.add_argument("--box", type=float, nargs="*",
-                    help="also measure Z and G in homogeneous periodic boxes at these area "
-                         "fractions (the run's restitution)")
-    cl.add_argument("--box-N", dest="box_N", type=int, default=2000)
+    cl.add_argument("--box-file", dest="box_file",
+                    help="periodic-box measurements to draw beside the channel's (JSON from "
+                         "plugflow edmd box)")
     cl.set_defaults(func=cmd_closures)
 
     cf = sub.add_parser("closure-fit",
@@ -355,9 +364,9 @@ def register_cli(sub) -> None:
     cf.add_argument("measurements", nargs="+", help="closures.json files of steady EDMD runs")
     cf.add_argument("--out", required=True,
                     help="fitted-closure JSON (load with --closure fitted:PATH)")
-    cf.add_argument("--box", type=float, nargs="*",
-                    help="add periodic-box measurements at these area fractions")
-    cf.add_argument("--box-N", dest="box_N", type=int, default=1000)
+    cf.add_argument("--box-file", dest="box_file",
+                    help="add the periodic-box measurements of this file (JSON from "
+                         "plugflow edmd box)")
     cf.add_argument("--compare", nargs="*",
                     help="compare.json of MD scenes: their plug widths against each closure")
     cf.add_argument("--plot", help="PNG: the fitted points against enskog, gzb and the fit")

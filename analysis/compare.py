@@ -14,7 +14,8 @@ from .coarse import Profiles
 
 #: The comparison's numbers whose spread over the width conventions is its systematic error
 SYSTEMATIC_KEYS = ("n_rms_relative", "u_rms_relative", "T_rms_relative", "flow_rate_hydro",
-                   "u_center_hydro", "T_center_hydro", "T_wall_hydro", "plug_width_hydro")
+                   "u_center_hydro", "T_center_hydro", "T_wall_hydro", "plug_width_hydro",
+                   "P_hydro")
 
 
 def _profiles_against(p: Profiles, hyd: dict, H_hydro: float) -> dict:
@@ -35,10 +36,12 @@ def _profiles_against(p: Profiles, hyd: dict, H_hydro: float) -> dict:
     out["u_center_hydro"] = float(np.interp(0.0, hyd["y"], hyd["u"]))
     out["T_center_hydro"] = float(np.interp(0.0, hyd["y"], hyd["T"]))
     out["T_wall_hydro"] = float(hyd["T"][-1])
+    out["P_hydro"] = float(hyd.get("P", float("nan")))
     return out
 
 
-def compare(p: Profiles, hyd: dict, H_hydro: float, plug: dict) -> dict:
+def compare(p: Profiles, hyd: dict, H_hydro: float, plug: dict,
+            wall_normal_stress: float | None = None) -> dict:
     """MD against the hydro state ``hyd`` (:func:`hydro.io.load_hydro`).
 
     ``systematic``: for each of :data:`SYSTEMATIC_KEYS`, half the range of its values over the
@@ -49,6 +52,8 @@ def compare(p: Profiles, hyd: dict, H_hydro: float, plug: dict) -> dict:
            "plug_width_md_area_fraction": plug["area_fraction"],
            "plug_width_md_shear": plug["shear"]}
     out.update(_profiles_against(p, hyd, H_hydro))
+    # P: the MD's wall normal stress (the EDMD's wall impulses; null for other engines)
+    out["P_md"] = wall_normal_stress
     out["u_center_md"] = float(np.interp(0.0, p.y, p.u))
     out["T_center_md"] = float(np.interp(0.0, p.y, p.T))
     # statistical errors of the MD's numbers, from the block errors of the profiles (slabs

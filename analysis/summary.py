@@ -48,9 +48,15 @@ def summary_table(paths, out) -> list:
     head = "".join(f"<th>{html.escape(c)}</th>" for c in COLUMNS)
     body = "".join("<tr>" + "".join(f"<td>{html.escape(_fmt(v))}</td>" for v in r) + "</tr>"
                    for r in rows)
+    detail = comparison_html(paths)
+    if detail:
+        detail = ("<h2>MD against every closure and wall condition</h2><p>MD: statistical "
+                  "errors (block errors); the scene's own hydro state: systematic errors "
+                  "(half the spread over the hydro's wall positions); the other rows are "
+                  "solved at the primary width.</p>" + detail)
     doc = (f"<html><head><meta charset='utf-8'><style>table{{border-collapse:collapse;"
            f"font:12px sans-serif}}td,th{{border:1px solid #999;padding:3px 6px}}</style>"
-           f"</head><body><table><tr>{head}</tr>{body}</table></body></html>\n")
+           f"</head><body><table><tr>{head}</tr>{body}</table>{detail}</body></html>\n")
     with atomic_path(out) as tmp:
         tmp.write_text(doc)
     return rows
@@ -62,15 +68,17 @@ def _pm(x, err=None, nd=3):
     return f"{x:.{nd}g}" + (f" ± {err:.2g}" if err is not None else "")
 
 
-def comparison_markdown(paths) -> str:
-    """Per scene and engine, MD against every hydro variant (closure x wall conditions).
+def comparison_blocks(paths) -> list:
+    """Per run: (title, header, rows) of MD against every hydro variant (closure x walls).
 
-    Columns: u0, flow rate Q, T at the wall, plug width (MD: area-fraction criterion) and the
-    relative rms deviations of u and T. MD numbers carry their statistical errors; the scene's
-    own hydro state (first row of a block) its systematic error from the hydro's wall
-    position (``comparison.systematic``); the variants are solved at the primary width.
+    Columns: u0, flow rate Q, T at the wall, P (wall normal stress), plug width (MD: the
+    area-fraction criterion) and the relative rms deviations of u and T. MD numbers carry their
+    statistical errors; the scene's own hydro state (first hydro row) its systematic error from
+    the hydro's wall position (``comparison.systematic``); the variants are solved at the
+    primary width.
     """
-    lines = []
+    head = ["", "u0", "Q", "T wall", "P", "w / d", "u rms rel.", "T rms rel."]
+    blocks = []
     for p in paths:
         d = json.loads(Path(p).read_text())
         sc, md, c = d["scene"], d["md"], d.get("comparison")
@@ -78,25 +86,45 @@ def comparison_markdown(paths) -> str:
             continue
         pw = md["plug_width"]
         sy = c.get("systematic") or {}
-        lines += [f"**{d['engine']}: r = {sc['r']}, f = {sc['f']}, N = {sc['N']}, "
-                  f"L/H = {sc['L_over_H']}, {sc['walls']} walls** (R = {sc['hydro']['R']:.4g}, "
-                  f"hydro width {sc['hydro']['H']:.4g} d)", "",
-                  "| | u0 | Q | T wall | w / d | u rms rel. | T rms rel. |",
-                  "|---|---|---|---|---|---|---|",
-                  f"| MD ± stat. | {_pm(c['u_center_md'], c.get('u_center_md_err'))} | "
-                  f"{_pm(c['flow_rate_md'], c.get('flow_rate_md_err'), 4)} | "
-                  f"{_pm(c.get('T_wall_md'), c.get('T_wall_md_err'))} | "
-                  f"{_pm(pw['area_fraction'], pw['area_fraction_err'])} | | |"]
-        rows = [(f"hydro ({c.get('closure', '?')}, {c['boundary']}) ± sys.", c, sy)]
-        rows += [(f"hydro ({k.replace('_', ', ')})", v, {}) for k, v in
-                 sorted((c.get("variants") or {}).items()) if v is not None]
-        for label, v, e in rows:
-            lines.append(
-                f"| {label} | {_pm(v['u_center_hydro'], e.get('u_center_hydro'))} | "
-                f"{_pm(v['flow_rate_hydro'], e.get('flow_rate_hydro'), 4)} | "
-                f"{_pm(v.get('T_wall_hydro'), e.get('T_wall_hydro'))} | "
-                f"{_pm(v['plug_width_hydro'], e.get('plug_width_hydro'))} | "
-                f"{_pm(v['u_rms_relative'], e.get('u_rms_relative'), 2)} | "
-                f"{_pm(v['T_rms_relative'], e.get('T_rms_relative'), 2)} |")
+        title = (f"{d['engine']}: r = {sc['r']}, f = {sc['f']}, N = {sc['N']}, "
+                 f"L/H = {sc['L_over_H']}, {sc['walls']} walls (R = {sc['hydro']['R']:.4g}, "
+                 f"hydro width {sc['hydro']['H']:.4g} d)")
+        rows = [["MD ± stat.", _pm(c["u_center_md"], c.get("u_center_md_err")),
+                 _pm(c["flow_rate_md"], c.get("flow_rate_md_err"), 4),
+                 _pm(c.get("T_wall_md"), c.get("T_wall_md_err")), _pm(c.get("P_md")),
+                 _pm(pw["area_fraction"], pw["area_fraction_err"]), "", ""]]
+        hydro = [(f"hydro ({c.get('closure', '?')}, {c['boundary']}) ± sys.", c, sy)]
+        hydro += [(f"hydro ({k.replace('_', ', ')})", v, {}) for k, v in
+                  sorted((c.get("variants") or {}).items()) if v is not None]
+        for label, v, e in hydro:
+            rows.append([label, _pm(v["u_center_hydro"], e.get("u_center_hydro")),
+                         _pm(v["flow_rate_hydro"], e.get("flow_rate_hydro"), 4),
+                         _pm(v.get("T_wall_hydro"), e.get("T_wall_hydro")),
+                         _pm(v.get("P_hydro"), e.get("P_hydro")),
+                         _pm(v["plug_width_hydro"], e.get("plug_width_hydro")),
+                         _pm(v["u_rms_relative"], e.get("u_rms_relative"), 2),
+                         _pm(v["T_rms_relative"], e.get("T_rms_relative"), 2)])
+        blocks.append((title, head, rows))
+    return blocks
+
+
+def comparison_markdown(paths) -> str:
+    """:func:`comparison_blocks` as Markdown tables."""
+    lines = []
+    for title, head, rows in comparison_blocks(paths):
+        lines += [f"**{title}**", "", "| " + " | ".join(head) + " |",
+                  "|" + "---|" * len(head)]
+        lines += ["| " + " | ".join(r) + " |" for r in rows]
         lines.append("")
     return "\n".join(lines)
+
+
+def comparison_html(paths) -> str:
+    """:func:`comparison_blocks` as HTML tables (below the summary table of the report)."""
+    out = []
+    for title, head, rows in comparison_blocks(paths):
+        out.append(f"<h3>{html.escape(title)}</h3><table><tr>"
+                   + "".join(f"<th>{html.escape(h)}</th>" for h in head) + "</tr>"
+                   + "".join("<tr>" + "".join(f"<td>{html.escape(x)}</td>" for x in r)
+                             + "</tr>" for r in rows) + "</table>")
+    return "".join(out)

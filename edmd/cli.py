@@ -80,6 +80,25 @@ def cmd_bench(args) -> int:
     return 0
 
 
+def cmd_box(args) -> int:
+    """Z and G in periodic boxes (edmd/box.py), written as JSON."""
+    from plugflow.io import write_json
+
+    from .box import box_measurements
+
+    if not args.quiet:
+        print(f"boxes of {args.N} disks at area fractions {args.area_fractions} ...",
+              file=sys.stderr, flush=True)
+    t0 = time.process_time()
+    out = box_measurements(args.area_fractions, N=args.N, r=args.r, seed=args.seed)
+    out["cpu_seconds"] = time.process_time() - t0
+    write_json(args.out, out)
+    if args.json:
+        json.dump(out, sys.stdout, indent=2, allow_nan=True)
+        sys.stdout.write("\n")
+    return 0
+
+
 def register_cli(sub) -> None:
     e = sub.add_parser("edmd", help="event-driven MD of inelastic hard disks")
     es = e.add_subparsers(dest="edmd_command", metavar="EDMD_COMMAND", required=True)
@@ -110,3 +129,13 @@ def register_cli(sub) -> None:
     b.add_argument("--collisions", type=int, default=3_000_000)
     b.add_argument("--json", action="store_true")
     b.set_defaults(func=cmd_bench)
+    x = es.add_parser("box", help="Z and G in homogeneous periodic boxes (closure measurement)")
+    x.add_argument("--area-fractions", dest="area_fractions", type=float, nargs="+",
+                   required=True, help="area fractions of the boxes, each in (0, 0.9)")
+    x.add_argument("--N", type=int, default=1000, help="disks per box")
+    x.add_argument("--r", type=float, default=0.9, help="restitution of the cooling run (G)")
+    x.add_argument("--seed", type=int, default=1)
+    x.add_argument("--out", required=True, help="JSON file")
+    x.add_argument("--json", action="store_true")
+    x.add_argument("--quiet", action="store_true")
+    x.set_defaults(func=cmd_box)

@@ -76,7 +76,8 @@ def write_solutions(path, solutions, eps: float | None = None, branch=None, meta
             g.attrs["status"] = "converged" if best is not None else "failed"
             if best is None:
                 continue
-            _attrs(g, {"phases": best.phases, "plug_width": best.plug_width})
+            _attrs(g, {"phases": best.phases, "plug_width": best.plug_width,
+                       "P": best.P(hc["eps"])})
             for key, data in (("y", best.y), ("n", best.n), ("u", best.u(hc["eps"])),
                               ("T", best.T(hc["eps"]))):
                 g.create_dataset(key, data=data)
@@ -111,11 +112,20 @@ def load_hydro(path, H_hydro: float, g: float = 1.0):
             "y": grp["y"][()] * H_hydro, "n": grp["n"][()] * n_max,
             "u": grp["u"][()] * math.sqrt(g * H_hydro), "T": grp["T"][()] * g * H_hydro,
             "plug_width": best[0] * H_hydro, "phases": int(grp.attrs["phases"]),
+            "P": _number(grp.attrs.get("P")) * n_max * g * H_hydro,
             "closure": str(h5.attrs.get("closure", "")),
             "boundary": str(h5.attrs.get("boundary", "no-slip")),
             "conventions": _conventions(h5, g, n_max),
             "variants": _conventions(h5, g, n_max, "variants"),
         }
+
+
+def _number(x) -> float:
+    """An HDF5 attribute as a float (NaN where it is missing or "none")."""
+    try:
+        return float(x)
+    except (TypeError, ValueError):
+        return float("nan")
 
 
 def _conventions(h5, g: float, n_max: float, top: str = "conventions") -> dict:
@@ -128,6 +138,7 @@ def _conventions(h5, g: float, n_max: float, top: str = "conventions") -> dict:
             continue
         Hc = float(grp.attrs["H"])
         out[name] = {"H": Hc, "y": grp["y"][()] * Hc, "n": grp["n"][()] * n_max,
+                     "P": _number(grp.attrs.get("P")) * n_max * g * Hc,
                      "u": grp["u"][()] * math.sqrt(g * Hc), "T": grp["T"][()] * g * Hc,
                      "plug_width": float(grp.attrs["plug_width"]) * Hc,
                      "phases": int(grp.attrs["phases"])}

@@ -91,7 +91,7 @@ def test_homogeneous_boxes_against_enskog():
     # test). Dissipation rate of the cooling box: G = chi at these densities for nearly
     # elastic disks (r = 0.9); 3 standard errors of the step average plus 2 % for the
     # velocity correlations Enskog neglects.
-    from analysis.closures import box_measurements
+    from edmd.box import box_measurements
     from hydro.closures import get
 
     b = box_measurements([0.05, 0.2, 0.5], N=2000)

@@ -127,7 +127,7 @@ def test_cli_fit_then_hydro_with_it(cli, tmp_path):
 
 def test_elastic_boxes_have_no_G_and_the_file_stays_json(tmp_path):
     # r = 1: no dissipation, so no G to measure: null in the file, not a crash or a NaN
-    from analysis.closures import box_measurements
+    from edmd.box import box_measurements
 
     box = box_measurements([0.3, 0.5, 0.6], N=300, r=1.0, collisions=20_000)
     assert all(g != g for g in box["G"])  # NaN
@@ -137,3 +137,23 @@ def test_elastic_boxes_have_no_G_and_the_file_stays_json(tmp_path):
     out = tmp_path / "fit.json"
     cf.write(data, out)
     assert json.loads(out.read_text())["box"]["G"] == [None, None, None]
+
+
+def test_box_measurements_are_their_own_command(cli, tmp_path):
+    # the boxes are a simulation (plugflow edmd box, the pipeline's edmd_box rule); the fit
+    # only reads their file, and refuses a file that is not one, naming it
+    box = tmp_path / "box.json"
+    p = cli("edmd", "box", "--area-fractions", 0.3, 0.5, "--N", 300, "--r", 0.9, "--out", box,
+            "--quiet")
+    assert p.returncode == 0, p.stderr
+    data = json.loads(box.read_text())
+    assert data["area_fraction"] == [0.3, 0.5] and data["N"] == 300 and data["r"] == 0.9
+    # Henderson-Enskog Z within 5 % at these area fractions (a short run of 300 disks: the
+    # virial average over 2e5 collisions is good to ~1 %)
+    np.testing.assert_allclose(data["Z"], get("enskog").Z(np.array(data["n"])), rtol=0.05)
+    channel = tmp_path / "closures.json"
+    channel.write_text(json.dumps(synthetic_channel(TRUE)))
+    foreign = tmp_path / "foreign.json"
+    foreign.write_text(json.dumps({"hello": 1}))
+    q = cli("closure-fit", channel, "--box-file", foreign, "--out", tmp_path / "fit.json")
+    assert q.returncode == 2 and "foreign.json" in q.stderr and "edmd box" in q.stderr

@@ -171,17 +171,18 @@ rule summary:
     input:
         expand("results/{scene}/{engine}/compare.json", scene=SCENES, engine=md_engines()),
     output:
-        report(
+        html=report(
             "results/summary.html",
             caption="../report/summary.rst",
             category="Summary",
         ),
+        md="results/comparison.md",
     resources:
         **res("summary"),
     log:
         "results/logs/summary.log",
     shell:
-        "{PLUGFLOW} summary {input} --out {output} > {log} 2>&1"
+        "{PLUGFLOW} summary {input} --out {output.html} --markdown {output.md} > {log} 2>&1"
 
 
 rule md_figures:
@@ -238,10 +239,30 @@ rule edmd_closures:
         "{PLUGFLOW} closures {input} --out {output.json} --plot {output.png} --json > {log} 2>&1"
 
 
+rule edmd_box:
+    output:
+        "results/closures/box.json",
+    params:
+        box=" ".join(str(x) for x in config["closures"]["box"]),
+        box_N=config["closures"]["box_N"],
+        # the restitution of the cooling runs: the first scene's, as the fit's channel data
+        r=pfconfig.scenes(config)[0].r,
+    resources:
+        **res("edmd_box"),
+    log:
+        "results/closures/logs/box.log",
+    benchmark:
+        "results/closures/benchmarks/box.tsv"
+    shell:
+        "{PLUGFLOW} edmd box --area-fractions {params.box} --N {params.box_N} --r {params.r} "
+        "--out {output} > {log} 2>&1"
+
+
 rule closure_fit:
     input:
         meas=expand("results/{scene}/edmd/closures.json", scene=SCENES),
         cmp=expand("results/{scene}/edmd/compare.json", scene=SCENES),
+        box="results/closures/box.json",
     output:
         json="results/closures/fitted.json",
         md="results/closures/fitted.md",
@@ -260,14 +281,11 @@ rule closure_fit:
             caption="../report/closure_borders.rst",
             category="Closures",
         ),
-    params:
-        box=" ".join(str(x) for x in config["closures"]["box"]),
-        box_N=config["closures"]["box_N"],
     resources:
         **res("closure_fit"),
     log:
         "results/closures/logs/fit.log",
     shell:
-        "{PLUGFLOW} closure-fit {input.meas} --compare {input.cmp} --box {params.box} "
-        "--box-N {params.box_N} --out {output.json} --table {output.md} --html {output.html} "
+        "{PLUGFLOW} closure-fit {input.meas} --compare {input.cmp} --box-file {input.box} "
+        "--out {output.json} --table {output.md} --html {output.html} "
         "--plot {output.png} --phase-plot {output.phase} --json > {log} 2>&1"

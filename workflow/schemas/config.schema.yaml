@@ -193,7 +193,7 @@ properties:
     propertyNames:
       enum: [default, scene, hydro_scene, hydro_border, hydro_branch, edmd_scene, edmd_run,
              lammps_run, profiles, profiles_insitu, compare, summary, md_figures, edmd_closures,
-             closure_fit]
+             edmd_box, closure_fit]
     additionalProperties:
       type: object
       additionalProperties: false
