@@ -159,19 +159,25 @@ def plug_widths(compares: list[dict], fitted_path: str, tol: float = 1e-5) -> li
     """Per MD scene: the MD plug width and R_c(f), plug width of each closure (units of H)."""
     from hydro.branch import solve
     from hydro.solver import border_point
+    from hydro.walls import for_scene
 
     rows = []
     for d in compares:
-        hp = d["scene"]["hydro"]
+        sc = d["scene"]
+        hp = sc["hydro"]
         pw = d["md"]["plug_width"]
-        row = {"engine": d["engine"], "f": hp["f"], "R": hp["R"], "r": d["scene"]["r"],
-               "N": d["scene"]["N"], "w_md": pw["area_fraction"] / hp["H"],
-               "w_md_err": pw["area_fraction_err"] / hp["H"]}
+        # the wall conditions of the scene's own wall (kinetic for rough, no-slip for
+        # bounce-back walls), as the pipeline's comparison uses them
+        wall = for_scene(sc["walls"], "auto", hp["eps"], sc.get("L"))
+        row = {"engine": d["engine"], "f": hp["f"], "R": hp["R"], "r": sc["r"],
+               "N": sc["N"], "w_md": pw["area_fraction"] / hp["H"],
+               "w_md_err": pw["area_fraction_err"] / hp["H"], "boundary": wall.kind}
         for name in ("enskog", "gzb", "fitted"):
             c = f"fitted:{fitted_path}" if name == "fitted" else name
-            b = border_point(hp["f"], c, tol)
+            b = border_point(hp["f"], c, tol, wall=wall)
             row[f"R_c_{name}"] = b.R if b.converged else None
-            sols = [s for s in solve(hp["R"], hp["f"], c, 0.0, tol) if s.converged]
+            sols = [s for s in solve(hp["R"], hp["f"], c, 0.0, tol, wall=wall)
+                    if s.converged]
             row[f"w_{name}"] = [s.plug_width for s in sols] if sols else None
         rows.append(row)
     return rows
@@ -216,7 +222,9 @@ def table(rows: list[dict], dev: dict) -> str:
         return "-" if v is None else f"{v:.4g}"
 
     for r in rows:
-        lines.append(f"| {r['engine']} r={r['r']:g} f={r['f']:.3g} N={r['N']} | {r['R']:.4g} | "
+        walls = f" ({r['boundary']} walls)" if r.get("boundary") else ""
+        lines.append(f"| {r['engine']} r={r['r']:g} f={r['f']:.3g} N={r['N']}{walls} | "
+                     f"{r['R']:.4g} | "
                      f"{r['w_md']:.3f} +- {r['w_md_err']:.3f} | {ws(r['w_enskog'])} | "
                      f"{ws(r['w_gzb'])} | {ws(r['w_fitted'])} | {rc(r['R_c_enskog'])} | "
                      f"{rc(r['R_c_gzb'])} | {rc(r['R_c_fitted'])} |")
