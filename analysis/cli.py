@@ -36,6 +36,8 @@ def _profile_info(args, p, H_fill: float, frame_interval: float, engine: str, ch
         "asymmetry": asym, "symmetrized": bool(args.symmetrize), "engine": engine,
         "coarse_graining": label, **extra, "cpu_seconds": time.process_time() - t0,
     }
+    if (p.meta or {}).get("steady") is not None:
+        info["steady_state_detail"] = p.meta["steady"]
     return p, info
 
 

@@ -38,7 +38,7 @@ from .trajectory import open_trajectory
 
 def measure(path, t_start: float | None = None, blocks: int = 8) -> dict:
     """Per-slab measurements with block errors from an EDMD trajectory with accumulators."""
-    from plugflow.steady import steady_start
+    from plugflow.steady import steady_start, steady_state
 
     from .coarse import Grid, frame_profiles
 
@@ -50,6 +50,8 @@ def measure(path, t_start: float | None = None, blocks: int = 8) -> dict:
         times = obs["bins_flux_xy/time"][()]
         acc = {k: obs[f"bins_{k}/value"][()] for k in ("flux_xy", "flux_yy", "dissipation")}
         mean_vx = obs["mean_vx/value"][()]
+        temperature = obs["temperature/value"][()] if "temperature" in obs else None
+        t_obs = obs["temperature/time"][()] if "temperature" in obs else None
     scene = traj.scene
     r, g = scene["r"], scene["gravity"]
     L, H = traj.L, traj.H
@@ -58,7 +60,15 @@ def measure(path, t_start: float | None = None, blocks: int = 8) -> dict:
     h = H / nb
     ys = grid.y
     if t_start is None:
-        t_start, _ = steady_start(times, mean_vx)
+        t_start, steady = steady_start(times, mean_vx)
+        if temperature is not None:
+            t_T, steady_T, detail = steady_state(t_obs, {"temperature": temperature})
+            t_start, steady = max(t_start, t_T), steady and steady_T
+        if not steady:
+            raise ValueError(
+                f"{path}: the run has not reached a steady state (mean velocity or temperature "
+                "still changing over the averaging window); closures are measured only in a "
+                "steady state (pass --t-start to choose the window yourself)")
     first = int(np.searchsorted(times, t_start - 1e-9))
     idx_all = np.arange(first, len(times))
     edges = np.array_split(idx_all, blocks)

@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from plugflow.steady import steady_start  # noqa: F401 (re-exported)
+from plugflow.steady import steady_start, steady_state  # noqa: F401 (steady_start re-exported)
 
 NU_ETA = 0.71
 
@@ -142,14 +142,20 @@ def coarse_grain(traj, grid: Grid, blocks: int = 8, t_start: float | None = None
                  observable=None) -> Profiles:
     """Time-average ``traj`` over its steady part into :class:`Profiles`.
 
-    The steady part starts at ``t_start`` or, if None, where the mean velocity of the frames
-    reaches its late-time level (:func:`steady_start`).
+    The steady part starts at ``t_start`` or, if None, where both the mean velocity and the
+    kinetic energy per disk of the frames reach their late-time levels, and it is steady only
+    if neither drifts over the window (:func:`plugflow.steady.steady_state`; the detail is in
+    ``Profiles.meta["steady"]``). ``observable`` replaces the frames' mean velocity.
     """
     times = traj.times
+    detail = None
     if t_start is None:
-        mean_vx = np.array([vel[:, 0].mean() for _, _, vel in traj.frames()]) \
-            if observable is None else observable
-        t_start, steady = steady_start(times, mean_vx)
+        frames = [vel for _, _, vel in traj.frames()]
+        mean_vx = np.array([v[:, 0].mean() for v in frames]) if observable is None \
+            else observable
+        ke = np.array([0.5 * np.mean(np.sum(v * v, axis=1)) for v in frames])
+        t_start, steady, detail = steady_state(times, {"mean_velocity": mean_vx,
+                                                       "kinetic_energy": ke})
     else:
         steady = True
     first = int(np.searchsorted(times, t_start - 1e-9))
@@ -186,7 +192,7 @@ def coarse_grain(traj, grid: Grid, blocks: int = 8, t_start: float | None = None
         (lambda a: np.full(a.shape[1], np.nan))
     return Profiles(grid.y, n, u, T, err(nb), err(ub), err(Tb), grid.label,
                     (float(times[first]), float(times[-1])), bool(steady), len(idx),
-                    {"blocks": blocks})
+                    {"blocks": blocks, "steady": detail})
 
 
 def plug_widths(p: Profiles, H_fill: float) -> dict:

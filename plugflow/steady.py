@@ -32,3 +32,51 @@ def steady_start(t: np.ndarray, x: np.ndarray, blocks: int = 10) -> tuple[float,
         else:
             break
     return float(t[first * size]), first < blocks - 2
+
+
+def drift(t: np.ndarray, x: np.ndarray, t_start: float, blocks: int = 8,
+          rel: float = 0.02) -> dict:
+    """Does ``x`` drift over the window t >= t_start?
+
+    The window is cut into ``blocks`` blocks; a straight line is fitted to the block means,
+    and the change it makes over the window is compared with its standard error (from the
+    scatter of the block means about the line, blocks taken as independent). A drift is a
+    change above 3 standard errors plus ``rel`` of the mean: a change under 2 % over the
+    averaging window is accepted as steady, since the comparisons do not resolve less.
+    Returns {"change", "change_err", "allowed", "drifts"}.
+    """
+    t, x = np.asarray(t, dtype=float), np.asarray(x, dtype=float)
+    sel = t >= t_start - 1e-9
+    tw, w = t[sel], x[sel]
+    if len(w) < 2 * blocks:
+        blocks = len(w) // 2
+    if blocks < 3:
+        return {"change": None, "change_err": None, "allowed": None, "drifts": False}
+    tb = np.array([b.mean() for b in np.array_split(tw, blocks)])
+    xb = np.array([b.mean() for b in np.array_split(w, blocks)])
+    A = np.column_stack([np.ones(blocks), tb - tb.mean()])
+    coef, res, *_ = np.linalg.lstsq(A, xb, rcond=None)
+    resid = xb - A @ coef
+    s2 = float(resid @ resid) / (blocks - 2)
+    slope_err = math.sqrt(s2 / float(np.sum((tb - tb.mean()) ** 2)))
+    span = float(tw[-1] - tw[0])
+    change, change_err = float(coef[1]) * span, slope_err * span
+    allowed = 3.0 * change_err + rel * abs(float(xb.mean()))
+    return {"change": change, "change_err": change_err, "allowed": allowed,
+            "drifts": bool(abs(change) > allowed)}
+
+
+def steady_state(t, series: dict) -> tuple[float, bool, dict]:
+    """Steady state judged on several series at once (e.g. mean velocity and kinetic energy).
+
+    The averaging window starts at the latest :func:`steady_start` of the series; the run is
+    steady if every series reached its level and none drifts over that window
+    (:func:`drift`). Returns (t_start, steady, detail) with detail {name: {"start",
+    "reached", "drift"}}.
+    """
+    starts = {name: steady_start(t, x) for name, x in series.items()}
+    t0 = max(s for s, _ in starts.values())
+    detail = {name: {"start": s, "reached": ok, "drift": drift(t, series[name], t0)}
+              for name, (s, ok) in starts.items()}
+    steady = all(d["reached"] and not d["drift"]["drifts"] for d in detail.values())
+    return t0, steady, detail

@@ -1,0 +1,80 @@
+"""Steady-state detection (plugflow/steady.py): a run whose temperature still climbs is not
+steady even if its mean velocity is; stationary noise is not called a drift."""
+
+import numpy as np
+import pytest
+import yaml
+
+from plugflow.steady import drift, steady_state
+
+
+def _ar1(rng, n, phi=0.6, sigma=1.0):
+    x = np.empty(n)
+    x[0] = rng.normal(0, sigma)
+    for i in range(1, n):
+        x[i] = phi * x[i - 1] + rng.normal(0, sigma * np.sqrt(1 - phi * phi))
+    return x
+
+
+def test_stationary_noise_is_rarely_a_drift():
+    # 1000 stationary correlated series (AR(1), correlation time ~2 samples, 80 samples) about
+    # a mean of 0, so that the 2 % margin is nil and only the error estimate decides. The
+    # t-distribution of 6 degrees of freedom puts 2.4 % beyond 3 sigma; measured over 2000
+    # series: 3.7 % (neighbouring blocks are slightly correlated). A broken error estimate,
+    # the raw samples taken as independent, flags 14 % of the same series; 6 % separates them.
+    rng = np.random.default_rng(11)
+    t = np.arange(80.0)
+    flagged = sum(drift(t, _ar1(rng, 80), 0.0)["drifts"] for _ in range(1000))
+    assert flagged / 1000 < 0.06
+
+
+def test_a_ramp_is_a_drift():
+    # T climbing 20 % over the window with the same noise: always found
+    rng = np.random.default_rng(12)
+    t = np.arange(80.0)
+    for _ in range(50):
+        x = 10.0 * (1 + 0.2 * t / 80) + _ar1(rng, 80, sigma=0.3)
+        assert drift(t, x, 0.0)["drifts"]
+
+
+def test_steady_state_needs_every_series():
+    rng = np.random.default_rng(13)
+    t = np.arange(100.0)
+    flat = 5.0 + 0.05 * rng.standard_normal(100)
+    ramp = 50.0 + 0.5 * t + rng.standard_normal(100)
+    _, ok, detail = steady_state(t, {"mean_velocity": flat})
+    assert ok
+    _, ok, detail = steady_state(t, {"mean_velocity": flat, "temperature": ramp})
+    # a ramp from start to end never reaches a level (or, if a late window looks level, it
+    # drifts across it): either way not steady
+    T = detail["temperature"]
+    assert not ok and (not T["reached"] or T["drift"]["drifts"])
+    assert not detail["mean_velocity"]["drift"]["drifts"]
+
+
+@pytest.fixture(scope="module")
+def heating_run(tmp_path_factory):
+    # elastic disks (r = 1) driven by gravity between elastic walls: nothing removes the work
+    # gravity does, so the temperature climbs for ever (516 g d at t = 150, from 1)
+    from edmd.run import run_scene
+
+    d = tmp_path_factory.mktemp("heat")
+    scene = {"N": 300, "f": 0.3, "L_over_H": 1.25, "r": 1.0, "gravity": 1.0, "walls": "rough",
+             "t_end": 150.0, "sample_interval": 2.0, "seed": 1, "tc": 1e-4}
+    (d / "s.yaml").write_text(yaml.safe_dump(scene))
+    run_scene(scene, d / "run.h5", progress=False)
+    return d
+
+
+def test_a_heating_run_is_not_steady(heating_run, cli):
+    import json
+
+    d = heating_run
+    p = cli("profiles", d / "run.h5", "--out", d / "p.h5", "--json")
+    assert p.returncode == 0, p.stderr
+    info = json.loads(p.stdout)
+    assert info["steady_state_reached"] is False
+    assert info["steady_state_detail"]["kinetic_energy"]["drift"]["drifts"]
+    q = cli("closures", d / "run.h5", "--out", d / "c.json")
+    assert q.returncode == 2 and "steady state" in q.stderr
+    assert not (d / "c.json").exists()
