@@ -18,6 +18,8 @@ except pfconfig.ConfigError as exc:
     raise WorkflowError(str(exc)) from None
 validate(config, pfconfig.SCHEMA_PATH)
 
+# where this sweep's results go (a preset names its own folder: workflow/presets/*.yaml)
+RESULTS = config["results"].rstrip("/")
 paramspace = Paramspace(pfconfig.grid_frame(config), filename_params=None, param_sep="~")
 SCENES = list(paramspace.instance_patterns)
 SCENE = paramspace.wildcard_pattern  # r~{r}/f~{f}/N~{N}/LH~{LH}
@@ -47,6 +49,6 @@ localrules:
 
 rule all:
     input:
-        expand("results/{scene}/scene.json", scene=SCENES),
+        expand(RESULTS + "/{scene}/scene.json", scene=SCENES),
         hydro_targets(),
         md_targets(),

@@ -201,6 +201,26 @@ def cmd_figures(args) -> int:
     return 0
 
 
+def cmd_md_branches(args) -> int:
+    """MD plug widths on the hydro's w(R) of every closure and wall condition (seed Fig. 3)."""
+    from plugflow.io import write_json
+
+    from .branches import plot, study
+
+    closures = list(args.closures) + [f"fitted:{p}" for p in args.fitted or []]
+    data = study(args.compare, closures=closures, boundaries=args.boundaries,
+                 plug_start=args.plug_start or [])
+    write_json(args.out, data)
+    if args.plot:
+        plot(data, args.plot)
+    if args.json:
+        json.dump({"md_border": data["md_border"],
+                   "R_c": {k: b["R_c"] for k, b in data["branches"].items()}}, sys.stdout,
+                  indent=2)
+        sys.stdout.write("\n")
+    return 0
+
+
 def cmd_accuracy(args) -> int:
     import h5py
 
@@ -378,6 +398,20 @@ def register_cli(sub) -> None:
                     help="PNG: the phase border of each closure with the MD scenes")
     cf.add_argument("--json", action="store_true")
     cf.set_defaults(func=cmd_closure_fit)
+
+    mb = sub.add_parser("md-branches", help="MD plug widths on the hydro's w(R) of every "
+                                            "closure and wall condition (seed Fig. 3)")
+    mb.add_argument("compare", nargs="+", help="compare.json of scenes of one geometry")
+    mb.add_argument("--plug-start", dest="plug_start", nargs="*",
+                    help="compare.json of the same scenes started from a plug")
+    mb.add_argument("--closures", nargs="+", default=["enskog", "gzb"])
+    mb.add_argument("--fitted", nargs="*", help="fitted-closure files to add as closures")
+    mb.add_argument("--boundaries", nargs="+", default=["no-slip", "kinetic"],
+                    choices=["no-slip", "kinetic"])
+    mb.add_argument("--out", required=True, help="JSON: MD points, MD border, branches")
+    mb.add_argument("--plot", help="PNG")
+    mb.add_argument("--json", action="store_true", help="print the borders")
+    mb.set_defaults(func=cmd_md_branches)
 
     s = sub.add_parser("summary", help="table of every compared run (HTML)")
     s.add_argument("compare", nargs="+", help="comparison JSON files")

@@ -56,6 +56,8 @@ def compare(p: Profiles, hyd: dict, H_hydro: float, plug: dict,
     out["P_md"] = wall_normal_stress
     out["u_center_md"] = float(np.interp(0.0, p.y, p.u))
     out["T_center_md"] = float(np.interp(0.0, p.y, p.T))
+    out["nu_center_md"] = float(np.interp(0.0, p.y, p.area_fraction))
+    out["nu_center_md_err"] = float(np.interp(0.0, p.y, p.n_err) * np.pi / 4)
     # statistical errors of the MD's numbers, from the block errors of the profiles (slabs
     # taken as independent: the block errors of neighbouring slabs are positively
     # correlated, so the flow rate's error is a lower estimate by up to sqrt(slabs per

@@ -89,7 +89,15 @@ def validate(config: dict) -> dict:
         raise ConfigError(f"the configuration must be a mapping, got {type(config).__name__}")
     validator = jsonschema.Draft7Validator(load_schema())
     errors = sorted(validator.iter_errors(config), key=lambda e: list(map(str, e.path)))
-    problems = [_describe(e) for e in errors]
+    # "grid or scenes" is one sentence, not the schema's dump of the whole config
+    problems = [_describe(e) for e in errors if not (e.validator == "anyOf" and not e.path)]
+    if not config.get("grid") and not config.get("scenes"):
+        problems.insert(0, "config needs a grid or a list of scenes (keys grid, scenes)")
+    res = config.get("results", "results")
+    if isinstance(res, str) and (Path(res).is_absolute() or ".." in Path(res).parts
+                                 or not res.strip("/")):
+        problems.append(f"config key results: {res!r} must be a relative folder inside the "
+                        "workflow directory")
     if not problems:
         for sc in _grid(config):
             try:

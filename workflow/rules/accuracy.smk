@@ -2,7 +2,7 @@
 # against a long EDMD reference of true hard disks. Not part of `all`.
 ACC = config["accuracy"]
 ACC_SCENE = ACC["scene"]
-ACC_DIR = "results/accuracy"
+ACC_DIR = RESULTS + "/accuracy"
 ACC_EDMD_ARGS = (
     f"--r {ACC_SCENE['r']} --f {ACC_SCENE['f']} --N {ACC_SCENE['N']} "
     f"--L-over-H {ACC_SCENE['L_over_H']} --walls rough --sample-interval 5.0 --seed 2"

@@ -26,12 +26,12 @@ def scene_args(wildcards):
 
 rule scene:
     output:
-        "results/" + SCENE + "/scene.json",
+        RESULTS + "/" + SCENE + "/scene.json",
     params:
         args=scene_args,
     resources:
         **res("scene"),
     log:
-        "results/" + SCENE + "/logs/scene.log",
+        RESULTS + "/" + SCENE + "/logs/scene.log",
     shell:
         "{PLUGFLOW} scene {params.args} --out {output} > {log} 2>&1"

@@ -8,15 +8,15 @@ def md_engines():
 
 
 def md_targets():
-    out = expand("results/{scene}/{engine}/compare.json", scene=SCENES, engine=md_engines())
+    out = expand(RESULTS + "/{scene}/{engine}/compare.json", scene=SCENES, engine=md_engines())
     if ENGINES["edmd"]:
-        out += expand("results/{scene}/edmd/closures.json", scene=SCENES)
+        out += expand(RESULTS + "/{scene}/edmd/closures.json", scene=SCENES)
         if config["closures"]["fit"]:
-            out.append("results/closures/fitted.json")
+            out.append(RESULTS + "/closures/fitted.json")
     if md_engines():
-        out.append("results/summary.html")
+        out.append(RESULTS + "/summary.html")
         if ENGINES["hydro"]:
-            out.append("results/md_phase_diagram.png")
+            out.append(RESULTS + "/md_phase_diagram.png")
     return out
 
 
@@ -32,14 +32,14 @@ def profile_args():
 
 rule edmd_scene:
     output:
-        "results/" + SCENE + "/edmd/scene.yaml",
+        RESULTS + "/" + SCENE + "/edmd/scene.yaml",
     params:
         args=scene_args,
         e=EDMD,
     resources:
         **res("edmd_scene"),
     log:
-        "results/" + SCENE + "/logs/edmd_scene.log",
+        RESULTS + "/" + SCENE + "/logs/edmd_scene.log",
     shell:
         "{PLUGFLOW} edmd make-scene {params.args} --t-end {params.e[t_end]} "
         "--sample-interval {params.e[sample_interval]} --seed {params.e[seed]} "
@@ -49,23 +49,23 @@ rule edmd_scene:
 
 rule edmd_run:
     input:
-        scene="results/" + SCENE + "/edmd/scene.yaml",
+        scene=RESULTS + "/" + SCENE + "/edmd/scene.yaml",
         hydro=lambda w: (
-            f"results/{paramspace.wildcard_pattern.format(**w)}/hydro.h5"
+            f"{RESULTS}/{paramspace.wildcard_pattern.format(**w)}/hydro.h5"
             if EDMD["start"] == "hydro"
             else []
         ),
     output:
-        traj="results/" + SCENE + "/edmd/trajectory.h5",
-        summary="results/" + SCENE + "/edmd/run_summary.json",
+        traj=RESULTS + "/" + SCENE + "/edmd/trajectory.h5",
+        summary=RESULTS + "/" + SCENE + "/edmd/run_summary.json",
     params:
         profile=lambda w, input: f"--profile {input.hydro}" if EDMD["start"] == "hydro" else "",
     resources:
         **res("edmd_run"),
     log:
-        "results/" + SCENE + "/logs/edmd_run.log",
+        RESULTS + "/" + SCENE + "/logs/edmd_run.log",
     benchmark:
-        "results/" + SCENE + "/benchmarks/edmd_run.tsv"
+        RESULTS + "/" + SCENE + "/benchmarks/edmd_run.tsv"
     shell:
         "{PLUGFLOW} edmd run {input.scene} --out {output.traj} --force {params.profile} "
         "--json > {output.summary}.part 2> {log} && mv {output.summary}.part {output.summary}"
@@ -91,18 +91,18 @@ rule profiles:
     wildcard_constraints:
         engine="edmd" if LMP_INSITU else "edmd|lammps",
     input:
-        lambda w: f"results/{paramspace.wildcard_pattern.format(**w)}/{w.engine}/"
+        lambda w: f"{RESULTS}/{paramspace.wildcard_pattern.format(**w)}/{w.engine}/"
         + TRAJECTORY[w.engine],
     output:
-        h5="results/" + SCENE + "/{engine}/profiles.h5",
+        h5=RESULTS + "/" + SCENE + "/{engine}/profiles.h5",
         snap=report(
-            "results/" + SCENE + "/{engine}/snapshot.png",
+            RESULTS + "/" + SCENE + "/{engine}/snapshot.png",
             caption="../report/snapshot.rst",
             category="MD",
             subcategory="Snapshots",
         ),
         map=report(
-            "results/" + SCENE + "/{engine}/maps.png",
+            RESULTS + "/" + SCENE + "/{engine}/maps.png",
             caption="../report/maps.rst",
             category="MD",
             subcategory="2D maps",
@@ -112,9 +112,9 @@ rule profiles:
     resources:
         **res("profiles"),
     log:
-        "results/" + SCENE + "/logs/{engine}_profiles.log",
+        RESULTS + "/" + SCENE + "/logs/{engine}_profiles.log",
     benchmark:
-        "results/" + SCENE + "/benchmarks/{engine}_profiles.tsv"
+        RESULTS + "/" + SCENE + "/benchmarks/{engine}_profiles.tsv"
     shell:
         "{PLUGFLOW} profiles {input} --out {output.h5} {params.args} "
         "--snapshot {output.snap} --map {output.map} --json > {log} 2>&1"
@@ -124,29 +124,29 @@ if LMP_INSITU:
 
     rule profiles_insitu:
         input:
-            "results/" + SCENE + "/lammps/profiles_insitu.txt",
+            RESULTS + "/" + SCENE + "/lammps/profiles_insitu.txt",
         output:
-            h5="results/" + SCENE + "/lammps/profiles.h5",
+            h5=RESULTS + "/" + SCENE + "/lammps/profiles.h5",
         params:
             sym="--symmetrize" if PROF["symmetrize"] else "",
         resources:
             **res("profiles"),
         log:
-            "results/" + SCENE + "/logs/lammps_profiles.log",
+            RESULTS + "/" + SCENE + "/logs/lammps_profiles.log",
         shell:
             "{PLUGFLOW} profiles {input} --out {output.h5} {params.sym} --json > {log} 2>&1"
 
 
 rule compare:
     input:
-        prof="results/" + SCENE + "/{engine}/profiles.h5",
-        hydro="results/" + SCENE + "/hydro.h5",
-        scene="results/" + SCENE + "/scene.json",
-        run="results/" + SCENE + "/{engine}/run_summary.json",
+        prof=RESULTS + "/" + SCENE + "/{engine}/profiles.h5",
+        hydro=RESULTS + "/" + SCENE + "/hydro.h5",
+        scene=RESULTS + "/" + SCENE + "/scene.json",
+        run=RESULTS + "/" + SCENE + "/{engine}/run_summary.json",
     output:
-        json="results/" + SCENE + "/{engine}/compare.json",
+        json=RESULTS + "/" + SCENE + "/{engine}/compare.json",
         png=report(
-            "results/" + SCENE + "/{engine}/overlay.png",
+            RESULTS + "/" + SCENE + "/{engine}/overlay.png",
             caption="../report/overlay.rst",
             category="MD",
             subcategory="MD vs hydro",
@@ -160,7 +160,7 @@ rule compare:
     resources:
         **res("compare"),
     log:
-        "results/" + SCENE + "/logs/{engine}_compare.log",
+        RESULTS + "/" + SCENE + "/logs/{engine}_compare.log",
     shell:
         "{PLUGFLOW} compare {input.prof} --hydro {input.hydro} --scene {input.scene} "
         "--run-summary {input.run} {params.insitu} --out {output.json} --plot {output.png} "
@@ -169,41 +169,41 @@ rule compare:
 
 rule summary:
     input:
-        expand("results/{scene}/{engine}/compare.json", scene=SCENES, engine=md_engines()),
+        expand(RESULTS + "/{scene}/{engine}/compare.json", scene=SCENES, engine=md_engines()),
     output:
         html=report(
-            "results/summary.html",
+            RESULTS + "/summary.html",
             caption="../report/summary.rst",
             category="Summary",
         ),
-        md="results/comparison.md",
+        md=RESULTS + "/comparison.md",
     resources:
         **res("summary"),
     log:
-        "results/logs/summary.log",
+        RESULTS + "/logs/summary.log",
     shell:
         "{PLUGFLOW} summary {input} --out {output.html} --markdown {output.md} > {log} 2>&1"
 
 
 rule md_figures:
     input:
-        cmp=expand("results/{scene}/{engine}/compare.json", scene=SCENES, engine=md_engines()),
-        border=f"results/hydro/border_{config['closure']}.json",
+        cmp=expand(RESULTS + "/{scene}/{engine}/compare.json", scene=SCENES, engine=md_engines()),
+        border=f"{RESULTS}/hydro/border_{config['closure']}.json",
         branch=expand(
-            "results/hydro/branch_{closure}_f~{f}_gap~{gap}.json",
+            RESULTS + "/hydro/branch_{closure}_f~{f}_gap~{gap}.json",
             closure=config["closure"],
             f=config["hydro"]["branch_f"],
             gap=config["hydro"]["gap"],
         ),
     output:
         phase=report(
-            "results/md_phase_diagram.png",
+            RESULTS + "/md_phase_diagram.png",
             caption="../report/md_phase_diagram.rst",
             category="Summary",
         ),
         branch=report(
             expand(
-                "results/hydro/branch_{closure}_f~{f}_gap~{gap}_with_md.png",
+                RESULTS + "/hydro/branch_{closure}_f~{f}_gap~{gap}_with_md.png",
                 closure=config["closure"],
                 f=config["hydro"]["branch_f"],
                 gap=config["hydro"]["gap"],
@@ -214,19 +214,19 @@ rule md_figures:
     resources:
         **res("md_figures"),
     log:
-        "results/logs/md_figures.log",
+        RESULTS + "/logs/md_figures.log",
     shell:
         "{PLUGFLOW} figures {input.cmp} --border {input.border} --branch {input.branch} "
-        "--phase-plot {output.phase} --branch-plot-dir results/hydro > {log} 2>&1"
+        "--phase-plot {output.phase} --branch-plot-dir {RESULTS}/hydro > {log} 2>&1"
 
 
 rule edmd_closures:
     input:
-        "results/" + SCENE + "/edmd/trajectory.h5",
+        RESULTS + "/" + SCENE + "/edmd/trajectory.h5",
     output:
-        json="results/" + SCENE + "/edmd/closures.json",
+        json=RESULTS + "/" + SCENE + "/edmd/closures.json",
         png=report(
-            "results/" + SCENE + "/edmd/closures.png",
+            RESULTS + "/" + SCENE + "/edmd/closures.png",
             caption="../report/closures.rst",
             category="MD",
             subcategory="Measured closures",
@@ -234,14 +234,14 @@ rule edmd_closures:
     resources:
         **res("edmd_closures"),
     log:
-        "results/" + SCENE + "/logs/edmd_closures.log",
+        RESULTS + "/" + SCENE + "/logs/edmd_closures.log",
     shell:
         "{PLUGFLOW} closures {input} --out {output.json} --plot {output.png} --json > {log} 2>&1"
 
 
 rule edmd_box:
     output:
-        "results/closures/box.json",
+        RESULTS + "/closures/box.json",
     params:
         box=" ".join(str(x) for x in config["closures"]["box"]),
         box_N=config["closures"]["box_N"],
@@ -250,9 +250,9 @@ rule edmd_box:
     resources:
         **res("edmd_box"),
     log:
-        "results/closures/logs/box.log",
+        RESULTS + "/closures/logs/box.log",
     benchmark:
-        "results/closures/benchmarks/box.tsv"
+        RESULTS + "/closures/benchmarks/box.tsv"
     shell:
         "{PLUGFLOW} edmd box --area-fractions {params.box} --N {params.box_N} --r {params.r} "
         "--out {output} > {log} 2>&1"
@@ -260,31 +260,31 @@ rule edmd_box:
 
 rule closure_fit:
     input:
-        meas=expand("results/{scene}/edmd/closures.json", scene=SCENES),
-        cmp=expand("results/{scene}/edmd/compare.json", scene=SCENES),
-        box="results/closures/box.json",
+        meas=expand(RESULTS + "/{scene}/edmd/closures.json", scene=SCENES),
+        cmp=expand(RESULTS + "/{scene}/edmd/compare.json", scene=SCENES),
+        box=RESULTS + "/closures/box.json",
     output:
-        json="results/closures/fitted.json",
-        md="results/closures/fitted.md",
+        json=RESULTS + "/closures/fitted.json",
+        md=RESULTS + "/closures/fitted.md",
         html=report(
-            "results/closures/fitted.html",
+            RESULTS + "/closures/fitted.html",
             caption="../report/closure_table.rst",
             category="Closures",
         ),
         png=report(
-            "results/closures/fitted.png",
+            RESULTS + "/closures/fitted.png",
             caption="../report/closure_fit.rst",
             category="Closures",
         ),
         phase=report(
-            "results/closures/phase_borders.png",
+            RESULTS + "/closures/phase_borders.png",
             caption="../report/closure_borders.rst",
             category="Closures",
         ),
     resources:
         **res("closure_fit"),
     log:
-        "results/closures/logs/fit.log",
+        RESULTS + "/closures/logs/fit.log",
     shell:
         "{PLUGFLOW} closure-fit {input.meas} --compare {input.cmp} --box-file {input.box} "
         "--out {output.json} --table {output.md} --html {output.html} "

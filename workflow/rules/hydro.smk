@@ -7,10 +7,10 @@ def hydro_targets():
     if not ENGINES["hydro"]:
         return []
     return (
-        expand("results/{scene}/hydro.h5", scene=SCENES)
-        + [f"results/hydro/border_{config['closure']}.json"]
+        expand(RESULTS + "/{scene}/hydro.h5", scene=SCENES)
+        + [f"{RESULTS}/hydro/border_{config['closure']}.json"]
         + expand(
-            "results/hydro/branch_{closure}_f~{f}_gap~{gap}.json",
+            RESULTS + "/hydro/branch_{closure}_f~{f}_gap~{gap}.json",
             closure=config["closure"],
             f=HYDRO["branch_f"],
             gap=HYDRO["gap"],
@@ -20,11 +20,11 @@ def hydro_targets():
 
 rule hydro_scene:
     input:
-        "results/" + SCENE + "/scene.json",
+        RESULTS + "/" + SCENE + "/scene.json",
     output:
-        h5="results/" + SCENE + "/hydro.h5",
+        h5=RESULTS + "/" + SCENE + "/hydro.h5",
         png=report(
-            "results/" + SCENE + "/hydro_profiles.png",
+            RESULTS + "/" + SCENE + "/hydro_profiles.png",
             caption="../report/hydro_profiles.rst",
             category="Hydrodynamics",
             subcategory="Profiles",
@@ -37,9 +37,9 @@ rule hydro_scene:
     resources:
         **res("hydro_scene"),
     log:
-        "results/" + SCENE + "/logs/hydro.log",
+        RESULTS + "/" + SCENE + "/logs/hydro.log",
     benchmark:
-        "results/" + SCENE + "/benchmarks/hydro.tsv"
+        RESULTS + "/" + SCENE + "/benchmarks/hydro.tsv"
     shell:
         "{PLUGFLOW} hydro scene {input} --out {output.h5} --plot {output.png} "
         "--closure {params.closure} --gap {params.gap} --tol {params.tol} "
@@ -48,9 +48,9 @@ rule hydro_scene:
 
 rule hydro_border:
     output:
-        json="results/hydro/border_{closure}.json",
+        json=RESULTS + "/hydro/border_{closure}.json",
         png=report(
-            "results/hydro/phase_diagram_{closure}.png",
+            RESULTS + "/hydro/phase_diagram_{closure}.png",
             caption="../report/phase_diagram.rst",
             category="Hydrodynamics",
             subcategory="Phase diagram",
@@ -61,9 +61,9 @@ rule hydro_border:
     resources:
         **res("hydro_border"),
     log:
-        "results/hydro/logs/border_{closure}.log",
+        RESULTS + "/hydro/logs/border_{closure}.log",
     benchmark:
-        "results/hydro/benchmarks/border_{closure}.tsv"
+        RESULTS + "/hydro/benchmarks/border_{closure}.tsv"
     shell:
         "{PLUGFLOW} hydro border --f {params.f} --closure {wildcards.closure} "
         "--tol {params.tol} --out {output.json} --plot {output.png} > {log} 2>&1"
@@ -71,9 +71,9 @@ rule hydro_border:
 
 rule hydro_branch:
     output:
-        json="results/hydro/branch_{closure}_f~{f}_gap~{gap}.json",
+        json=RESULTS + "/hydro/branch_{closure}_f~{f}_gap~{gap}.json",
         png=report(
-            "results/hydro/bifurcation_{closure}_f~{f}_gap~{gap}.png",
+            RESULTS + "/hydro/bifurcation_{closure}_f~{f}_gap~{gap}.png",
             caption="../report/bifurcation.rst",
             category="Hydrodynamics",
             subcategory="Bifurcation diagram",
@@ -83,9 +83,9 @@ rule hydro_branch:
     resources:
         **res("hydro_branch"),
     log:
-        "results/hydro/logs/branch_{closure}_f~{f}_gap~{gap}.log",
+        RESULTS + "/hydro/logs/branch_{closure}_f~{f}_gap~{gap}.log",
     benchmark:
-        "results/hydro/benchmarks/branch_{closure}_f~{f}_gap~{gap}.tsv"
+        RESULTS + "/hydro/benchmarks/branch_{closure}_f~{f}_gap~{gap}.tsv"
     shell:
         "{PLUGFLOW} hydro branch --f {wildcards.f} --gap {wildcards.gap} "
         "--closure {wildcards.closure} --tol {params.tol} --out {output.json} "

@@ -10,20 +10,20 @@ if LMP["ranks"] > 1:
 
 rule lammps_run:
     input:
-        scene="results/" + SCENE + "/scene.json",
+        scene=RESULTS + "/" + SCENE + "/scene.json",
         hydro=lambda w: (
-            f"results/{paramspace.wildcard_pattern.format(**w)}/hydro.h5"
+            f"{RESULTS}/{paramspace.wildcard_pattern.format(**w)}/hydro.h5"
             if LMP["start"] == "hydro"
             else []
         ),
     output:
         # lammps.output: trajectory (dump, for snapshots, maps, the x-dependence test) or
         # profiles (only LAMMPS' in-situ slab averages: no dump written at all)
-        traj="results/" + SCENE + "/lammps/" + LMP_MAIN,
-        summary="results/" + SCENE + "/lammps/run_summary.json",
-        meta="results/" + SCENE + "/lammps/trajectory.dump.meta.json",
+        traj=RESULTS + "/" + SCENE + "/lammps/" + LMP_MAIN,
+        summary=RESULTS + "/" + SCENE + "/lammps/run_summary.json",
+        meta=RESULTS + "/" + SCENE + "/lammps/trajectory.dump.meta.json",
     params:
-        workdir=lambda w: f"results/{paramspace.wildcard_pattern.format(**w)}/lammps",
+        workdir=lambda w: f"{RESULTS}/{paramspace.wildcard_pattern.format(**w)}/lammps",
         s=LMP,
         nodump="--no-dump" if LMP_INSITU else "",
         profile=lambda w, input: f"--profile {input.hydro}" if LMP["start"] == "hydro" else "",
@@ -31,9 +31,9 @@ rule lammps_run:
     resources:
         **LMP_RESOURCES,
     log:
-        "results/" + SCENE + "/logs/lammps_run.log",
+        RESULTS + "/" + SCENE + "/logs/lammps_run.log",
     benchmark:
-        "results/" + SCENE + "/benchmarks/lammps_run.tsv"
+        RESULTS + "/" + SCENE + "/benchmarks/lammps_run.tsv"
     shell:
         "{PLUGFLOW} lammps run {input.scene} {params.profile} --workdir {params.workdir} --force "
         "--overlap {params.s[overlap]} --v-ref {params.s[v_ref]} "

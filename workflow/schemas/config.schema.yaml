@@ -25,8 +25,12 @@ properties:
         N: {type: integer, minimum: 2, description: "number of disks, an integer >= 2"}
         L_over_H: {type: number, exclusiveMinimum: 0,
                    description: "channel aspect ratio L/H, allowed range (0, inf)"}
+  results:
+    type: string
+    default: results
+    description: "folder for this sweep's results (presets name their own), a relative path"
   grid:
-    type: object
+    type: [object, "null"]
     additionalProperties: false
     required: [r, f, N, L_over_H]
     description: the sweep; every combination of the values is one scene

@@ -1,0 +1,144 @@
+"""MD plug widths on the hydro's w(R) for every closure and wall condition (the seed's Fig. 3).
+
+The MD scenes of one study share the geometry (N, f, L/H: so H, the filled width, f_hydro and
+eps are fixed) and differ in r, hence in R. For each closure and wall condition the hydro's
+plug branch w(R) is traced at that f and eps (:func:`hydro.branch.plug_branch`; the kinetic
+wall conditions depend on eps, MODEL.md section 2a) and the phase border R_c found; the MD
+points are the plug widths of the scenes' ``compare.json`` files.
+
+The MD's own border: the R where the centre area fraction, interpolated linearly in R between
+the scenes around it, reaches 0.71; its error from the centre values' statistical errors.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from plugflow.scene import NU_ETA
+
+
+def load_points(paths, start: str = "random") -> list[dict]:
+    """MD points (R, w over the filled width with errors, centre area fraction) per file."""
+    pts = []
+    for p in paths:
+        d = json.loads(Path(p).read_text())
+        sc, md, c = d["scene"], d["md"], d.get("comparison") or {}
+        hp = sc["hydro"]
+        pw = md["plug_width"]
+        pts.append({
+            "source": str(p), "start": start, "engine": d["engine"], "r": sc["r"],
+            "R": hp["R"], "f": hp["f"], "eps": hp["eps"], "N": sc["N"],
+            "L_over_H": sc["L_over_H"], "walls": sc["walls"], "H": hp["H"], "L": sc["L"],
+            "w_nu": pw["area_fraction"] / hp["H"], "w_nu_err": pw["area_fraction_err"] / hp["H"],
+            "w_shear": pw["shear"] / hp["H"], "w_shear_err": pw["shear_err"] / hp["H"],
+            "nu_center": c.get("nu_center_md"), "nu_center_err": c.get("nu_center_md_err"),
+            "steady": bool(md.get("steady_state_reached")),
+        })
+    return sorted(pts, key=lambda x: x["R"])
+
+
+def md_border(points: list[dict]) -> dict | None:
+    """R where the MD centre area fraction reaches 0.71 (linear in R between scenes)."""
+    pts = [p for p in points if p["nu_center"] is not None]
+    for a, b in zip(pts, pts[1:], strict=False):
+        if a["nu_center"] < NU_ETA <= b["nu_center"]:
+            t = (NU_ETA - a["nu_center"]) / (b["nu_center"] - a["nu_center"])
+            R = a["R"] + t * (b["R"] - a["R"])
+            # error: both centre values' errors moved through the interpolation
+            slope = (b["nu_center"] - a["nu_center"]) / (b["R"] - a["R"])
+            err = math.hypot((1 - t) * (a["nu_center_err"] or 0.0),
+                             t * (b["nu_center_err"] or 0.0)) / slope
+            return {"R_c": R, "R_c_err": err, "between": [a["R"], b["R"]]}
+    return None
+
+
+def branches(f: float, eps: float, R_max: float, closures, boundaries, spacing: float = 1.0,
+             tol: float = 1e-5) -> dict:
+    """{"{closure}_{boundary}": {R, w, stable, R_c, status}} at fixed f and eps."""
+    from hydro.branch import plug_branch
+    from hydro.solver import border_point
+    from hydro.walls import NO_SLIP, kinetic
+
+    out = {}
+    for c in closures:
+        for b in boundaries:
+            wall = NO_SLIP if b == "no-slip" else kinetic(eps, spacing)
+            br = plug_branch(f, c, 0.0, R_max=R_max, tol=tol, wall=wall)
+            bp = border_point(f, c, tol, wall=wall)
+            name = f"{Path(c.split(':', 1)[1]).stem if c.startswith('fitted:') else c}_{b}"
+            out[name] = {"closure": c, "boundary": b, "R": [float(x) for x in br.lam],
+                         "w": [float(x) for x in br.s],
+                         "stable": [bool(x) for x in br.stable],
+                         "R_c": float(bp.R) if bp.converged else None, "status": br.status}
+    return out
+
+
+def study(paths, closures=("enskog", "gzb"), boundaries=("no-slip", "kinetic"),
+          plug_start=()) -> dict:
+    """The whole figure's data: MD points (random and plug starts), the MD border, branches."""
+    pts = load_points(paths)
+    plug = load_points(plug_start, start="plug")
+    every = pts + plug
+    if not every:
+        raise ValueError("no compare.json files given")
+    geo = {(p["N"], round(p["f"], 9), p["L_over_H"], p["walls"]) for p in every}
+    if len(geo) != 1:
+        raise ValueError("the scenes of one w(R) figure must share N, f, L/H and walls "
+                         f"(got {len(geo)} different geometries)")
+    f, eps = every[0]["f"], every[0]["eps"]
+    from hydro.walls import rough_wall_spacing
+
+    spacing = rough_wall_spacing(every[0]["L"]) if every[0]["walls"] == "rough" else 1.0
+    R_max = 1.3 * max(p["R"] for p in every)
+    return {"f": f, "eps": eps, "md": pts, "md_plug_start": plug, "md_border": md_border(pts),
+            "branches": branches(f, eps, R_max, closures, boundaries, spacing)}
+
+
+def plot(data: dict, path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7.5, 4.8))
+    styles = {"kinetic": "-", "no-slip": "--"}
+    for i, (name, b) in enumerate(sorted(data["branches"].items())):
+        col = f"C{i // 2 + 2}"
+        R = np.asarray(b["R"])
+        w = np.asarray(b["w"])
+        st = np.asarray(b["stable"], dtype=bool)
+        if b["R_c"] is not None:
+            ax.plot([0, b["R_c"]], [0, 0], color=col, lw=1.4, ls=styles[b["boundary"]])
+        ax.plot(np.where(st, R, np.nan), np.where(st, w, np.nan), color=col, lw=1.4,
+                ls=styles[b["boundary"]], label=f"hydro {name.replace('_', ', ')}")
+        ax.plot(np.where(~st, R, np.nan), np.where(~st, w, np.nan), color=col, lw=0.8, ls=":")
+    for pts, mk, lab in ((data["md"], "s", "random start"),
+                         (data["md_plug_start"], "D", "plug start")):
+        if not pts:
+            continue
+        R = [p["R"] for p in pts]
+        ax.errorbar(R, [p["w_nu"] for p in pts], yerr=[p["w_nu_err"] for p in pts], fmt=mk,
+                    color="C1" if mk == "s" else "C3", ms=6, mfc="white" if mk == "D" else None,
+                    label=f"MD ({lab}): area fraction >= 0.71")
+        if mk == "s":
+            ax.errorbar(R, [p["w_shear"] for p in pts], yerr=[p["w_shear_err"] for p in pts],
+                        fmt="o", color="C0", ms=4, mfc="white",
+                        label="MD (random start): shear below noise")
+    b = data.get("md_border")
+    if b:
+        ax.axvspan(b["R_c"] - b["R_c_err"], b["R_c"] + b["R_c_err"], color="0.85",
+                   label="MD border (centre area fraction 0.71)")
+    ax.set_xlabel("$R$ (filled width)")
+    ax.set_ylabel("plug width $w/H$")
+    ax.set_xlim(0, 1.05 * max(p["R"] for p in data["md"] + data["md_plug_start"]))
+    ax.set_ylim(bottom=-0.01)
+    ax.legend(fontsize=7, loc="upper left")
+    ax.set_title(f"f = {data['f']:.4g}, eps = {data['eps']:.4g}: MD plug widths on the "
+                 "hydro's w(R)", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
