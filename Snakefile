@@ -1,5 +1,7 @@
 # plugflow: config -> simulations -> profiles -> comparison -> report.
 # Rules are thin; the physics lives in the packages (plugflow, hydro, edmd, lammps_inputs, analysis).
+import sys
+
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import Paramspace, min_version, validate
 
@@ -24,6 +26,15 @@ paramspace = Paramspace(pfconfig.grid_frame(config), filename_params=None, param
 SCENES = list(paramspace.instance_patterns)
 SCENE = paramspace.wildcard_pattern  # r~{r}/f~{f}/N~{N}/LH~{LH}
 ENGINES = config["engines"]
+if config.get("preset"):
+    _p = config["preset"]
+    print(
+        f"plugflow: preset {_p.get('name', '?')}: {len(SCENES)} scene(s) into {RESULTS}/"
+        + (f", about {_p['expected_cpu_minutes']:g} CPU minutes as measured"
+           if "expected_cpu_minutes" in _p else "")
+        + (f"; {_p['note']}" if "note" in _p else ""),
+        file=sys.stderr,
+    )
 
 
 wildcard_constraints:

@@ -130,3 +130,27 @@ def test_lammps_output_auto_picks_per_sweep(tmp_path, edmd, insitu):
     dump = re.search(r"lammps/trajectory\.dump(?!\.meta)", p.stdout) is not None
     assert dump != insitu
     assert "lammps.output auto -> " + ("in-situ" if insitu else "trajectory") in p.stderr
+
+
+def test_a_preset_runs_its_own_scenes_only(tmp_path):
+    # merged over config.yaml by Snakemake, a preset's `grid: null` drops the default grid,
+    # and its results go to its own folder
+    cfg = yaml.safe_load((REPO / "workflow" / "presets" / "fig3.yaml").read_text())
+    p = _snakemake(tmp_path, cfg)
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.count("rule edmd_run:") == 9
+    assert "results/fig3/r~0.994831/f~0.5/N~6480/LH~1.25/edmd/trajectory.h5" in p.stdout
+    assert "r~0.9/f~0.3" not in p.stdout  # nothing of the default sweep
+    assert "rule md_branches:" in p.stdout
+    assert "preset fig3: 9 scene(s) into results/fig3/" in p.stderr
+
+
+def test_neither_grid_nor_scenes_is_one_sentence():
+    msg = str(pytest.raises(pc.ConfigError, pc.validate, {"walls": "rough"}).value)
+    assert "needs a grid or a list of scenes" in msg and len(msg) < 200
+
+
+@pytest.mark.parametrize("value", ["/tmp/elsewhere", "../up", ""])
+def test_results_folder_stays_inside(value):
+    msg = str(pytest.raises(pc.ConfigError, pc.validate, dict(GOOD, results=value)).value)
+    assert "config key results" in msg

@@ -5,6 +5,11 @@
 # EDMD: the Fig. 1 scene to t = 1500 took about 19 CPU minutes here (steady from t ~ 300);
 # Fig. 4 has three times the disks. LAMMPS is off: at the default stiffness a steady Fig. 1
 # run is ~20 CPU minutes per 200 time units; switch it on with engines: {lammps: true}.
+preset:
+  name: paper
+  note: "seed Figs. 1 and 4 by EDMD (Fig. 4: 19440 disks); hours of MD"
+results: results/paper
+grid: null
 scenes:
   - {r: 0.95, f: 0.5, N: 6480, L_over_H: 1.25}
   - {r: 0.95, f: 0.5, N: 19440, L_over_H: 3.75}

@@ -17,6 +17,8 @@ def md_targets():
         out.append(RESULTS + "/summary.html")
         if ENGINES["hydro"]:
             out.append(RESULTS + "/md_phase_diagram.png")
+    if ENGINES["edmd"] and ENGINES["hydro"] and config["figures"]["md_branches"]:
+        out.append(RESULTS + "/md_branches.json")
     return out
 
 
@@ -289,3 +291,22 @@ rule closure_fit:
         "{PLUGFLOW} closure-fit {input.meas} --compare {input.cmp} --box-file {input.box} "
         "--out {output.json} --table {output.md} --html {output.html} "
         "--plot {output.png} --phase-plot {output.phase} --json > {log} 2>&1"
+
+
+rule md_branches:
+    input:
+        expand(RESULTS + "/{scene}/edmd/compare.json", scene=SCENES),
+    output:
+        json=RESULTS + "/md_branches.json",
+        png=report(
+            RESULTS + "/md_branches.png",
+            caption="../report/md_branches.rst",
+            category="Studies",
+        ),
+    resources:
+        **res("md_branches"),
+    log:
+        RESULTS + "/logs/md_branches.log",
+    shell:
+        "{PLUGFLOW} md-branches {input} --out {output.json} --plot {output.png} --json "
+        "> {log} 2>&1"

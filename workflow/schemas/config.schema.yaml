@@ -172,6 +172,23 @@ properties:
         description: "densities f at which the bifurcation diagram w(R) is traced, each in (0, 1)"
         items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1,
                 description: "density f, allowed range (0, 1)"}
+  figures:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: optional study figures
+    properties:
+      md_branches: {type: boolean, default: false,
+                    description: "MD plug widths on the hydro's w(R) of every closure and wall condition; the scenes must share N, f, L_over_H (true/false)"}
+  preset:
+    type: object
+    additionalProperties: false
+    description: what a preset is, printed when Snakemake starts
+    properties:
+      name: {type: string, description: "preset name"}
+      expected_cpu_minutes: {type: number, minimum: 0,
+                             description: "CPU minutes the preset took when measured, >= 0"}
+      note: {type: string, description: "one line on what it runs"}
   closures:
     type: object
     additionalProperties: false
@@ -197,7 +214,7 @@ properties:
     propertyNames:
       enum: [default, scene, hydro_scene, hydro_border, hydro_branch, edmd_scene, edmd_run,
              lammps_run, profiles, profiles_insitu, compare, summary, md_figures, edmd_closures,
-             edmd_box, closure_fit]
+             edmd_box, closure_fit, md_branches]
     additionalProperties:
       type: object
       additionalProperties: false
