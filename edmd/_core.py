@@ -10,17 +10,8 @@ import numpy as np
 
 _HERE = Path(__file__).resolve().parent
 
-WALLS = {"rough": 0, "bounce-back": 1, "periodic": 2}
-ERRORS = {
-    -1: "out of memory",
-    -2: "invalid arguments (box, restitution, tc, or a disk outside the channel)",
-    -3: "the initial configuration has overlapping disks",
-    -4: "a disk left the channel through a wall",
-    -5: "a velocity became NaN or infinite",
-    -6: "the event queue gave an event out of order (internal error)",
-    -7: "time stopped advancing: over 100 N + 1000 events in a row at one time (internal "
-        "error: please report the scene and seed)",
-}
+#: The ABI version this binding is written for (EDMD_ABI_VERSION in edmd.h).
+ABI_VERSION = 2
 
 
 class Stats(ctypes.Structure):
@@ -44,6 +35,16 @@ def _find_library() -> Path:
 
 
 _lib = ctypes.CDLL(str(_find_library()))
+for _name in ("edmd_abi_version", "edmd_stats_size", "edmd_acc_fields"):
+    if not hasattr(_lib, _name):
+        raise ImportError(f"{_find_library()} is an EDMD core older than this binding (no "
+                          f"{_name}): rebuild it with `pip install -e .` (or `./run.sh setup`)")
+    getattr(_lib, _name).restype = ctypes.c_int
+    getattr(_lib, _name).argtypes = []
+_lib.edmd_wall_model.restype = ctypes.c_int
+_lib.edmd_wall_model.argtypes = [ctypes.c_char_p]
+_lib.edmd_error_message.restype = ctypes.c_char_p
+_lib.edmd_error_message.argtypes = [ctypes.c_int]
 _dp = np.ctypeslib.ndpointer(dtype=np.float64, flags="C_CONTIGUOUS")
 _p = ctypes.c_void_p
 
@@ -73,5 +74,26 @@ _lib.edmd_get_bins.argtypes = [_p, _dp]
 
 #: columns of the per-bin accumulators (edmd.h, EDMD_ACC_*)
 BIN_FIELDS = ("flux_xy", "flux_yy", "dissipation", "collisions")
+
+
+def check_abi(library=_lib) -> None:
+    """Refuse a compiled core whose structs or enums differ from this binding's."""
+    found = {"ABI version": (library.edmd_abi_version(), ABI_VERSION),
+             "sizeof(edmd_stats_t)": (library.edmd_stats_size(), ctypes.sizeof(Stats)),
+             "accumulator fields": (library.edmd_acc_fields(), len(BIN_FIELDS))}
+    bad = [f"{k} {got} (binding expects {want})" for k, (got, want) in found.items()
+           if got != want]
+    if bad:
+        raise ImportError(f"the compiled EDMD core {_find_library()} does not match its "
+                          f"binding: {'; '.join(bad)}; rebuild it with `pip install -e .`")
+
+
+check_abi()
+
+#: wall model codes, asked from the core by name (the names are plugflow.scene's)
+WALLS = {name: _lib.edmd_wall_model(name.encode()) for name in ("rough", "bounce-back",
+                                                               "periodic")}
+#: error messages of the core's codes
+ERRORS = {code: _lib.edmd_error_message(code).decode() for code in range(-7, 0)}
 
 lib = _lib

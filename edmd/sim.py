@@ -170,7 +170,11 @@ class Simulation:
         return out
 
     def set_last_collision_times(self, t):
-        lib.edmd_set_last_collision(self._h, np.ascontiguousarray(t, dtype=np.float64))
+        t = np.ascontiguousarray(t, dtype=np.float64)
+        if t.shape != (self.N,):
+            raise EDMDError(f"last-collision times must be {self.N} numbers, got shape "
+                            f"{t.shape}")
+        lib.edmd_set_last_collision(self._h, t)
 
     def stats(self) -> dict:
         """Counters since creation or :meth:`reset_stats` (see edmd.h, ``edmd_stats_t``)."""
@@ -203,7 +207,10 @@ class Simulation:
 
     def min_gap(self) -> float:
         """Smallest surface-to-surface distance (negative: overlap), disks and wall disks."""
-        return lib.edmd_min_gap(self._h, float(self.report_time))
+        gap = lib.edmd_min_gap(self._h, float(self.report_time))
+        if gap != gap:
+            raise EDMDError("the overlap check ran out of memory")
+        return gap
 
     # -- observables ----------------------------------------------------------------------
     def kinetic_energy(self) -> float:

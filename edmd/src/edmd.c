@@ -1171,9 +1171,10 @@ edmd_t *edmd_create(int n, double L, double H, int walls, double restitution, do
         *err = rc;
         return NULL;
     }
-    if (edmd_min_gap(s, t0) < -1e-9) {
+    double gap = edmd_min_gap(s, t0);
+    if (!(gap >= -1e-9)) {  /* NaN: the check itself ran out of memory */
         edmd_destroy(s);
-        *err = EDMD_ERR_OVERLAP;
+        *err = isnan(gap) ? EDMD_ERR_ALLOC : EDMD_ERR_OVERLAP;
         return NULL;
     }
     *err = EDMD_OK;
@@ -1298,4 +1299,34 @@ double edmd_min_gap(const edmd_t *s, double t) {
     }
     free(p);
     return best;
+}
+
+int edmd_abi_version(void) { return EDMD_ABI_VERSION; }
+int edmd_stats_size(void) { return (int)sizeof(edmd_stats_t); }
+int edmd_acc_fields(void) { return EDMD_ACC_FIELDS; }
+
+int edmd_wall_model(const char *name) {
+    static const char *const names[EDMD_WALL_MODELS] = {"rough", "bounce-back", "periodic"};
+    for (int i = 0; i < EDMD_WALL_MODELS; i++)
+        if (name && strcmp(name, names[i]) == 0) return i;
+    return -1;
+}
+
+const char *edmd_error_message(int code) {
+    switch (code) {
+    case EDMD_OK: return "ok";
+    case EDMD_MAX_EVENTS: return "stopped at the event budget";
+    case EDMD_ERR_ALLOC: return "out of memory";
+    case EDMD_ERR_ARGS:
+        return "invalid arguments (box, restitution, tc, or a disk outside the channel)";
+    case EDMD_ERR_OVERLAP: return "the initial configuration has overlapping disks";
+    case EDMD_ERR_ESCAPED: return "a disk left the channel through a wall";
+    case EDMD_ERR_NAN: return "a velocity became NaN or infinite";
+    case EDMD_ERR_ORDER:
+        return "the event queue gave an event out of order (internal error)";
+    case EDMD_ERR_STUCK:
+        return "time stopped advancing: over 100 N + 1000 events in a row at one time "
+               "(internal error: please report the scene and seed)";
+    default: return "unknown error";
+    }
 }

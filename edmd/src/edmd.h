@@ -27,7 +27,11 @@
 extern "C" {
 #endif
 
-enum { EDMD_WALL_ROUGH = 0, EDMD_WALL_BOUNCE = 1, EDMD_WALL_PERIODIC = 2 };
+/* Bumped whenever a struct, an enum or a signature below changes: the binding (edmd/_core.py)
+ * refuses a library of another version. */
+#define EDMD_ABI_VERSION 2
+
+enum { EDMD_WALL_ROUGH = 0, EDMD_WALL_BOUNCE = 1, EDMD_WALL_PERIODIC = 2, EDMD_WALL_MODELS = 3 };
 
 enum {
     EDMD_OK = 0,
@@ -96,8 +100,17 @@ int edmd_set_bins(edmd_t *s, int nbin);            /* (re)start; 0 turns them of
 void edmd_get_bins(const edmd_t *s, double *out);  /* nbin x EDMD_ACC_FIELDS doubles */
 
 /* Smallest pair distance (and wall-disk distance) minus the diameter, over all neighbours, at
- * time t >= edmd_time: negative means overlap. */
+ * time t >= edmd_time: negative means overlap; NaN if memory for it could not be had. */
 double edmd_min_gap(const edmd_t *s, double t);
+
+/* The binding's checks on load: the ABI version, sizeof(edmd_stats_t), EDMD_ACC_FIELDS; the
+ * wall model of a name ("rough", "bounce-back", "periodic"; -1 for an unknown name) and the
+ * message of an error code (never NULL). */
+int edmd_abi_version(void);
+int edmd_stats_size(void);
+int edmd_acc_fields(void);
+int edmd_wall_model(const char *name);
+const char *edmd_error_message(int code);
 
 /* For tests of the event queue: with on != 0, edmd_run checks at every event, by a scan of all
  * disks, that the disk it pops has the smallest (key, index), as a binary heap would give, and
