@@ -83,7 +83,13 @@ def cmd_profiles(args) -> int:
     if Path(args.trajectory).name == "profiles_insitu.txt":
         return _profiles_insitu(args)
     t0 = time.process_time()
-    traj = open_trajectory(args.trajectory)
+    scene = None
+    if args.scene:
+        try:
+            scene = json.loads(Path(args.scene).read_text())
+        except (OSError, json.JSONDecodeError) as exc:
+            raise ValueError(f"{args.scene}: not a readable scene JSON file ({exc})") from None
+    traj = open_trajectory(args.trajectory, scene=scene)
     if args.kernel_width is not None:
         grid = Grid(traj.H, kernel_width=args.kernel_width)
     else:
@@ -325,8 +331,11 @@ def cmd_closure_fit(args) -> int:
 
 def register_cli(sub) -> None:
     p = sub.add_parser("profiles", help="coarse-grain a trajectory into n(y), u(y), T(y)")
-    p.add_argument("trajectory", help="EDMD H5MD (.h5) or LAMMPS dump (with .meta.json)")
+    p.add_argument("trajectory", help="EDMD H5MD (.h5) or LAMMPS dump (with .meta.json); with "
+                                      "--scene any trajectory MDAnalysis reads with velocities")
     p.add_argument("--out", required=True, help="profiles HDF5")
+    p.add_argument("--scene", help="scene JSON (plugflow scene --out) giving N, L, H and the "
+                                   "walls of a trajectory from another writer")
     g = p.add_mutually_exclusive_group()
     g.add_argument("--bins", type=int, help="number of slabs across the channel (default H/d)")
     g.add_argument("--kernel-width", type=float, help="Gaussian kernel width in d")

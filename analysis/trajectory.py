@@ -69,13 +69,59 @@ def _check_times(path, times):
             f"frame {bad} at t = {times[bad]:g}); the file is damaged or was cut")
 
 
-def open_trajectory(path) -> Trajectory:
-    """Open an EDMD H5MD file or a LAMMPS dump (with its ``.meta.json``) through MDAnalysis."""
+def _open_with_scene(path: Path, scene: dict) -> Trajectory:
+    """Any trajectory MDAnalysis reads with positions and velocities (H5MD from any writer,
+    ...), the geometry taken from ``scene`` (a ``plugflow scene`` JSON: N, L, H, walls).
+
+    y may be stored from the channel centre or from the lower wall line; which is read from
+    the first frame (negative y: from the centre).
+    """
+    import MDAnalysis as mda
+
+    try:
+        N, L, H, walls = int(scene["N"]), float(scene["L"]), float(scene["H"]), scene["walls"]
+    except (KeyError, TypeError, ValueError) as exc:
+        raise TrajectoryError(f"the scene for {path} lacks {exc} (write it with plugflow "
+                              "scene --out)") from None
+    kw = {"format": "H5MD", "convert_units": False} if path.suffix in (".h5", ".h5md") else {}
+    u = mda.Universe.empty(N, trajectory=True)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            u.load_new(str(path), **kw)
+    except Exception as exc:  # MDAnalysis raises several kinds on foreign or damaged files
+        raise TrajectoryError(f"{path} cannot be read by MDAnalysis with {N} atoms: "
+                              f"{exc}") from None
+    ts = u.trajectory[0]
+    if not ts.has_velocities:
+        raise TrajectoryError(f"{path} has no velocities: the profiles need them (write the "
+                              "trajectory with velocities, e.g. H5MD)")
+    times = np.array([t.time for t in u.trajectory])
+    _check_times(path, times)
+    y = ts.positions[:, 1]
+    if float(y.min()) < -1e-6:
+        offset = 0.0
+    elif float(y.max()) > 0.5 * H + 1e-6:
+        offset = -0.5 * H
+    else:
+        raise TrajectoryError(f"{path}: cannot tell whether y is measured from the centre or "
+                              "from the lower wall (every disk in the upper half)")
+    return Trajectory(path, "md", N, L, H, walls, offset, times, dict(scene), u)
+
+
+def open_trajectory(path, scene: dict | None = None) -> Trajectory:
+    """Open an EDMD H5MD file or a LAMMPS dump (with its ``.meta.json``) through MDAnalysis.
+
+    With ``scene`` (a scene JSON dict) any trajectory MDAnalysis reads with velocities is
+    opened, its geometry taken from the scene (:func:`_open_with_scene`).
+    """
     import MDAnalysis as mda
 
     path = Path(path)
     if not path.is_file():
         raise TrajectoryError(f"trajectory {path} does not exist")
+    if scene is not None:
+        return _open_with_scene(path, scene)
     if path.suffix in (".h5", ".h5md"):
         try:
             with h5py.File(path, "r") as h5:

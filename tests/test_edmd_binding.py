@@ -4,8 +4,7 @@ messages from the core itself, and checks array lengths before they reach C."""
 import numpy as np
 import pytest
 
-from edmd import EDMDError, Simulation
-from edmd import _core
+from edmd import EDMDError, Simulation, _core
 
 
 class _FakeCore:
