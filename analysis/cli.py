@@ -98,8 +98,24 @@ def cmd_profiles(args) -> int:
     nx = max(2, int(round(traj.L / 4)))
     ny = max(2, int(round(traj.H / 4)))
     dens, ux, chi2 = density_map(traj, nx, ny, p.t_window[0])
+    # travelling waves average out of the maps: the frame-by-frame test (analysis/waves.py)
+    from .waves import kymograph, wave_test
+
+    first = int((traj.times < p.t_window[0] - 1e-9).sum())
+    frames = [(t, pos) for t, pos, _ in traj.frames(start=first)]
+    waves = wave_test(frames, traj.L, traj.H)
     p, info = _profile_info(args, p, filled_width(traj.H, traj.walls), traj.frame_interval,
-                            traj.engine, chi2, t0, grid.label)
+                            traj.engine, chi2, t0, grid.label,
+                            waves={k: {x: waves[k][x] for x in ("k", "wavelength",
+                                                                "power_ratio", "detected",
+                                                                "speed", "speed_resolved",
+                                                                "amplitude")}
+                                   for k in ("sinuous", "varicose")})
+    if args.kymograph:
+        kymograph(frames, traj.L, traj.H, args.kymograph,
+                  title=f"{traj.engine}: centre line and central density along x "
+                        f"(sinuous mode k = {waves['sinuous']['k']}: "
+                        f"{waves['sinuous']['power_ratio']:.1f} x noise)")
     prov = {"engine": traj.engine, "trajectory": str(args.trajectory), "scene": traj.scene}
     _write_profiles(args, p, prov, info)
     if args.snapshot:
@@ -342,6 +358,7 @@ def register_cli(sub) -> None:
     p.add_argument("--symmetrize", action="store_true", help="average y and -y")
     p.add_argument("--snapshot", help="PNG of the last frame (area fraction, |psi_6|)")
     p.add_argument("--map", help="PNG of the 2D density and velocity maps")
+    p.add_argument("--kymograph", help="PNG: centre line and central density against x and t")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_profiles)
 

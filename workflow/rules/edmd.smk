@@ -109,6 +109,12 @@ rule profiles:
             category="MD",
             subcategory="2D maps",
         ),
+        kymo=report(
+            RESULTS + "/" + SCENE + "/{engine}/kymograph.png",
+            caption="../report/kymograph.rst",
+            category="MD",
+            subcategory="Kymographs",
+        ),
     params:
         args=profile_args(),
     resources:
@@ -119,7 +125,8 @@ rule profiles:
         RESULTS + "/" + SCENE + "/benchmarks/{engine}_profiles.tsv"
     shell:
         "{PLUGFLOW} profiles {input} --out {output.h5} {params.args} "
-        "--snapshot {output.snap} --map {output.map} --json > {log} 2>&1"
+        "--snapshot {output.snap} --map {output.map} --kymograph {output.kymo} --json "
+        "> {log} 2>&1"
 
 
 if LMP_INSITU:

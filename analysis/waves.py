@@ -1,0 +1,138 @@
+r"""Density waves along the channel: the plug's centre line and the central density, per frame.
+
+The time-averaged 2D maps (:func:`analysis.coarse.density_map`) miss a wave that travels: its
+average over many periods is flat. This module works frame by frame. The channel is cut into
+``ncol`` columns along x; per frame and column:
+
+* the centre line y_c(x, t): the mean y of the disks of the column (0 for a symmetric channel;
+  an S-shaped, sinuous deformation of the plug moves it up and down along x);
+* the central density n_c(x, t): the number of disks with |y| < H/4 in the column, relative to
+  its mean (a varicose deformation, the plug thickening and thinning, modulates it).
+
+Each is Fourier-transformed along x, A_k(t) for the modes k = 1 ... ncol/2 (wavelength L/k),
+and the power P_k = <|A_k|^2> averaged over the frames of the steady window. Finite-N noise
+is white along x: it puts the same power in every mode. The test statistic of mode k is its
+power over the noise floor, the median power of the upper half of the modes (short waves, that
+no hydrodynamic wave of the channel reaches); a wave is detected where that ratio exceeds
+``threshold``. The threshold and the detection limit were measured on synthetic channels
+(tests/test_analysis_waves.py, docs/fig4.md).
+
+For the detected mode, the phase of A_k(t) drifts at the wave's angular frequency; the phase
+velocity is its slope over k (unwrapped phases, least squares), reported only where the frames
+resolve it (phase steps steady and well below pi: a structure carried by the flow at u moves
+u dt between frames, which aliases when that is a good part of a wavelength).
+
+What a detection means: the noise floor is that of independent disks. A sheared granular fluid
+also has long-wave fluctuations of its own, stronger than white noise, and a dense core carried
+by the flow keeps a long-wave shape for a while: the test finds long-wave structure, and
+whether it is an instability shows in how it depends on L (docs/fig4.md), not in one run.
+
+Example
+-------
+>>> rng = np.random.default_rng(0)
+>>> L, H, N = 100.0, 40.0, 4000
+>>> frames = []
+>>> for t in range(40):
+...     x = rng.uniform(0, L, N); y = rng.uniform(-H / 2, H / 2, N)
+...     y = np.clip(y + 3.0 * np.sin(2 * np.pi * (x - 0.5 * t) / L), -H / 2, H / 2)
+...     frames.append((float(t), np.column_stack([x, y])))
+>>> res = wave_test(frames, L, H)
+>>> res["sinuous"]["detected"], res["sinuous"]["k"], round(res["sinuous"]["speed"], 1)
+(True, 1, 0.5)
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+#: power over the noise floor above which a mode counts as a wave (tests/test_analysis_waves.py)
+THRESHOLD = 8.0
+
+
+def column_series(frames, L: float, H: float, ncol: int = 32):
+    """(times, y_c (frames x ncol), n_c (frames x ncol, relative)) from (t, positions) frames."""
+    ts, yc, nc = [], [], []
+    for t, pos in frames:
+        ix = np.clip((np.mod(pos[:, 0], L) / L * ncol).astype(int), 0, ncol - 1)
+        cnt = np.bincount(ix, minlength=ncol).astype(float)
+        ysum = np.bincount(ix, pos[:, 1], minlength=ncol)
+        central = np.bincount(ix, (np.abs(pos[:, 1]) < H / 4).astype(float), minlength=ncol)
+        ts.append(t)
+        yc.append(np.where(cnt > 0, ysum / np.maximum(cnt, 1), 0.0))
+        nc.append(central / max(central.mean(), 1e-300) - 1.0)
+    return np.array(ts), np.array(yc), np.array(nc)
+
+
+def _modes(series):
+    """A_k(t) for k = 1 ... ncol/2 (rows: frames)."""
+    ncol = series.shape[1]
+    return np.fft.rfft(series, axis=1)[:, 1:ncol // 2 + 1] / ncol
+
+
+def _analyse(A, times, L: float, threshold: float) -> dict:
+    P = np.mean(np.abs(A) ** 2, axis=0)
+    nk = len(P)
+    floor = float(np.median(P[nk // 2:]))
+    ratio = P / max(floor, 1e-300)
+    k = int(np.argmax(ratio[: max(1, nk // 2)])) + 1  # long waves only
+    out = {"k": k, "wavelength": L / k, "power_ratio": float(ratio[k - 1]),
+           "power_ratios": [float(x) for x in ratio], "noise_floor": floor,
+           "detected": bool(ratio[k - 1] > threshold), "speed": None, "amplitude": None,
+           "speed_resolved": None}
+    if out["detected"]:
+        out["amplitude"] = float(2 * math.sqrt(max(P[k - 1] - floor, 0.0)))
+    if out["detected"] and len(times) > 2:
+        # the speed only where the frames resolve the phase: steady increments well under pi
+        # per frame (a structure carried by a fast flow between sparse frames aliases)
+        step = np.angle(A[1:, k - 1] / A[:-1, k - 1])
+        out["speed_resolved"] = bool(np.std(step) < 0.5 and abs(np.mean(step)) < 0.5 * math.pi)
+        if out["speed_resolved"]:
+            phase = np.unwrap(np.angle(A[:, k - 1]))
+            omega = float(np.polyfit(times, phase, 1)[0])
+            out["speed"] = -omega / (2 * math.pi * k / L)  # A ~ exp(-i k (x - c t))
+    return out
+
+
+def wave_test(frames, L: float, H: float, ncol: int = 32,
+              threshold: float = THRESHOLD) -> dict:
+    """The sinuous (centre line) and varicose (central density) wave tests of a trajectory.
+
+    ``frames``: iterable of (time, positions (N, 2)) with y from the channel centre. Returns
+    {"sinuous": {...}, "varicose": {...}, "ncol", "frames"}; per kind: the strongest long mode
+    ``k`` (wavelength L/k), its ``power_ratio`` over the noise floor, ``detected``, and for a
+    detected wave its ``speed`` (along +x, the direction of gravity, positive) and
+    ``amplitude`` (of y_c in d, of n_c relative).
+    """
+    times, yc, nc = column_series(frames, L, H, ncol)
+    return {"sinuous": _analyse(_modes(yc), times, L, threshold),
+            "varicose": _analyse(_modes(nc), times, L, threshold),
+            "ncol": ncol, "frames": len(times), "threshold": threshold}
+
+
+def kymograph(frames, L: float, H: float, path, ncol: int = 64, title: str = "") -> None:
+    """Space-time plot of the centre line y_c(x, t) (colour) and of n_c(x, t)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    times, yc, nc = column_series(frames, L, H, ncol)
+    fig, axs = plt.subplots(1, 2, figsize=(10, 4.2), sharey=True)
+    ext = [0, L, times[0], times[-1]]
+    lim = max(float(np.max(np.abs(yc))), 1e-9)
+    im = axs[0].imshow(yc, aspect="auto", origin="lower", extent=ext, cmap="RdBu_r",
+                       vmin=-lim, vmax=lim)
+    fig.colorbar(im, ax=axs[0], label="centre line $y_c/d$")
+    lim2 = max(float(np.max(np.abs(nc))), 1e-9)
+    im2 = axs[1].imshow(nc, aspect="auto", origin="lower", extent=ext, cmap="PuOr_r",
+                        vmin=-lim2, vmax=lim2)
+    fig.colorbar(im2, ax=axs[1], label="central density, relative")
+    for ax in axs:
+        ax.set_xlabel("$x/d$ (gravity along +x)")
+    axs[0].set_ylabel("$t$ $(d/g)^{1/2}$")
+    fig.suptitle(title, fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)

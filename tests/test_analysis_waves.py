@@ -1,0 +1,65 @@
+"""The frame-by-frame wave test (analysis/waves.py) on synthetic channels of known amplitude:
+its false-positive rate on flat channels, the smallest amplitude it detects, the wave speed."""
+
+import math
+
+import numpy as np
+import pytest
+
+from analysis.waves import THRESHOLD, wave_test
+
+L, H, N, FRAMES = 100.0, 40.0, 4000, 40
+
+
+def synthetic(rng, sinuous=0.0, varicose=0.0, k=1, speed=0.5):
+    """Disks uniform in the channel; the centre line shifted by ``sinuous`` sin(k (x - c t))
+    (S-shaped), or the central band thickened and thinned by the factor
+    1 + ``varicose`` cos(k (x - c t)) (varicose)."""
+    frames = []
+    for t in range(FRAMES):
+        x = rng.uniform(0, L, N)
+        y = rng.uniform(-H / 2, H / 2, N)
+        phase = 2 * math.pi * k * (x - speed * t) / L
+        if varicose:
+            y = y * (1 + varicose * np.cos(phase))
+        y = np.clip(y + sinuous * np.sin(phase), -H / 2, H / 2)
+        frames.append((float(t), np.column_stack([x, y])))
+    return frames
+
+
+def test_flat_channels_give_no_wave():
+    # 200 flat channels: the strongest of the 8 long modes over the noise floor. Each mode's
+    # power averaged over 40 frames scatters by ~1/sqrt(40) about the floor; a ratio of 8 is
+    # then out of reach (measured: the largest ratio over the 200 channels below is 1.65, the
+    # 95th percentile 1.5)
+    rng = np.random.default_rng(1)
+    ratios = [max(wave_test(synthetic(rng), L, H)["sinuous"]["power_ratios"][:8])
+              for _ in range(200)]
+    assert max(ratios) < 0.5 * THRESHOLD
+    flagged = sum(r > THRESHOLD for r in ratios)
+    assert flagged == 0
+
+
+@pytest.mark.parametrize("amp, found", [(0.5, False), (2.0, True)])
+def test_detection_limit_of_an_s_shaped_wave(amp, found):
+    # noise floor per mode: var(y)/N = (H^2/12)/N = 0.033 d^2; a wave of amplitude A puts
+    # (A/2)^2 in its mode, so the ratio is 1 + 7.5 A^2 / d^2: A = 0.5 d gives ~2.9 (below 8),
+    # A = 2 d ~31; detection needs A > 1.0 d here (it scales as sqrt(H^2 / N))
+    rng = np.random.default_rng(2)
+    res = [wave_test(synthetic(rng, sinuous=amp), L, H)["sinuous"] for _ in range(20)]
+    assert all(r["detected"] == found for r in res)
+    if found:
+        assert all(r["k"] == 1 for r in res)
+        # the amplitude from the power, within 10 % (the clip at the walls and the noise)
+        assert np.median([r["amplitude"] for r in res]) == pytest.approx(amp, rel=0.1)
+
+
+def test_varicose_wave_and_its_speed():
+    rng = np.random.default_rng(3)
+    r = wave_test(synthetic(rng, varicose=0.2, k=2, speed=-0.8), L, H)
+    assert r["varicose"]["detected"] and r["varicose"]["k"] == 2
+    # the phase drifts 2 pi k c / L = 0.1 rad per frame; the mode's noise (relative ~0.1 of
+    # its amplitude) scatters each phase by ~0.1-0.2 rad, so the fitted slope over 40 frames
+    # is good to ~3 %: 10 % (measured: -0.77)
+    assert r["varicose"]["speed"] == pytest.approx(-0.8, rel=0.1)
+    assert not r["sinuous"]["detected"]  # a varicose wave does not move the centre line
