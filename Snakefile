@@ -15,6 +15,8 @@ configfile: "config.yaml"
 
 # Named, one-paragraph errors before any job starts; then snakemake's own check fills defaults.
 try:
+    for _cf in workflow.configfiles:  # duplicate keys, which YAML itself lets by
+        pfconfig.read_yaml(_cf)
     pfconfig.validate(config)
 except pfconfig.ConfigError as exc:
     raise WorkflowError(str(exc)) from None

@@ -61,13 +61,24 @@ def load_scene(source) -> dict:
         raise EDMDError(f"scene has unknown key(s): {', '.join(unknown)}; allowed: "
                         f"{', '.join(REQUIRED + tuple(OPTIONAL))}")
     out = {k: scene.get(k, OPTIONAL.get(k)) for k in REQUIRED + tuple(OPTIONAL)}
+    for k in ("N", "seed"):
+        try:
+            whole = not isinstance(out[k], bool) and float(out[k]).is_integer()
+        except (TypeError, ValueError, OverflowError):
+            whole = False
+        if not whole:
+            raise EDMDError(f"{k} = {out[k]!r} must be a whole number")
     try:
         out["N"] = int(out["N"])
         for k in ("f", "L_over_H", "r", "gravity", "t_end", "sample_interval", "tc"):
             out[k] = float(out[k])
         out["seed"] = int(out["seed"])
-    except (TypeError, ValueError) as exc:
+    except (TypeError, ValueError, OverflowError) as exc:
         raise EDMDError(f"scene value has the wrong type: {exc}") from None
+    bad = [k for k in ("f", "L_over_H", "r", "gravity", "t_end", "sample_interval", "tc")
+           if not math.isfinite(out[k])]
+    if bad:
+        raise EDMDError(f"scene value(s) not finite: {', '.join(f'{k} = {out[k]}' for k in bad)}")
     if out["walls"] not in ("rough", "bounce-back", "periodic"):
         raise EDMDError(f"walls = {out['walls']!r}: choose rough, bounce-back or periodic")
     for k, lo in (("t_end", 0.0), ("sample_interval", 0.0)):
@@ -83,8 +94,8 @@ def load_scene(source) -> dict:
     if out["checkpoint_interval"] is None:
         out["checkpoint_interval"] = out["t_end"] / 10
     out["checkpoint_interval"] = float(out["checkpoint_interval"])
-    if not out["checkpoint_interval"] > 0:
-        raise EDMDError("checkpoint_interval must be positive")
+    if not (out["checkpoint_interval"] > 0 and math.isfinite(out["checkpoint_interval"])):
+        raise EDMDError("checkpoint_interval must be positive and finite")
     if out["start"] not in ("random", "hydro"):
         raise EDMDError(f"start = {out['start']!r}: choose random or hydro")
     try:

@@ -11,6 +11,7 @@ import json
 import math
 import sys
 
+from plugflow import args as A
 from plugflow.io import write_json
 
 from .closures import available
@@ -203,7 +204,7 @@ def register_cli(sub) -> None:
     def common(p):
         p.add_argument("--closure", default="enskog", type=_closure_arg,
                        help=f"{' | '.join(available())} | fitted:PATH (plugflow closure-fit)")
-        p.add_argument("--tol", type=float, default=DEFAULT_TOL,
+        p.add_argument("--tol", type=A.tolerance, default=DEFAULT_TOL,
                        help="solve_bvp tolerance (see the tolerance study in hydro/README.md)")
         p.add_argument("--json", action="store_true", help="print JSON")
 
@@ -212,37 +213,37 @@ def register_cli(sub) -> None:
                        help="wall conditions: no-slip (u = 0, T' = 0; bounce-back walls) or "
                             "kinetic (slip and slip heating of a wall of fixed disks; needs "
                             "--eps), docs/MODEL.md section 2a")
-        p.add_argument("--wall-spacing", dest="wall_spacing", type=float, default=1.0,
+        p.add_argument("--wall-spacing", dest="wall_spacing", type=A.positive, default=1.0,
                        help="centre spacing of the wall disks in d (kinetic walls)")
 
     s = hs.add_parser("solve", help="every steady state at (R, f)")
-    s.add_argument("--f", type=float, required=True, help="mean density / close packing")
-    s.add_argument("--R", type=float, required=True, help="heat-loss parameter")
-    s.add_argument("--eps", type=float, default=None, help="Knudsen parameter (for u, T, P)")
-    s.add_argument("--gap", type=float, default=0.0, help="solid-phase density gap")
+    s.add_argument("--f", type=A.density, required=True, help="mean density / close packing")
+    s.add_argument("--R", type=A.positive, required=True, help="heat-loss parameter")
+    s.add_argument("--eps", type=A.positive, default=None, help="Knudsen parameter (for u, T, P)")
+    s.add_argument("--gap", type=A.non_negative, default=0.0, help="solid-phase density gap")
     s.add_argument("--out", help="write the solutions to this HDF5 file")
     common(s)
     walls(s)
     s.set_defaults(func=cmd_solve)
 
     b = hs.add_parser("border", help="phase border R_c(f)")
-    b.add_argument("--f", type=float, nargs="+", required=True)
-    b.add_argument("--gap", type=float, default=0.0,
+    b.add_argument("--f", type=A.density, nargs="+", required=True)
+    b.add_argument("--gap", type=A.non_negative, default=0.0,
                    help="accepted for symmetry; the border is a one-phase property")
     b.add_argument("--out", help="write the JSON here")
     b.add_argument("--plot", help="write the phase diagram (PNG) here")
-    b.add_argument("--eps", type=float, default=None, help="Knudsen parameter (kinetic walls)")
+    b.add_argument("--eps", type=A.positive, default=None, help="Knudsen parameter (kinetic walls)")
     common(b)
     walls(b)
     b.set_defaults(func=cmd_border)
 
     r = hs.add_parser("branch", help="plug branch w(R) through its folds")
-    r.add_argument("--f", type=float, required=True)
-    r.add_argument("--gap", type=float, default=0.0)
-    r.add_argument("--R-max", dest="R_max", type=float, default=1e6)
+    r.add_argument("--f", type=A.density, required=True)
+    r.add_argument("--gap", type=A.non_negative, default=0.0)
+    r.add_argument("--R-max", dest="R_max", type=A.positive, default=1e6)
     r.add_argument("--out", help="write the JSON here")
     r.add_argument("--plot", help="write the bifurcation diagram (PNG) here")
-    r.add_argument("--eps", type=float, default=None, help="Knudsen parameter (kinetic walls)")
+    r.add_argument("--eps", type=A.positive, default=None, help="Knudsen parameter (kinetic walls)")
     common(r)
     walls(r)
     r.set_defaults(func=cmd_branch)
@@ -251,7 +252,7 @@ def register_cli(sub) -> None:
     c.add_argument("scene", help="scene.json written by `plugflow scene`")
     c.add_argument("--out", required=True, help="HDF5 output")
     c.add_argument("--plot", help="profile figure (PNG)")
-    c.add_argument("--gap", type=float, default=0.0)
+    c.add_argument("--gap", type=A.non_negative, default=0.0)
     c.add_argument("--boundary", choices=("auto", "no-slip", "kinetic"), default="auto",
                    help="wall conditions: auto (the scene's wall model: no-slip for bounce-back, "
                         "kinetic for rough walls), no-slip or kinetic")
@@ -264,7 +265,7 @@ def register_cli(sub) -> None:
     a = hs.add_parser("accuracy", help="solve_bvp tolerance and mesh cap: error against CPU time")
     a.add_argument("scene", help="scene.json written by `plugflow scene`")
     a.add_argument("--out", required=True, help="JSON with one row per setting")
-    a.add_argument("--gap", type=float, default=0.0)
+    a.add_argument("--gap", type=A.non_negative, default=0.0)
     a.add_argument("--tols", type=float, nargs="+", help="tolerances to test")
     a.add_argument("--max-nodes", dest="max_nodes", type=int, nargs="+",
                    help="mesh caps to test (at the default tolerance --tol)")

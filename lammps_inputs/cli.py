@@ -12,6 +12,8 @@ from pathlib import Path
 
 import yaml
 
+from plugflow import args as A
+
 
 def _settings(args):
     from .generate import LammpsSettings
@@ -114,16 +116,16 @@ def register_cli(sub) -> None:
         p.add_argument("scene", help="scene JSON (plugflow scene --out) or YAML with r f N "
                                      "L_over_H")
         p.add_argument("--settings", help="YAML of LAMMPS settings (see LammpsSettings)")
-        p.add_argument("--overlap", type=float, help="peak overlap / d at v_ref")
-        p.add_argument("--v-ref", dest="v_ref", type=float)
-        p.add_argument("--dt-factor", dest="dt_factor", type=float, help="dt = t_c / factor")
-        p.add_argument("--t-end", dest="t_end", type=float)
-        p.add_argument("--dump-interval", dest="dump_interval", type=float,
+        p.add_argument("--overlap", type=A.positive, help="peak overlap / d at v_ref")
+        p.add_argument("--v-ref", dest="v_ref", type=A.positive)
+        p.add_argument("--dt-factor", dest="dt_factor", type=A.positive, help="dt = t_c / factor")
+        p.add_argument("--t-end", dest="t_end", type=A.positive)
+        p.add_argument("--dump-interval", dest="dump_interval", type=A.positive,
                        help="time between trajectory frames (and in-situ profile blocks)")
         p.add_argument("--no-dump", dest="no_dump", action="store_true",
                        help="no trajectory: only the in-situ slab profiles (profiles_insitu.txt)")
         p.add_argument("--walls", choices=["rough", "flat"])
-        p.add_argument("--wall-restitution", dest="wall_restitution", type=float)
+        p.add_argument("--wall-restitution", dest="wall_restitution", type=A.restitution)
         p.add_argument("--seed", type=int)
         p.add_argument("--profile", help="hydro.h5 of the scene: start near its steady state")
 
@@ -135,20 +137,21 @@ def register_cli(sub) -> None:
     r = ls.add_parser("run", help="generate and run a scene in WORKDIR (or extend it)")
     settings_args(r)
     r.add_argument("--workdir", required=True)
-    r.add_argument("--ranks", type=int, default=1, help="MPI ranks (mpiexec of the mpich wheel)")
-    r.add_argument("--threads", type=int, default=1, help="OpenMP threads (-sf omp)")
-    r.add_argument("--extend", type=float, help="continue a finished run to this time")
+    r.add_argument("--ranks", type=A.count, default=1,
+                   help="MPI ranks (mpiexec of the mpich wheel)")
+    r.add_argument("--threads", type=A.count, default=1, help="OpenMP threads (-sf omp)")
+    r.add_argument("--extend", type=A.positive, help="continue a finished run to this time")
     r.add_argument("--force", action="store_true")
     r.add_argument("--log", help="copy LAMMPS' screen output and log here")
     r.add_argument("--json", action="store_true")
     r.set_defaults(func=cmd_run)
 
     t = ls.add_parser("restitution", help="measure restitution of a head-on collision")
-    t.add_argument("--r", type=float, required=True)
-    t.add_argument("--kn", type=float, required=True)
+    t.add_argument("--r", type=A.restitution, required=True)
+    t.add_argument("--kn", type=A.positive, required=True)
     t.add_argument("--wall", choices=["rough", "flat"], default="rough")
-    t.add_argument("--speed", type=float, default=1.0)
-    t.add_argument("--wall-restitution", type=float, default=None,
+    t.add_argument("--speed", type=A.positive, default=1.0)
+    t.add_argument("--wall-restitution", type=A.restitution, default=None,
                    help="restitution of the wall contact (default: r)")
     t.add_argument("--json", action="store_true")
     t.set_defaults(func=cmd_restitution)

@@ -10,6 +10,7 @@ import json
 import sys
 
 from . import __version__
+from . import args as A
 from .config import ConfigError, load
 from .io import write_json
 from .scene import Scene, SceneError
@@ -37,10 +38,19 @@ def cmd_scene(args) -> int:
 
 
 def cmd_check(args) -> int:
-    cfg = load(args.config)
-    from .config import scenes
+    from pathlib import Path
 
-    print(f"{args.config}: valid, {len(scenes(cfg))} scene(s)")
+    from .config import REPO, scenes
+
+    base = args.base
+    if base is None and not args.alone:
+        # as Snakemake reads it: the file laid over the workflow's config.yaml
+        default = REPO / "config.yaml"
+        if Path(args.config).resolve() != default.resolve():
+            base = default
+    cfg = load(args.config, base=base)
+    over = f" (over {base})" if base else ""
+    print(f"{args.config}: valid{over}, {len(scenes(cfg))} scene(s)")
     return 0
 
 
@@ -53,10 +63,11 @@ def build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", metavar="COMMAND")
 
     s = sub.add_parser("scene", help="derived geometry of one scene (H, L, R, eps, ...)")
-    s.add_argument("--r", type=float, required=True, help="restitution coefficient, (0, 1]")
-    s.add_argument("--f", type=float, required=True, help="density / close packing, (0, 1)")
-    s.add_argument("--N", type=int, required=True, help="number of disks")
-    s.add_argument("--L-over-H", dest="L_over_H", type=float, required=True, help="aspect ratio")
+    s.add_argument("--r", type=A.restitution, required=True, help="restitution coefficient, (0, 1]")
+    s.add_argument("--f", type=A.density, required=True, help="density / close packing, (0, 1)")
+    s.add_argument("--N", type=A.count, required=True, help="number of disks")
+    s.add_argument("--L-over-H", dest="L_over_H", type=A.positive, required=True,
+                   help="aspect ratio")
     s.add_argument("--walls", default="rough", help="rough | bounce-back | flat | periodic")
     s.add_argument("--json", action="store_true", help="print JSON")
     s.add_argument("--out", help="also write the JSON to this file")
@@ -64,6 +75,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     c = sub.add_parser("check", help="validate a sweep configuration file")
     c.add_argument("config", help="path to a config YAML file")
+    c.add_argument("--base", help="the config the file is laid over, as by snakemake "
+                                  "--configfile (default: the workflow's config.yaml)")
+    c.add_argument("--alone", action="store_true", help="check the file on its own")
     c.set_defaults(func=cmd_check)
 
     for register in _stage_registrars():

@@ -21,6 +21,8 @@ Example
 from __future__ import annotations
 
 import itertools
+import math
+import os
 from pathlib import Path
 
 import jsonschema
@@ -79,6 +81,105 @@ def _describe(error: jsonschema.ValidationError) -> str:
     return msg
 
 
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """A YAML loader that refuses a mapping with the same key twice (PyYAML keeps the last)."""
+
+
+def _mapping_without_duplicates(loader, node, deep=False):
+    seen = {}
+    for key_node, _ in node.value:
+        key = loader.construct_object(key_node, deep=deep)
+        if key in seen:
+            raise ConfigError(f"duplicate key {key!r} at line {key_node.start_mark.line + 1} "
+                              f"(first at line {seen[key] + 1}): YAML would silently keep the "
+                              "last one")
+        seen[key] = key_node.start_mark.line
+    return loader.construct_mapping(node, deep=deep)
+
+
+_UniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG,
+                                 _mapping_without_duplicates)
+
+
+def read_yaml(path: str | Path) -> dict:
+    """A config file as a dict: one-sentence errors for a missing file, a syntax error (with
+    its line) and duplicate keys."""
+    path = Path(path)
+    if not path.is_file():
+        raise ConfigError(f"configuration file {path} does not exist")
+    text = path.read_text()
+    try:
+        cfg = yaml.load(text, Loader=_UniqueKeyLoader)
+    except ConfigError as exc:
+        raise ConfigError(f"configuration file {path}: {exc}") from None
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        what = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        raise ConfigError(f"configuration file {path} is not valid YAML{where}: {what}") from None
+    return {} if cfg is None else cfg
+
+
+def merged(base: dict, override: dict) -> dict:
+    """``override`` laid over ``base`` as Snakemake merges --configfile over config.yaml:
+    mappings recursively, anything else (lists, null) replaced."""
+    out = dict(base)
+    for k, v in override.items():
+        out[k] = merged(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else v
+    return out
+
+
+def _nonfinite(node, path=()):
+    """Paths of NaN or infinite numbers anywhere in the config (a schema range lets them by)."""
+    if isinstance(node, dict):
+        for k, v in node.items():
+            yield from _nonfinite(v, (*path, k))
+    elif isinstance(node, list):
+        for i, v in enumerate(node):
+            yield from _nonfinite(v, (*path, i))
+    elif isinstance(node, float) and not math.isfinite(node):
+        yield path, node
+
+
+def _default(config: dict, section: str, key: str):
+    """A setting as Snakemake will see it: the config's value or the schema's default."""
+    sec = config.get(section) or {}
+    if key in sec:
+        return sec[key]
+    return load_schema()["properties"][section]["properties"][key].get("default")
+
+
+#: A run's memory per disk, bytes: the EDMD's records, cells, queue and the frame buffers, with
+#: room to spare (measured: 104 MB RSS for 6480 disks, of which ~90 MB is the interpreter).
+BYTES_PER_DISK = 2000
+
+
+def _consistency(config: dict) -> list[str]:
+    """What the schema cannot say: settings that contradict each other or the machine."""
+    out = []
+    for sec, step, end in (("edmd", "sample_interval", "t_end"),
+                           ("edmd", "checkpoint_interval", "t_end"),
+                           ("lammps", "dump_interval", "t_end")):
+        a, b = _default(config, sec, step), _default(config, sec, end)
+        if isinstance(a, (int, float)) and isinstance(b, (int, float)) and a > b:
+            out.append(f"config key {sec}.{step}: {a} is longer than {sec}.{end} = {b} "
+                       "(the run would record nothing)")
+    prof = config.get("profiles") or {}
+    if prof.get("bins") is not None and prof.get("kernel_width") is not None:
+        out.append("config keys profiles.bins and profiles.kernel_width are both set; choose "
+                   "one (slabs or a Gaussian kernel)")
+    try:
+        pages = os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+    except (ValueError, OSError, AttributeError):
+        pages = None
+    for sc in _grid(config):
+        if pages and sc["N"] * BYTES_PER_DISK > pages:
+            out.append(f"config key grid/scenes N = {sc['N']}: a run needs about "
+                       f"{sc['N'] * BYTES_PER_DISK / 2**30:.3g} GiB, more than this machine's "
+                       f"{pages / 2**30:.3g} GiB")
+    return out
+
+
 def validate(config: dict) -> dict:
     """Check ``config`` against the schema and the physics; raise :class:`ConfigError`.
 
@@ -91,6 +192,8 @@ def validate(config: dict) -> dict:
     errors = sorted(validator.iter_errors(config), key=lambda e: list(map(str, e.path)))
     # "grid or scenes" is one sentence, not the schema's dump of the whole config
     problems = [_describe(e) for e in errors if not (e.validator == "anyOf" and not e.path)]
+    problems += [f"config key {_key(path)}: {value} is not a finite number"
+                 for path, value in _nonfinite(config)]
     if not config.get("grid") and not config.get("scenes"):
         problems.insert(0, "config needs a grid or a list of scenes (keys grid, scenes)")
     res = config.get("results", "results")
@@ -99,27 +202,42 @@ def validate(config: dict) -> dict:
         problems.append(f"config key results: {res!r} must be a relative folder inside the "
                         "workflow directory")
     if not problems:
+        walls = config.get("walls", "rough")
         for sc in _grid(config):
+            where = (f"config key grid (r={sc['r']}, f={sc['f']}, N={sc['N']}, "
+                     f"L_over_H={sc['L_over_H']})")
             try:
-                Scene(**sc, walls=config.get("walls", "rough"))
+                geo = Scene(**sc, walls=walls)
             except SceneError as exc:
-                problems.append(f"config key grid (r={sc['r']}, f={sc['f']}, N={sc['N']}, "
-                                f"L_over_H={sc['L_over_H']}): {exc}")
+                problems.append(f"{where}: {exc}")
+                continue
+            # the lattice is counted for scenes up to 2e5 disks (0.1 s); larger ones are
+            # placed at the same density, where the channel's own size check suffices
+            room = max_disks(geo.L, geo.H, walls) if sc["N"] <= 200_000 else sc["N"]
+            if room < sc["N"]:
+                problems.append(f"{where}: {sc['N']} disks do not fit between {walls} walls "
+                                f"(room for {room} on a lattice of spacing d): f is too high")
+        problems += _consistency(config)
     if problems:
         raise ConfigError("invalid configuration: " + "; ".join(problems) + ".")
     return config
 
 
-def load(path: str | Path) -> dict:
-    """Read a YAML file and :func:`validate` it."""
-    path = Path(path)
-    if not path.is_file():
-        raise ConfigError(f"configuration file {path} does not exist")
-    with open(path) as fh:
-        try:
-            cfg = yaml.safe_load(fh)
-        except yaml.YAMLError as exc:
-            raise ConfigError(f"configuration file {path} is not valid YAML: {exc}") from None
+def max_disks(L: float, H: float, walls: str) -> int:
+    """How many disks the initial placement can put in the channel (lattice of spacing d)."""
+    from .placement import _lattice
+
+    placement_walls = "rough" if walls == "rough" else (
+        "periodic" if walls == "periodic" else "bounce-back")
+    return len(_lattice(L, H, placement_walls, 1.0))
+
+
+def load(path: str | Path, base: str | Path | None = None) -> dict:
+    """Read a YAML file and :func:`validate` it; with ``base``, validate the file laid over
+    ``base`` as Snakemake lays a --configfile over config.yaml."""
+    cfg = read_yaml(path)
+    if base is not None:
+        cfg = merged(read_yaml(base), cfg)
     return validate(cfg)
 
 
