@@ -143,3 +143,11 @@ def test_start_from_hydro_profile(tmp_path):
     assert v0[centre, 0].mean() > v0[~centre, 0].mean()
     with pytest.raises(EDMDError, match="needs a hydro profile"):
         run_scene(sc, tmp_path / "other.h5", progress=False)
+
+
+@pytest.mark.parametrize("change, message", [({"N": 300.7}, "whole number"),
+                                             ({"t_end": float("inf")}, "not finite"),
+                                             ({"sample_interval": float("nan")}, "not finite")])
+def test_non_whole_or_non_finite_scene_values(change, message):
+    with pytest.raises(EDMDError, match=message):
+        load_scene({**SCENE, **change})

@@ -154,3 +154,59 @@ def test_neither_grid_nor_scenes_is_one_sentence():
 def test_results_folder_stays_inside(value):
     msg = str(pytest.raises(pc.ConfigError, pc.validate, dict(GOOD, results=value)).value)
     assert "config key results" in msg
+
+
+@pytest.mark.parametrize("path, value, expect", [
+    (("edmd", "t_end"), float("inf"), "edmd.t_end: inf is not a finite number"),
+    (("lammps", "t_end"), float("inf"), "lammps.t_end: inf is not a finite number"),
+    (("hydro", "tol"), float("nan"), "hydro.tol: nan is not a finite number"),
+    (("hydro", "gap"), float("nan"), "hydro.gap: nan"),
+    (("lammps", "overlap"), float("nan"), "lammps.overlap: nan"),
+    (("edmd", "sample_interval"), float("nan"), "edmd.sample_interval: nan"),
+    (("edmd", "sample_interval"), 700.0, "longer than edmd.t_end"),
+    (("lammps", "dump_interval"), 500.0, "longer than lammps.t_end"),
+    (("profiles", "bins"), 10, "both set"),
+    (("grid", "f"), [0.99], "do not fit"),
+    (("grid", "N"), [10**10], "more than this machine's"),
+])
+def test_inconsistent_or_non_finite_values_named(path, value, expect):
+    cfg = with_change(path, value)
+    if path == ("profiles", "bins"):
+        cfg["profiles"]["kernel_width"] = 1.0
+    msg = str(pytest.raises(pc.ConfigError, pc.validate, cfg).value)
+    assert expect in msg and "\n" not in msg
+
+
+def test_yaml_problems_named_with_their_line(tmp_path):
+    dup = tmp_path / "dup.yaml"
+    dup.write_text("walls: rough\nclosure: enskog\nwalls: bounce-back\n")
+    with pytest.raises(pc.ConfigError, match=r"duplicate key 'walls' at line 3 \(first at "
+                                             r"line 1\)"):
+        pc.load(dup)
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("edmd: {t_end: 100\n")
+    with pytest.raises(pc.ConfigError, match="not valid YAML at line 2"):
+        pc.load(bad)
+
+
+def test_check_lays_an_override_over_config_yaml(cli, tmp_path):
+    over = tmp_path / "over.yaml"
+    over.write_text("edmd: {t_end: 300.0}\n")  # no grid of its own
+    p = cli("check", over)
+    assert p.returncode == 0 and "valid (over" in p.stdout, p.stderr
+    q = cli("check", over, "--alone")
+    assert q.returncode == 2 and "needs a grid or a list of scenes" in q.stderr
+
+
+@pytest.mark.parametrize("args, expect", [
+    (("hydro", "solve", "--f", "0.5", "--R", "100", "--tol", "5"), "--tol: 5 is outside"),
+    (("hydro", "solve", "--f", "0.5", "--R", "100", "--tol", "0"), "--tol: 0 is outside"),
+    (("hydro", "solve", "--f", "0.5", "--R", "nan"), "--R: nan is not a finite number"),
+    (("hydro", "solve", "--f", "0.5", "--R", "100", "--eps", "-1"), "--eps: -1 must be > 0"),
+    (("lammps", "run", "scene.json", "--workdir", "w", "--ranks", "0"), "--ranks: 0"),
+    (("lammps", "run", "scene.json", "--workdir", "w", "--threads", "0"), "--threads: 0"),
+    (("scene", "--r", "0.9", "--f", "1.5", "--N", "100", "--L-over-H", "1"), "--f: 1.5"),
+])
+def test_cli_flags_share_the_config_limits(cli, args, expect):
+    p = cli(*args)
+    assert p.returncode == 2 and expect in p.stderr
