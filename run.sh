@@ -29,6 +29,23 @@ setup() {
     echo "$want" > "$stamp"
 }
 
+unlock_if_stale() {
+    # A pipeline killed with kill -9 leaves Snakemake's lock behind. Remove it only when no
+    # Snakemake process works in this directory (two runs at once would corrupt each other).
+    [[ -d .snakemake/locks ]] && [[ -n "$(ls -A .snakemake/locks 2>/dev/null)" ]] || return 0
+    local pid here
+    here=$(pwd -P)
+    for pid in $(pgrep -f snakemake 2>/dev/null); do
+        [[ "$pid" == "$$" ]] && continue
+        if [[ "$(readlink "/proc/$pid/cwd" 2>/dev/null)" == "$here" ]]; then
+            echo "==> another Snakemake (pid $pid) is running here; not unlocking" >&2
+            return 0
+        fi
+    done
+    echo "==> removing the stale lock of an interrupted run" >&2
+    "$VENV/bin/snakemake" --unlock --cores 1 >/dev/null
+}
+
 cmd=${1:-}
 shift || true
 case "$VENV" in /*) ;; *) VENV="$PWD/$VENV" ;; esac
@@ -37,7 +54,9 @@ case "$cmd" in
     setup) setup ;;
     pipeline)
         setup
-        "$VENV/bin/snakemake" --cores 2 "$@"
+        unlock_if_stale
+        # --rerun-incomplete: jobs cut off by a kill are redone, not refused
+        "$VENV/bin/snakemake" --cores 2 --rerun-incomplete "$@"
         "$VENV/bin/snakemake" --cores 2 --report report.html "$@"
         echo "==> report: $(pwd)/report.html" >&2
         ;;
