@@ -13,6 +13,9 @@ min_version("9.0")
 configfile: "config.yaml"
 
 
+report: "workflow/report/workflow.rst"
+
+
 # Named, one-paragraph errors before any job starts; then snakemake's own check fills defaults.
 try:
     for _cf in workflow.configfiles:  # duplicate keys, which YAML itself lets by
