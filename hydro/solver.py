@@ -5,7 +5,8 @@ Equations (MODEL.md section 2, scaled; prime = d/dy, y in [-1/2, 1/2])::
     fluid:  eps (sqrt(T) F_eta u')' + n = 0
             (sqrt(T) F_k T')' + (1/4) sqrt(T) F_eta u'^2 - R n^2 G T^{3/2} = 0
     solid:  u = const,  (sqrt(T) F_k T')' - R n^2 G T^{3/2} = 0
-    both:   n T Z(n) = P,  int n dy = f,  T'(+-1/2) = 0,  u(+-1/2) = 0
+    both:   n T Z(n) = P,  int n dy = f,  wall conditions at y = +-1/2 (hydro/walls.py;
+            no-slip walls: T' = 0, u = 0)
 
 **The eps scaling.** With tau = eps T, v = sqrt(eps) u and Pi = eps P the equations become
 
@@ -21,13 +22,16 @@ solves the eps-free problem; :class:`HydroSolution` restores u, T, P for any eps
 the slab between the centre and y, m(y) = int_0^y n dy (it holds in either phase), and the
 fluidity phi = 1/F_eta vanishes at n_eta, so nothing diverges at the interface::
 
+    tau' = q / (sqrt(tau) F_k(n))                            q = sqrt(tau) F_k tau' (heat flux)
+    q'   = R n^2 G tau^{3/2} - m^2 phi / (4 sqrt(tau))
     m'   = n
     v'   = -m phi(n) / sqrt(tau)
-    q'   = R n^2 G tau^{3/2} - m^2 phi / (4 sqrt(tau))      q = sqrt(tau) F_k tau' (heat flux)
-    n'   = -q h(n)^2 / (Pi h'(n) sqrt(tau) F_k)              tau = Pi / h(n), h = n Z
 
-with q(0) = m(0) = 0 (symmetry), q(1/2) = 0 (no flux), m(1/2) = f/2 (mass), v(1/2) = 0
-(no slip). Density is the state variable, so the equation of state is never inverted.
+with n = n(Pi / tau) from the equation of state n Z(n) = Pi / tau (inverted once per closure,
+``Closure.n_of_h``), q(0) = m(0) = 0 (symmetry), m(1/2) = f/2 (mass), and at the wall the two
+conditions of the scene's wall (:mod:`hydro.walls`): q(1/2) = 0 and v(1/2) = 0 for no-slip
+walls; slip heating q = v m / 4 and the slip law Phi(v / sqrt(tau)) Pi = eps m for kinetic
+walls.
 
 **The plug.** For |y| < y_i the solid equations hold (no viscous heating, v = const). The plug
 interval [0, y_i] and the fluid interval [y_i, 1/2] are both mapped onto s in [0, 1] and solved
