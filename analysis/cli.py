@@ -243,6 +243,35 @@ def cmd_md_branches(args) -> int:
     return 0
 
 
+def cmd_plan(args) -> int:
+    """Predicted CPU time and memory of a sweep, before any job runs (analysis/plan.py)."""
+    from plugflow.config import REPO, load
+
+    from .plan import plan
+
+    base = None
+    if Path(args.config).resolve() != (REPO / "config.yaml").resolve():
+        base = REPO / "config.yaml"  # as Snakemake lays a --configfile over it
+    data = plan(load(args.config, base=base), cores=args.cores)
+    if args.json:
+        json.dump(data, sys.stdout, indent=2, allow_nan=False, default=float)
+        sys.stdout.write("\n")
+    else:
+        for r in data["scenes"]:
+            sc = r["scene"]
+            parts = [f"{e} {r[e]['cpu_seconds'] / 60:.3g} CPU min, {r[e]['memory_mb']:.0f} MB"
+                     for e in ("edmd", "lammps") if e in r and r[e]["cpu_seconds"] is not None]
+            print(f"r = {sc['r']:g}, f = {sc['f']:g}, N = {sc['N']}, L/H = {sc['L_over_H']:g}: "
+                  + "; ".join(parts))
+        print(f"total {data['total_cpu_hours']:.3g} CPU hours, about {data['wall_hours']:.3g} "
+              f"hours on {data['cores']} cores")
+    if args.max_cpu_hours is not None and data["total_cpu_hours"] > args.max_cpu_hours:
+        print(f"plugflow plan: the sweep needs about {data['total_cpu_hours']:.3g} CPU hours, "
+              f"more than --max-cpu-hours {args.max_cpu_hours:g}", file=sys.stderr)
+        return 2
+    return 0
+
+
 def cmd_accuracy(args) -> int:
     import h5py
 
@@ -438,6 +467,14 @@ def register_cli(sub) -> None:
     mb.add_argument("--plot", help="PNG")
     mb.add_argument("--json", action="store_true", help="print the borders")
     mb.set_defaults(func=cmd_md_branches)
+
+    pl = sub.add_parser("plan", help="predicted CPU time and memory of a sweep, before it runs")
+    pl.add_argument("config", help="config YAML (a preset is laid over config.yaml)")
+    pl.add_argument("--cores", type=int, default=2, help="cores for the wall-time estimate")
+    pl.add_argument("--max-cpu-hours", dest="max_cpu_hours", type=float,
+                    help="refuse (exit 2) a sweep predicted to need more")
+    pl.add_argument("--json", action="store_true")
+    pl.set_defaults(func=cmd_plan)
 
     s = sub.add_parser("summary", help="table of every compared run (HTML)")
     s.add_argument("compare", nargs="+", help="comparison JSON files")

@@ -67,7 +67,7 @@ class Simulation:
                                   ctypes.byref(err))
         if not self._h:
             raise EDMDError(f"cannot create the simulation: {ERRORS.get(err.value, err.value)}")
-        self._wall_clock = 0.0
+        self._cpu_time = 0.0
 
     @classmethod
     def random(cls, N, L, H, restitution, gravity=1.0, walls="rough", tc=0.0, seed=0,
@@ -108,9 +108,9 @@ class Simulation:
         if duration is not None:
             t_end = self.report_time + duration
         before = self.stats()["events"]
-        t0 = _time.perf_counter()
+        t0 = _time.process_time()  # CPU time: the core is single-threaded
         rc = lib.edmd_run(self._h, float(t_end), int(max_events))
-        self._wall_clock += _time.perf_counter() - t0
+        self._cpu_time += _time.process_time() - t0
         if rc < 0:
             raise EDMDError(f"the run stopped at t = {self.time:.6g}: {ERRORS.get(rc, rc)}")
         self._t_report = t_end if rc == 0 and math.isfinite(t_end) else self.time
@@ -245,9 +245,10 @@ class Simulation:
         return stats["wall_impulse"] / (2.0 * self.L * duration)
 
     @property
-    def wall_clock(self) -> float:
-        """CPU seconds spent inside the C core."""
-        return self._wall_clock
+    def cpu_time(self) -> float:
+        """CPU seconds spent inside the C core (process time, so another job on the same core
+        does not count)."""
+        return self._cpu_time
 
 
 def kinetic_temperature(y, vel, H, bin_width=1.0) -> float:
@@ -280,7 +281,7 @@ def save_checkpoint(sim: Simulation, path, extra: dict | None = None,
         for k in ("L", "H", "restitution", "gravity", "tc", "walls"):
             h5.attrs[k] = getattr(sim, k)
         h5.attrs["time"] = sim.report_time
-        h5.attrs["wall_clock"] = sim.wall_clock
+        h5.attrs["cpu_time"] = sim.cpu_time
         for k, v in (extra or {}).items():
             h5.attrs[k] = v
         st = h5.create_group("stats")
@@ -299,7 +300,7 @@ def load_checkpoint(path) -> tuple[Simulation, dict]:
                          time=a["time"])
         sim.set_last_collision_times(h5["last_collision"][()])
         sim._t_report = float(a["time"])
-        sim._wall_clock = float(a.get("wall_clock", 0.0))
+        sim._cpu_time = float(a.get("cpu_time", a.get("wall_clock", 0.0)))
         a["stats"] = dict(h5["stats"].attrs)
         a["bins"] = {k: h5["bins"][k][()] for k in h5["bins"]} if "bins" in h5 else {}
     return sim, a

@@ -1,0 +1,121 @@
+r"""What a sweep will cost, before any job runs (``plugflow plan CONFIG``).
+
+**EDMD.** The CPU time of a run is its number of pair collisions over the engine's rate. The
+collisions come from the scene's own steady hydro state (the state the comparison uses, with
+the scene's wall conditions): per unit time
+
+    Gamma = (L/2) int n(y) omega(y) dy,   omega = 2 sqrt(pi) n d chi(n) sqrt(T / m),
+
+the Enskog collision frequency of 2D hard disks (checked against elastic EDMD boxes within
+0.5-2.5 % at area fractions 0.1-0.65), times ``edmd.t_end``. The rate, collisions per CPU
+second, is :data:`EDMD_RATE`: the engine's equal-state channel benchmark (benchmarks/README.md)
+at each N, times 0.9, the ratio of a steady channel's production rate to that benchmark
+(1.19-1.26 M/s against 1.38 M/s at N = 6480, measured on the Fig. 3 and Fig. 1 runs).
+
+**LAMMPS.** Steps = t_end / dt (dt from the stiffness and ``dt_factor``, as the inputs are
+written), times the atoms (flowing disks and wall disks), over :data:`LAMMPS_RATE`
+particle-steps per CPU second (the default sweep's two runs: 4.0e7 and 2.8e7, one rank).
+
+Memory: a base plus a cost per disk, from the runs' peak resident sizes.
+
+The predictions are checked against measured runs in docs/plan.md (ratio predicted/measured).
+Not modelled: the statistical error a run will reach (no error model yet), the hydro, profile
+and comparison jobs (seconds each), queue waits on a cluster.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from plugflow.scene import N_MAX
+
+#: EDMD pair collisions per CPU second against N (log-linear between the points)
+EDMD_RATE = ((1_000, 1.23e6), (6_480, 1.24e6), (30_000, 0.81e6), (100_000, 0.81e6),
+             (300_000, 0.72e6), (1_000_000, 0.65e6))
+#: LAMMPS particle-steps per CPU second on one rank (default sweep, gran/hooke, rough walls)
+LAMMPS_RATE = 3.4e7
+#: peak memory: MB base + bytes per disk (EDMD: 117 MB at 6480; LAMMPS: 161 MB at 1250 atoms)
+EDMD_MEMORY = (100.0, 2500.0)
+LAMMPS_MEMORY = (150.0, 9000.0)
+
+
+def edmd_rate(N: int) -> float:
+    """Collisions per CPU second at N (:data:`EDMD_RATE`)."""
+    lx = np.log([n for n, _ in EDMD_RATE])
+    return float(np.interp(math.log(N), lx, [r for _, r in EDMD_RATE]))
+
+
+def collision_rate(hyd: dict, L: float) -> float:
+    """Pair collisions per unit time of the steady state ``hyd`` (MD units, load_hydro)."""
+    from hydro.closures import get
+
+    n, T = np.asarray(hyd["n"]), np.maximum(np.asarray(hyd["T"]), 0.0)
+    chi = get("enskog").chi(np.minimum(n / N_MAX, 0.999))
+    omega = 2.0 * math.sqrt(math.pi) * n * chi * np.sqrt(T)
+    return 0.5 * L * float(np.trapezoid(n * omega, hyd["y"]))
+
+
+def _state(scene, closure: str, boundary: str, tol: float):
+    """The compared hydro state of a scene, in MD units (None if none converged)."""
+    from hydro.branch import solve
+    from hydro.walls import for_scene
+
+    hp = scene.hydro()
+    wall = for_scene(scene.walls if scene.walls != "flat" else "bounce-back", boundary,
+                     hp["eps"], scene.L)
+    sols = [s for s in solve(hp["R"], hp["f"], closure, 0.0, tol, wall=wall)
+            if s.converged and s.stable is not False]
+    if not sols:
+        return None
+    s = max(sols, key=lambda x: x.plug_width)
+    Hh = hp["H"]
+    return {"y": s.y * Hh, "n": s.n * N_MAX, "T": s.T(hp["eps"]) * Hh}
+
+
+def plan(config: dict, cores: int = 2) -> dict:
+    """Per scene and engine: predicted CPU seconds and peak memory; totals (the keys of
+    ``plugflow plan --json``)."""
+    from lammps_inputs.generate import LammpsSettings, derived, wall_disks
+    from plugflow.config import scenes
+
+    engines = config.get("engines", {})
+    edmd = config.get("edmd", {})
+    lmp = config.get("lammps", {})
+    hyd_cfg = config.get("hydro", {})
+    rows = []
+    for sc in scenes(config):
+        row = {"scene": {"r": sc.r, "f": sc.f, "N": sc.N, "L_over_H": sc.L_over_H,
+                         "walls": sc.walls}}
+        if engines.get("edmd", True):
+            st = _state(sc, config.get("closure", "enskog"), hyd_cfg.get("boundary", "auto"),
+                        hyd_cfg.get("tol", 1e-5))
+            t_end = float(edmd.get("t_end", 600.0))
+            if st is None:
+                row["edmd"] = {"cpu_seconds": None, "memory_mb": None,
+                               "note": "no hydro state to predict the collisions from"}
+            else:
+                coll = collision_rate(st, sc.L) * t_end
+                row["edmd"] = {"cpu_seconds": coll / edmd_rate(sc.N) + 1.0,
+                               "collisions": coll,
+                               "memory_mb": EDMD_MEMORY[0] + EDMD_MEMORY[1] * sc.N / 1e6}
+        if engines.get("lammps", True):
+            s = LammpsSettings(**{k: lmp[k] for k in ("overlap", "v_ref", "dt_factor", "t_end",
+                                                      "dump_interval", "walls", "seed")
+                                  if k in lmp})
+            d = derived(sc, s)
+            atoms = sc.N + (len(wall_disks(sc.L, sc.H)) if s.walls == "rough" else 0)
+            ranks = int(lmp.get("ranks", 1))
+            row["lammps"] = {"cpu_seconds": d["steps"] * atoms / LAMMPS_RATE,
+                             "steps": d["steps"], "atoms": atoms,
+                             "memory_mb": ranks * (LAMMPS_MEMORY[0]
+                                                   + LAMMPS_MEMORY[1] * atoms / 1e6)}
+        rows.append(row)
+    jobs = [r[e]["cpu_seconds"] for r in rows for e in ("edmd", "lammps")
+            if e in r and r[e]["cpu_seconds"] is not None]
+    total = sum(jobs)
+    # wall time on the given cores: the jobs are independent; the longest bounds it below
+    wall = max(total / max(cores, 1), max(jobs) if jobs else 0.0)
+    return {"scenes": rows, "total_cpu_hours": total / 3600.0, "wall_hours": wall / 3600.0,
+            "cores": cores}

@@ -1,0 +1,51 @@
+"""`plugflow plan`: the collision count it predicts from the hydro against the engine itself,
+its JSON keys (public interface) and the refusal of a sweep over the CPU budget."""
+
+import json
+import math
+
+import pytest
+
+from analysis.plan import collision_rate
+
+
+def test_enskog_collision_frequency_against_the_engine():
+    # elastic periodic box at area fraction 0.3: the measured pair collisions per unit time
+    # against (L/2) int n omega dy with omega = 2 sqrt(pi) n chi sqrt(T). Measured agreement
+    # 0.5 % at 0.1-0.3 with 2000 disks; 3 % allows for the Henderson chi's error (~1 % here)
+    # and the noise of 10 time units of 1000 disks (~1 %)
+    import numpy as np
+
+    from edmd import Simulation
+
+    N, nu = 1000, 0.3
+    L = math.sqrt(N * math.pi / 4 / nu)
+    s = Simulation.random(N, L, L, 1.0, 0.0, "periodic", 0.0, seed=2)
+    s.run(duration=5.0)
+    s.reset_stats()
+    t0 = s.report_time
+    s.run(duration=10.0)
+    rate = s.stats()["pair_collisions"] / (s.report_time - t0)
+    T = s.kinetic_energy() / N
+    y = np.linspace(-L / 2, L / 2, 11)
+    hyd = {"y": y, "n": np.full_like(y, N / L**2), "T": np.full_like(y, T)}
+    assert collision_rate(hyd, L) == pytest.approx(rate, rel=0.03)
+
+
+def test_plan_json_keys_and_budget(cli, tmp_path):
+    from conftest import REPO
+
+    p = cli("plan", REPO / "config.yaml", "--json")
+    assert p.returncode == 0, p.stderr
+    d = json.loads(p.stdout)
+    assert set(d) >= {"scenes", "total_cpu_hours", "wall_hours"}
+    assert len(d["scenes"]) == 2
+    for row in d["scenes"]:
+        for eng in ("edmd", "lammps"):
+            assert row[eng]["cpu_seconds"] > 0 and row[eng]["memory_mb"] > 0
+    # the total is the sum of the jobs; 2 cores at most halve it
+    total = sum(r[e]["cpu_seconds"] for r in d["scenes"] for e in ("edmd", "lammps")) / 3600
+    assert d["total_cpu_hours"] == pytest.approx(total)
+    assert d["wall_hours"] >= d["total_cpu_hours"] / 2 - 1e-12
+    q = cli("plan", REPO / "config.yaml", "--max-cpu-hours", "0.001")
+    assert q.returncode == 2 and "more than --max-cpu-hours" in q.stderr
