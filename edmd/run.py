@@ -227,16 +227,38 @@ def run_scene(scene, out, progress: bool = True, resume: bool = True, force: boo
     sim = None
     base_bins: dict = {}
     if resume and ckpt.exists() and part.exists():
-        sim, attrs = load_checkpoint(ckpt)
-        if attrs.get("scene") != key:
-            raise EDMDError(f"checkpoint {ckpt} belongs to a different scene; delete it (and "
-                            f"{part}) to start afresh")
-        base_stats = {k: float(attrs["stats"].get(k, 0.0)) + float(attrs.get(f"base_{k}", 0.0))
-                      for k in base_stats}
-        base_bins = attrs["bins"]
-        _truncate(part, sim.report_time)
-        if progress:
-            print(f"edmd: resuming {out.name} from t = {sim.report_time:g}", file=sys.stderr)
+        try:
+            sim, attrs = load_checkpoint(ckpt)
+            stale = attrs.get("scene") != key
+        except (OSError, KeyError, ValueError, EDMDError) as exc:
+            # truncated or corrupt (a kill while writing, a full disk): start again, say so
+            print(f"edmd: checkpoint {ckpt} is damaged ({exc}); starting {out.name} afresh",
+                  file=sys.stderr)
+            sim, stale = None, False
+            ckpt.unlink()
+        if sim is not None and stale:
+            if not force:
+                raise EDMDError(f"checkpoint {ckpt} belongs to a different scene; rerun with "
+                                f"--force to discard it (and {part}) and start afresh")
+            print(f"edmd: checkpoint {ckpt} is of another scene; --force: starting afresh",
+                  file=sys.stderr)
+            sim = None
+            ckpt.unlink()
+        if sim is not None:
+            try:
+                _truncate(part, sim.report_time)
+            except (OSError, KeyError, ValueError) as exc:
+                print(f"edmd: {part} is damaged ({exc}); starting {out.name} afresh",
+                      file=sys.stderr)
+                sim = None
+                ckpt.unlink()
+        if sim is not None:
+            base_stats = {k: float(attrs["stats"].get(k, 0.0))
+                          + float(attrs.get(f"base_{k}", 0.0)) for k in base_stats}
+            base_bins = attrs["bins"]
+            if progress:
+                print(f"edmd: resuming {out.name} from t = {sim.report_time:g}",
+                      file=sys.stderr)
     if sim is None:
         sim = Simulation.random(N, L, H, scene["r"], scene["gravity"], scene["walls"],
                                 scene["tc"], seed=scene["seed"], profile=profile)

@@ -151,3 +151,34 @@ def test_start_from_hydro_profile(tmp_path):
 def test_non_whole_or_non_finite_scene_values(change, message):
     with pytest.raises(EDMDError, match=message):
         load_scene({**SCENE, **change})
+
+
+@pytest.mark.parametrize("damage", ["checkpoint", "part"])
+def test_a_damaged_checkpoint_or_trajectory_restarts_the_run(tmp_path, damage, capsys):
+    # a kill while a file is written, or a full disk, leaves it cut: the rerun says so and
+    # starts afresh, and ends with the same trajectory as an undisturbed run
+    ref = tmp_path / "ref.h5"
+    run_scene(SCENE, ref, progress=False)
+    out = tmp_path / "run.h5"
+    with pytest.raises(Exception, match="aborted after 2"):
+        run_scene(SCENE, out, progress=False, abort_after_checkpoints=2)
+    victim = tmp_path / ("run.ckpt.h5" if damage == "checkpoint" else "run.h5.part")
+    data = victim.read_bytes()
+    victim.write_bytes(data[: len(data) // 3])
+    run_scene(SCENE, out, progress=False)
+    assert "damaged" in capsys.readouterr().err
+    pa, va, ta = frames(ref)
+    pb, vb, tb = frames(out)
+    assert np.array_equal(ta, tb) and np.array_equal(pa, pb) and np.array_equal(va, vb)
+
+
+def test_a_checkpoint_of_another_scene_needs_force(tmp_path, capsys):
+    out = tmp_path / "run.h5"
+    with pytest.raises(Exception, match="aborted after 1"):
+        run_scene(SCENE, out, progress=False, abort_after_checkpoints=1)
+    changed = {**SCENE, "seed": 5}
+    with pytest.raises(EDMDError, match="different scene; rerun with --force"):
+        run_scene(changed, out, progress=False)
+    run_scene(changed, out, progress=False, force=True)  # what the pipeline does
+    assert "another scene" in capsys.readouterr().err
+    assert out.exists() and not (tmp_path / "run.ckpt.h5").exists()
