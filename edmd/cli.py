@@ -3,7 +3,9 @@
 JSON keys are public interface (README.md): ``run --json`` prints the run summary with
 ``pressure, temperature, number_density, collisions, collisions_per_second`` (pressure as force
 per unit length, temperature as MODEL.md defines it, both averaged over the second half of the
-run); ``bench --json`` prints ``collisions_per_second, events_per_second, N, f``.
+run); ``bench --json`` prints ``collisions_per_second, events_per_second, N, f,
+events_per_collision`` ({pair, wall, cell_crossing, stale, all}) and ``state`` (what was
+timed).
 """
 
 from __future__ import annotations
@@ -62,11 +64,19 @@ def bench(N=6480, f=0.5, L_over_H=1.25, r=0.95, walls="rough", tc=1e-4, warmup=2
     sim.run_collisions(collisions)
     dt = time.perf_counter() - t0
     st = sim.stats()
+    pc = max(st["pair_collisions"], 1.0)
     return {"collisions_per_second": st["pair_collisions"] / dt,
             "events_per_second": st["events"] / dt, "N": N, "f": f, "L_over_H": L_over_H,
             "r": r, "walls": walls, "collisions": int(st["pair_collisions"]),
             "seconds": dt, "stale_fraction": st["stale"] / st["events"],
-            "cell_crossing_fraction": st["cell_crossings"] / st["events"]}
+            "cell_crossing_fraction": st["cell_crossings"] / st["events"],
+            # events of each kind per pair collision (the core does not split cell crossings
+            # by direction, nor time by kind)
+            "events_per_collision": {"pair": 1.0, "wall": st["wall_collisions"] / pc,
+                                     "cell_crossing": st["cell_crossings"] / pc,
+                                     "stale": st["stale"] / pc,
+                                     "all": st["events"] / pc},
+            "state": f"lattice start, timed after t = {warmup:g}"}
 
 
 def cmd_bench(args) -> int:

@@ -106,6 +106,11 @@ def test_cli_bench_json(cli):
     d = json.loads(p.stdout)
     assert {"collisions_per_second", "events_per_second", "N", "f"} <= set(d)
     assert d["N"] == 500 and d["f"] == 0.4
+    ev = d["events_per_collision"]
+    assert set(ev) == {"pair", "wall", "cell_crossing", "stale", "all"} and "state" in d
+    # every event is one of the kinds (the pair events counted once per pair collision)
+    assert ev["all"] == pytest.approx(ev["pair"] + ev["wall"] + ev["cell_crossing"]
+                                      + ev["stale"], rel=0.01)
 
 
 def test_cli_bad_scene_file(cli, tmp_path):
