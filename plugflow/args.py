@@ -42,7 +42,7 @@ def density(text: str) -> float:
     """f, a density relative to close packing: in (0, 1)."""
     x = _number(text)
     if not 0 < x < 1:
-        raise argparse.ArgumentTypeError(f"{text} is outside (0, 1)")
+        raise argparse.ArgumentTypeError(f"density f = {text} is outside (0, 1)")
     return x
 
 
@@ -50,7 +50,7 @@ def restitution(text: str) -> float:
     """r, in (0, 1]."""
     x = _number(text)
     if not 0 < x <= 1:
-        raise argparse.ArgumentTypeError(f"{text} is outside (0, 1]")
+        raise argparse.ArgumentTypeError(f"restitution r = {text} is outside (0, 1]")
     return x
 
 

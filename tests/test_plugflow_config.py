@@ -205,7 +205,8 @@ def test_check_lays_an_override_over_config_yaml(cli, tmp_path):
     (("hydro", "solve", "--f", "0.5", "--R", "100", "--eps", "-1"), "--eps: -1 must be > 0"),
     (("lammps", "run", "scene.json", "--workdir", "w", "--ranks", "0"), "--ranks: 0"),
     (("lammps", "run", "scene.json", "--workdir", "w", "--threads", "0"), "--threads: 0"),
-    (("scene", "--r", "0.9", "--f", "1.5", "--N", "100", "--L-over-H", "1"), "--f: 1.5"),
+    (("scene", "--r", "0.9", "--f", "1.5", "--N", "100", "--L-over-H", "1"),
+     "--f: density f = 1.5 is outside (0, 1)"),
 ])
 def test_cli_flags_share_the_config_limits(cli, args, expect):
     p = cli(*args)

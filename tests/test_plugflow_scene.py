@@ -60,4 +60,4 @@ def test_cli_help_lists_subcommands(cli):
 def test_cli_bad_value_is_one_line_error(cli):
     p = cli("scene", "--r", 1.5, "--f", 0.5, "--N", 6480, "--L-over-H", 1.25)
     assert p.returncode == 2
-    assert "restitution r = 1.5" in p.stderr and "Traceback" not in p.stderr
+    assert "restitution r = 1.5 is outside (0, 1]" in p.stderr and "Traceback" not in p.stderr
