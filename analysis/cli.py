@@ -12,6 +12,8 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
+
 from plugflow.io import atomic_path, write_json
 from plugflow.scene import filled_width
 
@@ -243,6 +245,45 @@ def cmd_md_branches(args) -> int:
     return 0
 
 
+def cmd_order(args) -> int:
+    """psi_6 across the channel of each run, against elastic hard disks in equilibrium."""
+    from .order import boxes, channel_profile, plot
+    from .trajectory import open_trajectory
+
+    chans = []
+    for path in args.trajectory:
+        traj = open_trajectory(path)
+        from plugflow.steady import steady_start
+
+        mvx = np.array([v[:, 0].mean() for _, _, v in traj.frames()])
+        t0 = args.t_start if args.t_start is not None else steady_start(traj.times, mvx)[0]
+        c = channel_profile(traj, t0)
+        c["source"], c["r"] = str(path), traj.scene.get("r")
+        chans.append((f"r = {traj.scene.get('r')}", c))
+    box = boxes(args.box, N=args.box_N) if args.box else None
+    def clean(x):
+        if isinstance(x, np.ndarray):
+            return clean(x.tolist())
+        if isinstance(x, float) and not math.isfinite(x):
+            return None
+        if isinstance(x, dict):
+            return {k: clean(v) for k, v in x.items()}
+        if isinstance(x, list):
+            return [clean(v) for v in x]
+        return x
+
+    data = clean({"channels": [c for _, c in chans], "boxes": box})
+    write_json(args.out, data)
+    if args.plot:
+        plot(chans, box, args.plot)
+    if args.json:
+        json.dump({"plug_global_psi6": [[c["r"], c["plug_global_psi6"],
+                                         c["plug_global_psi6_err"]] for c in data["channels"]],
+                   "boxes": data["boxes"]}, sys.stdout, indent=2)
+        sys.stdout.write("\n")
+    return 0
+
+
 def cmd_plan(args) -> int:
     """Predicted CPU time and memory of a sweep, before any job runs (analysis/plan.py)."""
     from plugflow.config import REPO, load
@@ -467,6 +508,17 @@ def register_cli(sub) -> None:
     mb.add_argument("--plot", help="PNG")
     mb.add_argument("--json", action="store_true", help="print the borders")
     mb.set_defaults(func=cmd_md_branches)
+
+    od = sub.add_parser("order", help="bond-orientational order across the channel against "
+                                      "equilibrium hard disks")
+    od.add_argument("trajectory", nargs="+", help="EDMD trajectories (steady channels)")
+    od.add_argument("--t-start", dest="t_start", type=float, help="start of the averaging")
+    od.add_argument("--box", type=float, nargs="*", help="area fractions of elastic boxes")
+    od.add_argument("--box-N", dest="box_N", type=int, default=2000)
+    od.add_argument("--out", required=True, help="JSON")
+    od.add_argument("--plot", help="PNG")
+    od.add_argument("--json", action="store_true")
+    od.set_defaults(func=cmd_order)
 
     pl = sub.add_parser("plan", help="predicted CPU time and memory of a sweep, before it runs")
     pl.add_argument("config", help="config YAML (a preset is laid over config.yaml)")

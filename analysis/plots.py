@@ -44,21 +44,9 @@ def overlay(p, hyd, path, title=""):
 
 def psi6(pos, L, H, periodic_y=False, cutoff=1.35):
     """|psi_6| per disk from neighbours within ``cutoff`` (bond-orientational order)."""
-    box = [L, H + 10.0] if not periodic_y else [L, H]
-    pts = pos.copy()
-    pts[:, 1] += 0.5 * H + (5.0 if not periodic_y else 0.0)
-    tree = cKDTree(pts, boxsize=box)
-    pairs = tree.query_pairs(cutoff, output_type="ndarray")
-    d = pts[pairs[:, 1]] - pts[pairs[:, 0]]
-    d[:, 0] -= L * np.round(d[:, 0] / L)
-    z = np.exp(6j * np.arctan2(d[:, 1], d[:, 0]))
-    acc = np.zeros(len(pos), complex)
-    cnt = np.zeros(len(pos))
-    np.add.at(acc, pairs[:, 0], z)
-    np.add.at(acc, pairs[:, 1], z)  # the reversed bond has the same 6-fold phase
-    np.add.at(cnt, pairs[:, 0], 1)
-    np.add.at(cnt, pairs[:, 1], 1)
-    return np.abs(acc) / np.maximum(cnt, 1)
+    from .order import psi6_local
+
+    return np.abs(psi6_local(pos, L, H, periodic_y=periodic_y, cutoff=cutoff))
 
 
 def local_area_fraction(pos, L, H, radius=2.5):
