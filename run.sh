@@ -30,20 +30,9 @@ setup() {
 }
 
 unlock_if_stale() {
-    # A pipeline killed with kill -9 leaves Snakemake's lock behind. Remove it only when no
-    # Snakemake process works in this directory (two runs at once would corrupt each other).
-    [[ -d .snakemake/locks ]] && [[ -n "$(ls -A .snakemake/locks 2>/dev/null)" ]] || return 0
-    local pid here
-    here=$(pwd -P)
-    for pid in $(pgrep -f snakemake 2>/dev/null); do
-        [[ "$pid" == "$$" ]] && continue
-        if [[ "$(readlink "/proc/$pid/cwd" 2>/dev/null)" == "$here" ]]; then
-            echo "==> another Snakemake (pid $pid) is running here; not unlocking" >&2
-            return 0
-        fi
-    done
-    echo "==> removing the stale lock of an interrupted run" >&2
-    "$VENV/bin/snakemake" --unlock --cores 1 >/dev/null
+    # A pipeline killed with kill -9 leaves Snakemake's lock behind; plugflow unlock removes it
+    # only when no Snakemake process works in this folder (plugflow/recover.py).
+    "$VENV/bin/plugflow" unlock .
 }
 
 cmd=${1:-}

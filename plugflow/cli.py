@@ -54,6 +54,17 @@ def cmd_check(args) -> int:
     return 0
 
 
+def cmd_unlock(args) -> int:
+    from .recover import remove_stale_lock, snakemake_processes_in
+
+    if remove_stale_lock(args.directory):
+        print(f"{args.directory}: removed the stale lock of an interrupted run", file=sys.stderr)
+    elif pids := snakemake_processes_in(args.directory):
+        print(f"{args.directory}: Snakemake is running here (pid {pids[0]}); lock kept",
+              file=sys.stderr)
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="plugflow",
@@ -79,6 +90,11 @@ def build_parser() -> argparse.ArgumentParser:
                                   "--configfile (default: the workflow's config.yaml)")
     c.add_argument("--alone", action="store_true", help="check the file on its own")
     c.set_defaults(func=cmd_check)
+
+    u = sub.add_parser("unlock", help="remove Snakemake's stale lock after a crash (only when "
+                                      "no Snakemake runs in the folder)")
+    u.add_argument("directory", nargs="?", default=".", help="the workflow folder")
+    u.set_defaults(func=cmd_unlock)
 
     for register in _stage_registrars():
         register(sub)
