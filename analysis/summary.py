@@ -9,7 +9,7 @@ from pathlib import Path
 from plugflow.io import atomic_path
 
 COLUMNS = ["engine", "r", "f", "N", "L/H", "R", "steady", "hydro walls", "phases (hydro)",
-           "w hydro / d",
+           "w hydro / d", "sinuous wave (power / noise)",
            "w MD (nu >= 0.71) / d", "w MD (shear) / d", "n rms rel.", "u rms rel.",
            "T rms rel.", "Q MD", "Q hydro", "MD CPU s", "peak overlap / d", "profiles from",
            "note"]
@@ -25,6 +25,15 @@ def _fmt(x, nd=3):
     return str(x)
 
 
+def _wave(md: dict) -> str:
+    """The frame-by-frame sinuous-mode test of the run (analysis/waves.py)."""
+    w = (md.get("waves") or {}).get("sinuous")
+    if not w:
+        return "-"
+    return (f"{w['power_ratio']:.3g} (k = {w['k']}, amplitude {w['amplitude']:.2g} d)"
+            if w["detected"] else f"{w['power_ratio']:.3g} (none)")
+
+
 def summary_table(paths, out) -> list:
     rows = []
     for p in paths:
@@ -35,7 +44,7 @@ def summary_table(paths, out) -> list:
         rows.append([
             d["engine"], sc["r"], sc["f"], sc["N"], sc["L_over_H"], sc["hydro"]["R"],
             md["steady_state_reached"], cmp_.get("boundary"), cmp_.get("phases_hydro"),
-            cmp_.get("plug_width_hydro"),
+            cmp_.get("plug_width_hydro"), _wave(md),
             f"{pw['area_fraction']:.3g} ± {pw['area_fraction_err']:.2g}",
             f"{pw['shear']:.3g} ± {pw['shear_err']:.2g}", cmp_.get("n_rms_relative"),
             cmp_.get("u_rms_relative"), cmp_.get("T_rms_relative"), cmp_.get("flow_rate_md"),
