@@ -7,7 +7,9 @@ the scene's wall conditions): per unit time
     Gamma = (L/2) int n(y) omega(y) dy,   omega = 2 sqrt(pi) n d chi(n) sqrt(T / m),
 
 the Enskog collision frequency of 2D hard disks (checked against elastic EDMD boxes within
-0.5-2.5 % at area fractions 0.1-0.65), times ``edmd.t_end``. The rate, collisions per CPU
+0.5-2.5 % at area fractions 0.1-0.65), with chi `enskog`'s, and above the freezing area
+fraction 0.70 the smaller of it and the hard-disk crystal's free-volume value
+(:func:`_chi_solid`), times ``edmd.t_end``. The rate, collisions per CPU
 second, is :data:`EDMD_RATE`: the engine's equal-state channel benchmark (benchmarks/README.md)
 at each N, times 0.9, the ratio of a steady channel's production rate to that benchmark
 (1.19-1.26 M/s against 1.38 M/s at N = 6480, measured on the Fig. 3 and Fig. 1 runs).
@@ -29,7 +31,7 @@ import math
 
 import numpy as np
 
-from plugflow.scene import N_MAX
+from plugflow.scene import N_MAX, NU_MAX
 
 #: EDMD pair collisions per CPU second against N (log-linear between the points)
 EDMD_RATE = ((1_000, 1.23e6), (6_480, 1.24e6), (30_000, 0.81e6), (100_000, 0.81e6),
@@ -47,12 +49,27 @@ def edmd_rate(N: int) -> float:
     return float(np.interp(math.log(N), lx, [r for _, r in EDMD_RATE]))
 
 
+def _chi_solid(rel):
+    """Contact value of the hard-disk crystal from its free-volume equation of state,
+    Z = 2 / (1 - n/n_max) (Salsburg and Wood, J. Chem. Phys. 37, 798, 1962), Z = 1 + 2 nu chi.
+
+    Enskog's extrapolation above area fraction 0.70 overestimates the crystal's collision rate
+    (by 1.6 at 0.88, the Fig. 1 plug; the periodic boxes measure Z 24 % below it at 0.72-0.75),
+    so above area fraction 0.70 the cost model takes the smaller of the two.
+    """
+    nu = NU_MAX * np.asarray(rel)
+    return (2.0 / (1.0 - np.asarray(rel)) - 1.0) / (2.0 * nu)
+
+
 def collision_rate(hyd: dict, L: float) -> float:
     """Pair collisions per unit time of the steady state ``hyd`` (MD units, load_hydro)."""
     from hydro.closures import get
 
     n, T = np.asarray(hyd["n"]), np.maximum(np.asarray(hyd["T"]), 0.0)
-    chi = get("enskog").chi(np.minimum(n / N_MAX, 0.999))
+    rel = np.minimum(n / N_MAX, 0.999)
+    chi = get("enskog").chi(rel)
+    # above the freezing area fraction 0.70 the crystal's free-volume value where it is lower
+    chi = np.where(NU_MAX * rel > 0.70, np.minimum(chi, _chi_solid(rel)), chi)
     omega = 2.0 * math.sqrt(math.pi) * n * chi * np.sqrt(T)
     return 0.5 * L * float(np.trapezoid(n * omega, hyd["y"]))
 
