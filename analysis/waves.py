@@ -19,8 +19,9 @@ no hydrodynamic wave of the channel reaches); a wave is detected where that rati
 
 For the detected mode, the phase of A_k(t) drifts at the wave's angular frequency; the phase
 velocity is its slope over k (unwrapped phases, least squares), reported only where the frames
-resolve it (phase steps steady and well below pi: a structure carried by the flow at u moves
-u dt between frames, which aliases when that is a good part of a wavelength).
+resolve it (phase steps steady and below pi/4, an eighth of a wavelength per frame: a
+structure carried by the flow at u moves u dt between frames, and speeds that differ by
+n L / (k dt) give the same phase steps).
 
 What a detection means: the noise floor is that of independent disks. A sheared granular fluid
 also has long-wave fluctuations of its own, stronger than white noise, and a dense core carried
@@ -87,7 +88,8 @@ def _analyse(A, times, L: float, threshold: float) -> dict:
         # the speed only where the frames resolve the phase: steady increments well under pi
         # per frame (a structure carried by a fast flow between sparse frames aliases)
         step = np.angle(A[1:, k - 1] / A[:-1, k - 1])
-        out["speed_resolved"] = bool(np.std(step) < 0.5 and abs(np.mean(step)) < 0.5 * math.pi)
+        # an eighth of a wavelength per frame at most: beyond, c and c + n L / (k dt) alias
+        out["speed_resolved"] = bool(np.std(step) < 0.3 and abs(np.mean(step)) < 0.25 * math.pi)
         if out["speed_resolved"]:
             phase = np.unwrap(np.angle(A[:, k - 1]))
             omega = float(np.polyfit(times, phase, 1)[0])
