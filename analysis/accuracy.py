@@ -12,11 +12,10 @@ from __future__ import annotations
 
 import json
 import math
-from pathlib import Path
 
 import numpy as np
 
-from plugflow.io import atomic_path
+from plugflow.io import atomic_path, read_json
 
 from .coarse import Profiles, plug_widths
 from .io import read_profiles
@@ -145,5 +144,5 @@ def write_report(rows, out_json, out_png, out_md) -> None:
 
 def load_runs(spec_path) -> tuple[list[dict], str, float]:
     """The run list written by the pipeline: JSON with ``reference``, ``H_fill``, ``runs``."""
-    spec = json.loads(Path(spec_path).read_text())
+    spec = read_json(spec_path)
     return spec["runs"], spec["reference"], float(spec["H_fill"])

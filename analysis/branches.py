@@ -12,12 +12,12 @@ the scenes around it, reaches 0.71; its error from the centre values' statistica
 
 from __future__ import annotations
 
-import json
 import math
 from pathlib import Path
 
 import numpy as np
 
+from plugflow.io import read_json
 from plugflow.scene import NU_ETA
 
 
@@ -25,7 +25,7 @@ def load_points(paths, start: str = "random") -> list[dict]:
     """MD points (R, w over the filled width with errors, centre area fraction) per file."""
     pts = []
     for p in paths:
-        d = json.loads(Path(p).read_text())
+        d = read_json(p, "comparison", needs=("scene", "md"))
         sc, md, c = d["scene"], d["md"], d.get("comparison") or {}
         hp = sc["hydro"]
         pw = md["plug_width"]

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from plugflow.io import atomic_path, write_json
+from plugflow.io import atomic_path, read_json, write_json
 from plugflow.scene import filled_width
 
 #: chi^2 per cell of the density's variation along x, against its noise, above which a scene
@@ -87,10 +87,7 @@ def cmd_profiles(args) -> int:
     t0 = time.process_time()
     scene = None
     if args.scene:
-        try:
-            scene = json.loads(Path(args.scene).read_text())
-        except (OSError, json.JSONDecodeError) as exc:
-            raise ValueError(f"{args.scene}: not a readable scene JSON file ({exc})") from None
+        scene = read_json(args.scene, "scene", needs=("N", "L", "H", "walls"))
     traj = open_trajectory(args.trajectory, scene=scene)
     if args.kernel_width is not None:
         grid = Grid(traj.H, kernel_width=args.kernel_width)
@@ -145,11 +142,11 @@ def cmd_compare(args) -> int:
 
     p, attrs = read_profiles(args.profiles)
     info = json.loads(attrs["summary"])
-    scene = json.loads(Path(args.scene).read_text())
+    scene = read_json(args.scene, "scene", needs=("hydro", "walls", "L", "N", "r", "f", "L_over_H"))
     Hh = scene["hydro"]["H"]
     hyd = load_hydro(args.hydro, Hh) if args.hydro else None
     if args.run_summary:
-        run = json.loads(Path(args.run_summary).read_text())
+        run = read_json(args.run_summary, "run summary")
         info["md_cpu_seconds"] = run.get("cpu_seconds")
         info["min_gap"] = run.get("min_gap")
         info["max_overlap_over_d"] = run.get("max_overlap_over_d")
@@ -202,8 +199,8 @@ def cmd_figures(args) -> int:
     """MD scenes in the phase diagram, and MD plug widths on the hydro branch w(R)."""
     from .plots import md_in_phase_diagram, md_on_branch
 
-    runs = [json.loads(Path(p).read_text()) for p in args.compare]
-    border = json.loads(Path(args.border).read_text())
+    runs = [read_json(p, "comparison", needs=("scene", "md")) for p in args.compare]
+    border = read_json(args.border)
     scenes = []
     for d in runs:
         pw = d["md"]["plug_width"]
@@ -216,7 +213,7 @@ def cmd_figures(args) -> int:
                                       for x in border["R_c"]], scenes, args.phase_plot,
                         closure=border.get("closure", ""))
     for bpath in args.branch or []:
-        b = json.loads(Path(bpath).read_text())
+        b = read_json(bpath)
         near = [s for s in scenes if abs(s["f"] - b["f"]) <= args.f_tolerance]
         out = Path(args.branch_plot_dir) / f"{Path(bpath).stem}_with_md.png"
         md_on_branch(b, b["R_c"] or 0.0, near, out,
@@ -321,18 +318,18 @@ def cmd_accuracy(args) -> int:
     runs = []
     for knob, value, default, prof, costfile in args.run:
         if costfile.endswith(".json"):
-            cost = json.loads(Path(costfile).read_text())["cpu_seconds"]
+            cost = read_json(costfile)["cpu_seconds"]
         else:
             with h5py.File(costfile, "r") as h5:
                 cost = json.loads(h5.attrs["summary"])["cpu_seconds"]
         runs.append({"knob": knob, "value": float(value), "default": default == "1",
                      "profiles": prof, "cost": float(cost)})
-    H_fill = json.loads(Path(args.scene).read_text())["hydro"]["H"]
+    H_fill = read_json(args.scene)["hydro"]["H"]
     rows = collect(runs, args.reference, H_fill)
     for path in args.hydro_rows or []:
         # solver knobs, measured against a tight-tolerance solve (plugflow hydro accuracy)
         rows += [{k: (math.nan if v is None else v) for k, v in r.items()}
-                 for r in json.loads(Path(path).read_text())["rows"]]
+                 for r in read_json(path)["rows"]]
     write_report(rows, args.out_json, args.out_png, args.out_md)
     print(recommendations(rows))
     return 0
@@ -343,7 +340,7 @@ def _read_box(path):
     if path is None:
         return None
     try:
-        box = json.loads(Path(path).read_text())
+        box = read_json(path)
     except (OSError, json.JSONDecodeError) as exc:
         raise ValueError(f"{path}: not a readable box-measurement JSON file ({exc})") from None
     missing = [k for k in ("area_fraction", "n", "Z", "G", "G_err", "r") if k not in box]
@@ -389,7 +386,7 @@ def cmd_closure_fit(args) -> int:
         return 1
     cf.write(data, args.out)
     dev = cf.deviations(data, channel, box, args.out)
-    compares = [json.loads(Path(p).read_text()) for p in args.compare or []]
+    compares = [read_json(p) for p in args.compare or []]
     print(f"plug widths of {len(compares)} MD scene(s) with enskog, gzb, fitted ...",
           file=sys.stderr, flush=True)
     rows = cf.plug_widths(compares, args.out)

@@ -30,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-from plugflow.io import atomic_path
+from plugflow.io import atomic_path, read_json
 from plugflow.scene import N_ETA, NU_MAX
 
 from .closures import FUNCTIONS, draw_closure, finish_panel
@@ -290,7 +290,7 @@ def load_measurements(paths) -> list[dict]:
         p = Path(p)
         if not p.is_file():
             raise ValueError(f"closure measurement {p} does not exist")
-        out.append(json.loads(p.read_text()))
+        out.append(read_json(p, "closure measurement", needs=("n", "r")))
     return out
 
 

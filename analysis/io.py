@@ -33,9 +33,17 @@ def write_profiles(path, p: Profiles, provenance: dict, extra: dict | None = Non
 
 
 def read_profiles(path) -> tuple[Profiles, dict]:
-    with h5py.File(path, "r") as h5:
-        a = dict(h5.attrs)
-        p = Profiles(*(h5[k][()] for k in ("y", "n", "u", "T", "n_err", "u_err", "T_err")),
-                     grid=str(a["coarse_graining"]), t_window=tuple(a["averaging_window"]),
-                     steady=bool(a["steady_state_reached"]), frames=int(a["frames"]))
+    """A profiles file of ``plugflow profiles``; a missing, truncated or foreign file is an
+    :class:`plugflow.io.InputError` naming it."""
+    from plugflow.io import InputError
+
+    try:
+        with h5py.File(path, "r") as h5:
+            a = dict(h5.attrs)
+            p = Profiles(*(h5[k][()] for k in ("y", "n", "u", "T", "n_err", "u_err", "T_err")),
+                         grid=str(a["coarse_graining"]), t_window=tuple(a["averaging_window"]),
+                         steady=bool(a["steady_state_reached"]), frames=int(a["frames"]))
+    except (OSError, KeyError) as exc:
+        raise InputError(f"{path} is not a complete profiles file (plugflow profiles --out): "
+                         f"{exc}") from None
     return p, a

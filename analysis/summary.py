@@ -3,10 +3,8 @@
 from __future__ import annotations
 
 import html
-import json
-from pathlib import Path
 
-from plugflow.io import atomic_path
+from plugflow.io import atomic_path, read_json
 
 COLUMNS = ["engine", "r", "f", "N", "L/H", "R", "steady", "hydro walls", "phases (hydro)",
            "w hydro / d", "sinuous wave (power / noise)",
@@ -37,7 +35,7 @@ def _wave(md: dict) -> str:
 def summary_table(paths, out) -> list:
     rows = []
     for p in paths:
-        d = json.loads(Path(p).read_text())
+        d = read_json(p, "comparison", needs=("scene", "md", "engine"))
         sc, md, cmp_ = d["scene"], d["md"], d.get("comparison") or {}
         pw = md["plug_width"]
         cost = md.get("md_cpu_seconds")
@@ -89,7 +87,7 @@ def comparison_blocks(paths) -> list:
     head = ["", "u0", "Q", "T wall", "P", "w / d", "u rms rel.", "T rms rel."]
     blocks = []
     for p in paths:
-        d = json.loads(Path(p).read_text())
+        d = read_json(p, "comparison", needs=("scene", "md", "engine"))
         sc, md, c = d["scene"], d["md"], d.get("comparison")
         if not c:
             continue

@@ -48,7 +48,12 @@ def load_scene(source) -> dict:
         if not path.is_file():
             raise EDMDError(f"scene file {path} does not exist")
         with open(path) as fh:
-            scene = yaml.safe_load(fh)
+            try:
+                scene = yaml.safe_load(fh)
+            except yaml.YAMLError as exc:
+                mark = getattr(exc, "problem_mark", None)
+                where = f" at line {mark.line + 1}" if mark else ""
+                raise EDMDError(f"scene file {path} is not valid YAML{where}") from None
     else:
         scene = dict(source)
     if not isinstance(scene, dict):

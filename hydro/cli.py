@@ -12,7 +12,7 @@ import math
 import sys
 
 from plugflow import args as A
-from plugflow.io import write_json
+from plugflow.io import read_json, write_json
 
 from .closures import available
 from .solver import DEFAULT_TOL
@@ -136,8 +136,8 @@ def cmd_scene(args) -> int:
     from .plots import profiles
     from .walls import WallError, for_scene
 
-    with open(args.scene) as fh:
-        scene = json.load(fh)
+    scene = read_json(args.scene, "scene", needs=("hydro", "walls", "L", "N", "r", "f",
+                                                  "L_over_H"))
     hp = scene["hydro"]
     try:
         wall = for_scene(scene["walls"], args.boundary, hp["eps"], scene.get("L"))
@@ -186,8 +186,7 @@ def cmd_accuracy(args) -> int:
     """Solver knobs (tolerance, mesh cap) of one scene against a tight-tolerance reference."""
     from .accuracy import MAX_NODES, TOLS, study
 
-    with open(args.scene) as fh:
-        hp = json.load(fh)["hydro"]
+    hp = read_json(args.scene, "scene", needs=("hydro",))["hydro"]
     rows = study(hp["R"], hp["f"], args.closure, args.gap, tols=args.tols or TOLS,
                  max_nodes=args.max_nodes or MAX_NODES, default_tol=args.tol,
                  ref_tol=args.ref_tol, progress=lambda m: print(m, file=sys.stderr, flush=True))

@@ -93,7 +93,18 @@ def write_solutions(path, solutions, eps: float | None = None, branch=None, meta
 def load_hydro(path, H_hydro: float, g: float = 1.0):
     """The stable state with the widest plug from ``path``, in MD units (d, 1/d^2, sqrt(g d),
     g d; y from the centre), scaled with the filled width ``H_hydro``; None if none converged.
+    A missing, truncated or foreign file is an :class:`plugflow.io.InputError` naming it.
     """
+    from plugflow.io import InputError
+
+    try:
+        return _load_hydro(path, H_hydro, g)
+    except (OSError, KeyError) as exc:
+        raise InputError(f"{path} is not a complete hydro file (plugflow hydro scene --out): "
+                         f"{exc}") from None
+
+
+def _load_hydro(path, H_hydro: float, g: float = 1.0):
     n_max = 2 / math.sqrt(3)
     with h5py.File(path, "r") as h5:
         best = None

@@ -13,6 +13,7 @@ from pathlib import Path
 import yaml
 
 from plugflow import args as A
+from plugflow.io import read_json
 
 
 def _settings(args):
@@ -38,8 +39,15 @@ def _settings(args):
 def _scene(args):
     from plugflow.scene import Scene
 
-    with open(args.scene) as fh:
-        sc = json.load(fh) if args.scene.endswith(".json") else yaml.safe_load(fh)
+    if args.scene.endswith(".json"):
+        sc = read_json(args.scene, "scene", needs=("r", "f", "N", "L_over_H"))
+    else:
+        with open(args.scene) as fh:
+            sc = yaml.safe_load(fh)
+        missing = [k for k in ("r", "f", "N", "L_over_H") if not isinstance(sc, dict)
+                   or k not in sc]
+        if missing:
+            raise ValueError(f"{args.scene} is not a scene file (it lacks {', '.join(missing)})")
     walls = "flat" if getattr(args, "walls", None) == "flat" else "rough"
     return Scene(r=sc["r"], f=sc["f"], N=sc["N"], L_over_H=sc["L_over_H"], walls=walls)
 

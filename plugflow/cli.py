@@ -122,6 +122,13 @@ def main(argv=None) -> int:
     except (SceneError, ConfigError, FileNotFoundError, ValueError, RuntimeError) as exc:
         print(f"plugflow {args.command}: error: {exc}", file=sys.stderr)
         return 2
+    except KeyError as exc:  # an input file without a key the command needs
+        print(f"plugflow {args.command}: error: an input file lacks the key {exc}",
+              file=sys.stderr)
+        return 2
+    except OSError as exc:  # e.g. an HDF5 file that is truncated or not HDF5
+        print(f"plugflow {args.command}: error: {exc}", file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":

@@ -32,3 +32,28 @@ def atomic_path(path: str | os.PathLike):
 def write_json(path, data) -> None:
     with atomic_path(path) as tmp:
         tmp.write_text(json.dumps(data, indent=2, sort_keys=True, default=float) + "\n")
+
+
+class InputError(ValueError):
+    """An input file that is missing, truncated, corrupt or of the wrong kind."""
+
+
+def read_json(path, kind: str = "JSON", needs=()) -> dict:
+    """A JSON file as a dict; one-sentence errors that name the file (missing, not JSON, not
+    a mapping, or lacking one of ``needs``)."""
+    path = Path(path)
+    try:
+        data = json.loads(path.read_text())
+    except FileNotFoundError:
+        raise InputError(f"{path} does not exist") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InputError(f"{path} cannot be read: {exc}") from None
+    except json.JSONDecodeError as exc:
+        raise InputError(f"{path} is not valid JSON (line {exc.lineno}, column {exc.colno}: "
+                         f"{exc.msg})") from None
+    if not isinstance(data, dict):
+        raise InputError(f"{path} is not a {kind} file (not a JSON object)")
+    missing = [k for k in needs if k not in data]
+    if missing:
+        raise InputError(f"{path} is not a {kind} file (it lacks {', '.join(missing)})")
+    return data
