@@ -82,3 +82,21 @@ def test_markdown_table(compared, cli, tmp_path):
     text = (tmp_path / "s.md").read_text()
     assert "| MD ± stat. |" in text and "hydro (enskog, kinetic) ± sys." in text
     assert "hydro (gzb, no-slip)" in text
+
+
+def test_md_branches_command(compared, cli, tmp_path):
+    # one scene: its point on every branch of the hydro's w(R) at its own f and eps; no
+    # border from a single scene
+    d, out = compared
+    p = cli("md-branches", d / "cmp.json", "--out", tmp_path / "b.json", "--plot",
+            tmp_path / "b.png", "--json")
+    assert p.returncode == 0, p.stderr
+    data = json.loads((tmp_path / "b.json").read_text())
+    assert set(data["branches"]) == {"enskog_no-slip", "enskog_kinetic", "gzb_no-slip",
+                                     "gzb_kinetic"}
+    assert data["md_border"] is None and len(data["md"]) == 1
+    assert data["eps"] == pytest.approx(out["scene"]["hydro"]["eps"])
+    # the kinetic walls lower the border at this eps, as at the Fig. 3 eps (335 against 366)
+    b = data["branches"]
+    assert b["enskog_kinetic"]["R_c"] < b["enskog_no-slip"]["R_c"]
+    assert (tmp_path / "b.png").stat().st_size > 1000
