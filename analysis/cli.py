@@ -258,18 +258,9 @@ def cmd_order(args) -> int:
         c["source"], c["r"] = str(path), traj.scene.get("r")
         chans.append((f"r = {traj.scene.get('r')}", c))
     box = boxes(args.box, N=args.box_N) if args.box else None
-    def clean(x):
-        if isinstance(x, np.ndarray):
-            return clean(x.tolist())
-        if isinstance(x, float) and not math.isfinite(x):
-            return None
-        if isinstance(x, dict):
-            return {k: clean(v) for k, v in x.items()}
-        if isinstance(x, list):
-            return [clean(v) for v in x]
-        return x
+    from plugflow.io import json_clean
 
-    data = clean({"channels": [c for _, c in chans], "boxes": box})
+    data = json_clean({"channels": [c for _, c in chans], "boxes": box})
     write_json(args.out, data)
     if args.plot:
         plot(chans, box, args.plot)

@@ -8,11 +8,10 @@ JSON keys are public interface (README.md): ``solve`` prints ``{"solutions": [..
 from __future__ import annotations
 
 import json
-import math
 import sys
 
 from plugflow import args as A
-from plugflow.io import read_json, write_json
+from plugflow.io import json_clean, read_json, write_json
 
 from .closures import available
 from .solver import DEFAULT_TOL
@@ -36,15 +35,7 @@ def _print(data):
     sys.stdout.write("\n")
 
 
-def _clean(x):
-    """JSON has no NaN: report a missing number as null."""
-    if isinstance(x, float) and not math.isfinite(x):
-        return None
-    if isinstance(x, dict):
-        return {k: _clean(v) for k, v in x.items()}
-    if isinstance(x, list):
-        return [_clean(v) for v in x]
-    return x
+_clean = json_clean  # JSON has no NaN: a missing number is reported as null
 
 
 def _wall(args):

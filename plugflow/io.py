@@ -57,3 +57,23 @@ def read_json(path, kind: str = "JSON", needs=()) -> dict:
     if missing:
         raise InputError(f"{path} is not a {kind} file (it lacks {', '.join(missing)})")
     return data
+
+
+def json_clean(x):
+    """A structure made JSON-ready: numpy arrays and scalars as Python values, NaN and
+    infinities as null (JSON has no NaN; a missing number is reported as null)."""
+    import math
+
+    import numpy as np
+
+    if isinstance(x, np.ndarray):
+        return json_clean(x.tolist())
+    if isinstance(x, np.generic):
+        x = x.item()
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    if isinstance(x, dict):
+        return {k: json_clean(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [json_clean(v) for v in x]
+    return x
