@@ -1,4 +1,4 @@
-"""Extreme scenes (issue list of the speed-accuracy study): each ends in a result or a clear,
+"""Extreme scenes (the speed-accuracy study's list): each ends in a result or a clear,
 specific error; none hangs or produces NaN silently. What happens is written beside each."""
 
 import math

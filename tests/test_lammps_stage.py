@@ -14,7 +14,7 @@ from plugflow.scene import Scene
 @pytest.mark.parametrize("wall", ["rough", "flat"])
 def test_restitution_within_half_percent(r, wall):
     # dt = t_c/200: the integration error of the restitution is << 0.1 %; the spring-dashpot
-    # formula of MODEL.md is exact for a linear contact, so 0.5 % is the bound
+    # formula of MODEL.md is exact for a linear contact, so 0.5 % is the bound asked of the inputs
     m = measure_restitution(r, 1e4, wall)
     assert m["measured_pair"] == pytest.approx(r, rel=0.005)
     assert m["measured_wall"] == pytest.approx(r, rel=0.005)
