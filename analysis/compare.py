@@ -70,9 +70,9 @@ def compare(p: Profiles, hyd: dict, H_hydro: float, plug: dict,
     out["T_center_md_err"] = float(np.interp(0.0, p.y, p.T_err))
     # the MD's temperature in the slab next to each wall (its own width convention does not
     # matter here: the first slab holding disks)
-    held = np.flatnonzero(p.n > 0.05 * np.max(p.n))
-    out["T_wall_md"] = float(0.5 * (p.T[held[0]] + p.T[held[-1]]))
-    out["T_wall_md_err"] = float(0.5 * np.hypot(p.T_err[held[0]], p.T_err[held[-1]]))
+    lo, hi = first_layers(p)
+    out["T_wall_md"] = float(0.5 * (p.T[lo] + p.T[hi]))
+    out["T_wall_md_err"] = float(0.5 * np.hypot(p.T_err[lo], p.T_err[hi]))
     per = {}
     for name, hc in (hyd.get("conventions") or {}).items():
         if hc is not None:
@@ -85,6 +85,13 @@ def compare(p: Profiles, hyd: dict, H_hydro: float, plug: dict,
         k: (0.5 * (max(v[k] for v in per.values()) - min(v[k] for v in per.values()))
             if len(per) >= 2 else None) for k in SYSTEMATIC_KEYS}
     return out
+
+
+def first_layers(p: Profiles) -> tuple[int, int]:
+    """Slab indices of the first layer of disks at each wall: the outermost slabs holding over
+    5 % of the peak density."""
+    held = np.flatnonzero(p.n > 0.05 * np.max(p.n))
+    return int(held[0]), int(held[-1])
 
 
 def gibbs_wall_position(p: Profiles, H: float, fit=(3.0, 8.0)) -> float:
@@ -127,8 +134,7 @@ def wall_conditions(p: Profiles, scene: dict, wall_normal_stress: float, g: floa
         return None
     law = kinetic(scene["hydro"]["eps"], rough_wall_spacing(scene["L"]))
     S = g * scene["N"] / (2.0 * scene["L"])
-    held = np.flatnonzero(p.n > 0.05 * np.max(p.n))
-    lo, hi = held[0], held[-1]
+    lo, hi = first_layers(p)
     u_s = 0.5 * (p.u[lo] + p.u[hi])
     T_s = 0.5 * (p.T[lo] + p.T[hi])
     s = u_s / np.sqrt(T_s)

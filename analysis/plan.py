@@ -77,16 +77,15 @@ def collision_rate(hyd: dict, L: float) -> float:
 def _state(scene, closure: str, boundary: str, tol: float):
     """The compared hydro state of a scene, in MD units (None if none converged)."""
     from hydro.branch import solve
+    from hydro.io import compared_state
     from hydro.walls import for_scene
 
     hp = scene.hydro()
     wall = for_scene(scene.walls if scene.walls != "flat" else "bounce-back", boundary,
                      hp["eps"], scene.L)
-    sols = [s for s in solve(hp["R"], hp["f"], closure, 0.0, tol, wall=wall)
-            if s.converged and s.stable is not False]
-    if not sols:
+    s = compared_state(solve(hp["R"], hp["f"], closure, 0.0, tol, wall=wall))
+    if s is None:
         return None
-    s = max(sols, key=lambda x: x.plug_width)
     Hh = hp["H"]
     return {"y": s.y * Hh, "n": s.n * N_MAX, "T": s.T(hp["eps"]) * Hh}
 

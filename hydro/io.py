@@ -35,8 +35,9 @@ def _attrs(obj, d: dict):
         obj.attrs[k] = v
 
 
-def _stable_widest(solutions):
-    """The state the MD is compared with: the stable converged state with the widest plug."""
+def compared_state(solutions):
+    """The state the MD is compared with: the stable converged state with the widest plug
+    (None if none); :func:`load_hydro` picks the same one from a file."""
     ok = [s for s in solutions if s.converged and s.stable is not False]
     return max(ok, key=lambda s: s.plug_width) if ok else None
 
@@ -70,7 +71,7 @@ def write_solutions(path, solutions, eps: float | None = None, branch=None, meta
         groups = [("conventions", k, v) for k, v in (conventions or {}).items()]
         groups += [("variants", k, v) for k, v in (variants or {}).items()]
         for top, name, (hc, sols) in groups:
-            best = _stable_widest(sols)
+            best = compared_state(sols)
             g = h5.create_group(f"{top}/{name}")
             _attrs(g, {k: hc[k] for k in ("H", "f", "R", "eps")})
             g.attrs["status"] = "converged" if best is not None else "failed"
