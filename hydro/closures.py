@@ -57,6 +57,16 @@ class Closure:
     def G(self, n):
         raise NotImplementedError
 
+    def F_zeta(self, n):
+        """Bulk viscosity over eta0 (only the time-dependent equations need it).
+
+        The default is the 2D Enskog form (16/pi) nu^2 chi (Garzo and Dufty, PRE 59, 5895,
+        1999, elastic limit; half of it is the (8/pi) nu^2 chi term of Enskog's F_eta) with
+        the contact value chi of the ``enskog`` closure; a closure may override it.
+        """
+        nu = NU_MAX * np.asarray(n, dtype=float)
+        return (16.0 / math.pi) * nu**2 * _ENSKOG_CHI(n)
+
     # -- derived, shared by every closure ---------------------------------------------------
     def D(self, n):
         """Viscosity-divergence factor (1 - n)/(1 - n/n_eta)."""
@@ -283,3 +293,4 @@ def available() -> list[str]:
 
 register(Enskog())
 register(GZB())
+_ENSKOG_CHI = _REGISTRY["enskog"].chi

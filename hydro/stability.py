@@ -1,0 +1,498 @@
+r"""Linear stability of the x-independent steady states (MODEL.md section 2b).
+
+The time-dependent granular Navier-Stokes equations of MODEL.md (mass, both momentum
+components, energy; the closures of the steady problem plus the bulk viscosity
+:meth:`hydro.closures.Closure.F_zeta`) are linearised about a steady state (n0, u0, T0)(y) of
+the hydro stage. Perturbations go as exp(i k x + s t); in y they are discretised by Chebyshev
+collocation on the Gauss-Lobatto points of [-1/2, 1/2]. The result is the generalised
+eigenvalue problem
+
+    A(k) q = s B q,      q = (n1, u1, v1, T1) at the collocation points,
+
+solved densely (``scipy.linalg.eig``); B is singular in the rows that hold the wall conditions,
+which give infinite eigenvalues that are dropped.
+
+**Units.** Lengths in H, time in sqrt(H/g), so s is in units of sqrt(g/H) and k in 1/H; u in
+sqrt(gH), T in gH, n in n_max, pressure in n_max g H. Unlike the steady problem, the
+time-dependent one does not lose eps: inertia and pressure are O(1) while viscosity, heat
+conduction and gravity are O(eps) in the eps-free variables, so a state is fixed by (R, f, eps).
+
+**Symmetry.** For a state symmetric about y = 0 the operator commutes with the reflection
+y -> -y (v1 -> -v1): each mode is either *varicose* (n1, u1, T1 even, v1 odd: the two fluid
+layers breathe in phase) or *sinuous* (n1, u1, T1 odd, v1 even: the centre line moves
+sideways, the S-shape of the seed's Fig. 4). The two classes are solved as two separate
+problems on the reflection's eigenspaces, so they separate exactly.
+
+**Which eigenvalues are trusted.** Collocation of the compressible equations has spurious
+modes: the density has no wall condition, so a density (and pressure) perturbation that is the
+highest Chebyshev polynomial T_N, the saw-tooth of the grid, satisfies the discrete momentum
+equations at every interior point (the classic spurious pressure mode of equal-order
+collocation); it is neutral at k = 0. A mode is ``resolved`` when (i) its eigenfunction's
+Chebyshev coefficients have decayed, the last three below ``TAIL`` of the largest (each field
+measured in the base state's own scale), and (ii) the same eigenvalue (relative difference below
+``RESOLVED``) is found at 3/2 of the resolution. Unresolved modes are reported as such, never as
+the leading mode.
+
+**What is absent.** Plug (two-phase) states: their linearisation needs the perturbed, curved
+fluid-solid interface and the solid's equations (MODEL.md section 2b); :func:`base_state`
+refuses them with that reason. States at the phase border (n = n_eta at the centre, where the
+viscosity diverges) are refused too.
+
+Example
+-------
+>>> from hydro.solver import one_phase
+>>> sol = one_phase(50.0, 0.3, tol=1e-8)
+>>> res = modes(base_state(sol, eps=0.005), k=2.0, count=2)
+>>> [m["symmetry"] for m in res], all(m["growth_rate"] < 0 for m in res)  # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+
+from plugflow.scene import N_ETA
+
+from .closures import Closure, get
+from .walls import NO_SLIP, Wall
+
+#: Chebyshev points (N + 1 with N = POINTS) of the default resolution; the convergence study in
+#: docs/stability.md shows the leading eigenvalues fixed to 6 digits there on the default scenes.
+POINTS = 64
+#: Relative agreement of an eigenvalue between the two resolutions for it to count as resolved.
+RESOLVED = 1e-4
+#: Largest relative size of an eigenfunction's last three Chebyshev coefficients (resolved).
+TAIL = 1e-3
+#: Largest |s| kept (the singular rows of B give |s| -> infinity).
+S_MAX = 1e10
+
+
+class StabilityError(ValueError):
+    """A state whose linear stability this module cannot compute (with the reason)."""
+
+
+def chebyshev(N: int):
+    """Gauss-Lobatto points on [-1/2, 1/2] (ascending, exactly antisymmetric) and d/dy there.
+
+    The points are sin(pi (2 j - N) / (2 N)) / 2, which is cos(pi (N - j) / N) / 2 written so
+    that y_j = -y_{N-j} holds in floating point (the reflection symmetry is then exact); the
+    matrix is Trefethen's (Spectral Methods in MATLAB, cheb.m) with the negative-sum diagonal.
+    """
+    if N < 4:
+        raise StabilityError(f"points = {N}: at least 4 Chebyshev intervals are needed")
+    j = np.arange(N + 1)
+    x = np.sin(np.pi * (2 * j - N) / (2 * N))
+    c = np.ones(N + 1)
+    c[0] = c[-1] = 2.0
+    c *= (-1.0) ** j
+    dx = x[:, None] - x[None, :]
+    D = np.outer(c, 1.0 / c) / (dx + np.eye(N + 1))
+    D -= np.diag(D.sum(axis=1))
+    return 0.5 * x, 2.0 * D
+
+
+def _derivative(fn, n, h=1e-6):
+    return (fn(n + h) - fn(n - h)) / (2.0 * h)
+
+
+@dataclass
+class BaseState:
+    """A steady x-independent state on the Chebyshev points, in the units of the module.
+
+    n (in n_max), u, T and their y-derivatives du, dT; p the uniform pressure; the parameters
+    R, f, eps, the closure and the wall conditions it was solved with.
+    """
+
+    y: np.ndarray
+    D: np.ndarray
+    n: np.ndarray
+    u: np.ndarray
+    T: np.ndarray
+    du: np.ndarray
+    dT: np.ndarray
+    p: float
+    R: float
+    f: float
+    eps: float
+    closure: Closure
+    wall: Wall = NO_SLIP
+    phases: int = 1
+    plug_width: float = 0.0
+
+    @property
+    def H(self) -> float:
+        """Channel width in d that this eps belongs to (MODEL.md: eps = sqrt(3)/(4 sqrt(pi) H))."""
+        return math.sqrt(3.0) / (4.0 * math.sqrt(math.pi) * self.eps)
+
+
+def base_state(sol, eps: float, points: int = POINTS, wall: Wall = NO_SLIP) -> BaseState:
+    """The steady solution ``sol`` (:class:`hydro.solver.HydroSolution`) on ``points`` + 1
+    Chebyshev points, converted from the solver's eps-free variables with this ``eps``;
+    ``wall`` is the wall the state was solved with (its conditions are linearised too).
+
+    The profiles are taken from solve_bvp's interpolant at |y| (so the base is exactly
+    symmetric); the derivatives from the solver's own first-order relations
+    (u' = -m phi / sqrt(tau), T' = q / (sqrt(tau) F_k)), not by differentiating the interpolant.
+    """
+    if not (math.isfinite(eps) and eps > 0):
+        raise StabilityError(f"eps = {eps} must be positive and finite")
+    if not sol.converged:
+        raise StabilityError(f"the steady state did not converge ({sol.message})")
+    if sol.phases != 1:
+        raise StabilityError(
+            "the linear stability of plug (two-phase) states needs the perturbed fluid-solid "
+            "interface, which is not implemented; only one-phase states are analysed")
+    if sol.boundary != wall.kind:
+        raise StabilityError(f"the state was solved with {sol.boundary} walls, the stability "
+                             f"problem was given {wall.kind} walls")
+    c = get(sol.closure)
+    y, D = chebyshev(points)
+    x = np.abs(y)
+    sgn = np.sign(y)
+    tau, q, m, v = sol._raw.sol(x)
+    Pi = float(sol._raw.p[0])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        n = c.n_of_h(Pi / tau)
+    if np.max(n) > N_ETA * (1.0 - 1e-4):
+        raise StabilityError(
+            f"n = {np.max(n):.6f} reaches n_eta = {N_ETA:.6f} (the phase border): the shear "
+            "viscosity diverges there and the linearisation does not exist")
+    st = np.sqrt(tau)
+    dv = -sgn * m * c.fluidity(n) / st
+    dtau = sgn * q / (st * c.F_k(n))
+    return BaseState(y=y, D=D, n=n, u=v / math.sqrt(eps), T=tau / eps,
+                     du=dv / math.sqrt(eps), dT=dtau / eps, p=Pi / eps, R=float(sol.R),
+                     f=float(sol.f), eps=float(eps), closure=c, wall=wall, phases=sol.phases,
+                     plug_width=float(sol.plug_width))
+
+
+def uniform_state(n: float, T: float, R: float, eps: float, closure="enskog", u: float = 0.0,
+                  points: int = 16, wall: Wall = NO_SLIP) -> BaseState:
+    """A uniform state (n, T, u constant): the quiescent gas of the validation tests.
+
+    It is a steady state of the equations only for g = 0 and R = 0 (elastic disks); with R > 0
+    it is the frozen homogeneous cooling state.
+    """
+    y, D = chebyshev(points)
+    one = np.ones_like(y)
+    c = get(closure)
+    return BaseState(y=y, D=D, n=n * one, u=u * one, T=T * one, du=0 * one, dT=0 * one,
+                     p=float(n * T * c.Z(np.asarray(n))), R=R, f=n, eps=eps, closure=c,
+                     wall=wall)
+
+
+# --------------------------------------------------------------------------------------------
+# the linear operator
+# --------------------------------------------------------------------------------------------
+@dataclass
+class _Coefficients:
+    eta: np.ndarray
+    zeta: np.ndarray
+    kap: np.ndarray
+    eta_n: np.ndarray
+    eta_T: np.ndarray
+    kap_n: np.ndarray
+    kap_T: np.ndarray
+    gam_n: np.ndarray
+    gam_T: np.ndarray
+    p_n: np.ndarray
+    p_T: np.ndarray
+
+
+def coefficients(b: BaseState) -> _Coefficients:
+    """Transport coefficients of the scaled equations and their derivatives in n and T.
+
+    eta = eps sqrt(T) F_eta, zeta = eps sqrt(T) F_zeta, kappa = 4 eps sqrt(T) F_k,
+    Gamma = 4 eps R n^2 G T^{3/2}, p = n T Z (MODEL.md section 2b).
+    """
+    c, n, T, eps = b.closure, b.n, b.T, b.eps
+    st = np.sqrt(T)
+    eta = eps * st * c.F_eta(n)
+    kap = 4.0 * eps * st * c.F_k(n)
+    gam = 4.0 * eps * b.R * n * n * c.G(n) * T * st
+    return _Coefficients(
+        eta=eta, zeta=eps * st * c.F_zeta(n), kap=kap,
+        eta_n=eps * st * _derivative(c.F_eta, n), eta_T=eta / (2.0 * T),
+        kap_n=4.0 * eps * st * _derivative(c.F_k, n), kap_T=kap / (2.0 * T),
+        gam_n=4.0 * eps * b.R * T * st * _derivative(lambda x: x * x * c.G(x), n),
+        gam_T=1.5 * gam / T, p_n=T * c.dh(n), p_T=n * c.Z(n))
+
+
+def operator(b: BaseState, k: float, gravity: float = 1.0):
+    """The matrices (A, B) of A q = s B q at wavenumber k (q = (n1, u1, v1, T1) stacked).
+
+    ``gravity`` is g in units of the scaling (1 in the channel; 0 for the quiescent gas of the
+    validation tests). Rows 0 and -1 of the n1, u1 and T1 blocks hold the wall conditions.
+    """
+    P = len(b.y)
+    D, I = b.D, np.eye(P)
+    dg = np.diag
+    cf = coefficients(b)
+    n, u, du, dT, p = b.n, b.u, b.du, b.dT, b.p
+    ik = 1j * k
+    eta, zeta = cf.eta, cf.zeta
+    A = np.zeros((4 * P, 4 * P), dtype=complex)
+
+    def put(i, j, block):
+        A[i * P:(i + 1) * P, j * P:(j + 1) * P] += block
+
+    # mass: s n1 = -ik u n1 - ik n u1 - (n v1)'
+    put(0, 0, -ik * dg(u))
+    put(0, 1, -ik * dg(n))
+    put(0, 2, -D @ dg(n))
+    # x-momentum: n (s u1 + ik u u1 + u' v1) = ik sxx1 + (sxy1)' + g n1
+    put(1, 0, -ik * dg(cf.p_n) + D @ dg(du * cf.eta_n) + gravity * I)
+    put(1, 1, -ik * dg(n * u) + ik * ik * dg(eta + zeta) + D @ dg(eta) @ D)
+    put(1, 2, -dg(n * du) + ik * dg(zeta - eta) @ D + ik * D @ dg(eta))
+    put(1, 3, -ik * dg(cf.p_T) + D @ dg(du * cf.eta_T))
+    # y-momentum: n (s v1 + ik u v1) = ik sxy1 + (syy1)'
+    put(2, 0, ik * dg(du * cf.eta_n) - D @ dg(cf.p_n))
+    put(2, 1, ik * dg(eta) @ D + ik * D @ dg(zeta - eta))
+    put(2, 2, -ik * dg(n * u) + ik * ik * dg(eta) + D @ dg(eta + zeta) @ D)
+    put(2, 3, ik * dg(du * cf.eta_T) - D @ dg(cf.p_T))
+    # energy: n (s T1 + ik u T1 + T' v1) = (kappa T1' + kappa1 T')' - k^2 kappa T1
+    #         + eta1 u'^2 + 2 eta u' (u1' + ik v1) - p (ik u1 + v1') - Gamma1
+    put(3, 0, D @ dg(dT * cf.kap_n) + dg(du * du * cf.eta_n) - dg(cf.gam_n))
+    put(3, 1, dg(2 * eta * du) @ D - ik * p * I)
+    put(3, 2, -dg(n * dT) + ik * dg(2 * eta * du) - p * D)
+    put(3, 3, -ik * dg(n * u) + D @ dg(cf.kap) @ D + D @ dg(dT * cf.kap_T)
+        - k * k * dg(cf.kap) + dg(du * du * cf.eta_T) - dg(cf.gam_T))
+    Bd = np.concatenate([np.ones(P), n, n, n]).astype(complex)
+    _wall_rows(A, Bd, b, cf, k)
+    return A, np.diag(Bd)
+
+
+def _wall_rows(A, Bd, b: BaseState, cf: _Coefficients, k: float):
+    """Put the linearised wall conditions in place of the mass, x-momentum and energy
+    equations at the two walls (the y-momentum equation holds up to the wall).
+
+    Each row is written so that the reflection y -> -y maps the lower wall's row onto the
+    upper wall's (outward normal nu = -1, +1): the operator then commutes with the reflection.
+    """
+    P = len(b.y)
+    D = b.D
+    ik = 1j * k
+    for j, nu in ((0, -1.0), (P - 1, 1.0)):
+        ra, rT = P + j, 3 * P + j
+        # the impenetrable wall v1 = 0 takes the place of the mass equation there (n1 has no
+        # wall condition, and the y-momentum equation kept at the wall fixes the pressure's
+        # derivative at every point, which removes the spurious saw-tooth pressure mode)
+        rn = j
+        for r in (ra, rn, rT):
+            A[r, :] = 0.0
+            Bd[r] = 0.0
+        A[rn, 2 * P + j] = nu  # (times nu: the row then has the parity of the n1 rows)
+        if b.wall.kind == "no-slip":
+            A[ra, P + j] = 1.0  # u1 = 0
+            A[rT, 3 * P:] = nu * D[j]  # no heat flux: T1' = 0
+            continue
+        # kinetic wall: Phi(u / sqrt T) (-syy) + nu sxy = 0 and kappa T' + u sxy = 0 (MODEL 2a)
+        eta, zeta = cf.eta[j], cf.zeta[j]
+        T, u, du, dT, p = b.T[j], b.u[j], b.du[j], b.dT[j], b.p
+        s0 = u / math.sqrt(T)
+        phi = float(b.wall.friction(s0))
+        dphi = float(_derivative(b.wall.friction, np.asarray(s0)))
+        # sxy1 = eta u1' + ik eta v1 + u' (eta_n n1 + eta_T T1): row vectors per field
+        sxy = {0: np.eye(P)[j] * du * cf.eta_n[j], 1: eta * D[j],
+               2: ik * eta * np.eye(P)[j], 3: np.eye(P)[j] * du * cf.eta_T[j]}
+        # -syy1 = p_n n1 + p_T T1 - ik (zeta - eta) u1 - (eta + zeta) v1'
+        nsyy = {0: np.eye(P)[j] * cf.p_n[j], 1: -ik * (zeta - eta) * np.eye(P)[j],
+                2: -(eta + zeta) * D[j], 3: np.eye(P)[j] * cf.p_T[j]}
+        for f in range(4):
+            A[ra, f * P:(f + 1) * P] = phi * nsyy[f] + nu * sxy[f]
+        A[ra, P + j] += dphi * p / math.sqrt(T)
+        A[ra, 3 * P + j] += -dphi * p * u / (2.0 * T**1.5)
+        heat = {f: u * sxy[f] for f in range(4)}
+        heat[0] = heat[0] + np.eye(P)[j] * dT * cf.kap_n[j]
+        heat[1] = heat[1] + np.eye(P)[j] * eta * du
+        heat[3] = heat[3] + cf.kap[j] * D[j] + np.eye(P)[j] * dT * cf.kap_T[j]
+        for f in range(4):
+            A[rT, f * P:(f + 1) * P] = nu * heat[f]
+
+
+def reflection(P: int) -> np.ndarray:
+    """y -> -y on (n1, u1, v1, T1): the sign of v1 flips (it is a y-component)."""
+    J = np.fliplr(np.eye(P))
+    Z = np.zeros((P, P))
+    return np.block([[J, Z, Z, Z], [Z, J, Z, Z], [Z, Z, -J, Z], [Z, Z, Z, J]])
+
+
+def _symmetric_bases(P: int):
+    S = reflection(P)
+    I = np.eye(4 * P)
+    return {"varicose": sla.orth(0.5 * (I + S)), "sinuous": sla.orth(0.5 * (I - S))}
+
+
+# --------------------------------------------------------------------------------------------
+# spectra
+# --------------------------------------------------------------------------------------------
+def spectrum(b: BaseState, k: float, gravity: float = 1.0, vectors: bool = False):
+    """All finite eigenvalues at k, per symmetry class: {class: (s, vectors or None)}.
+
+    Vectors are returned in the full (n1, u1, v1, T1) stacking, one column per eigenvalue.
+    """
+    A, B = operator(b, k, gravity)
+    out = {}
+    for name, Q in _symmetric_bases(len(b.y)).items():
+        Ar, Br = Q.T @ A @ Q, Q.T @ B @ Q
+        if vectors:
+            w, V = sla.eig(Ar, Br, homogeneous_eigvals=True)
+        else:
+            w, V = sla.eig(Ar, Br, right=False, homogeneous_eigvals=True), None
+        alpha, beta = w
+        with np.errstate(divide="ignore", invalid="ignore"):
+            s = alpha / beta
+        keep = np.isfinite(s) & (np.abs(s) < S_MAX)
+        out[name] = (s[keep], (Q @ V[:, keep]) if vectors else None)
+    return out
+
+
+def _kind(b: BaseState, cf: _Coefficients, vec: np.ndarray) -> str:
+    """A label for a mode from where its energy sits (heuristic; docs/stability.md).
+
+    Kinetic part n (|u1|^2 + |v1|^2), pressure part |p1|^2 / (n p_n) and isobaric (heat) part
+    |p_T T1|^2 / (n p_n), each integrated over y with the Clenshaw-Curtis-like trapezoid rule.
+    ``sound`` when the pressure part holds over a fifth of the sum, else ``shear`` or ``heat``
+    by the larger of the other two.
+    """
+    P = len(b.y)
+    n1, u1, v1, T1 = (vec[i * P:(i + 1) * P] for i in range(4))
+    p1 = cf.p_n * n1 + cf.p_T * T1
+    w = np.gradient(b.y)
+    K = np.sum(w * b.n * (abs(u1) ** 2 + abs(v1) ** 2))
+    Pr = np.sum(w * abs(p1) ** 2 / (b.n * cf.p_n))
+    Hh = np.sum(w * abs(cf.p_T * T1) ** 2 / (b.n * cf.p_n))
+    tot = K + Pr + Hh
+    if tot == 0:
+        return "heat"
+    if Pr > 0.2 * tot:
+        return "sound"
+    return "shear" if K >= Hh else "heat"
+
+
+def tail(b: BaseState, vec: np.ndarray) -> float:
+    """Size of the last three Chebyshev coefficients of an eigenfunction relative to its
+    largest, each field scaled by the base state (n1 / n, u1 and v1 / sqrt(T), T1 / T)."""
+    P = len(b.y)
+    scales = (np.max(b.n), math.sqrt(np.max(b.T)), math.sqrt(np.max(b.T)), np.max(b.T))
+    coef = np.array([np.polynomial.chebyshev.chebfit(2.0 * b.y, vec[i * P:(i + 1) * P] / sc,
+                                                     P - 1)
+                     for i, sc in enumerate(scales)])
+    big = np.max(np.abs(coef))
+    return float(np.max(np.abs(coef[:, -3:])) / big) if big > 0 else 0.0
+
+
+def modes(b: BaseState, k: float, count: int = 6, gravity: float = 1.0,
+          check: BaseState | None = None, shapes: bool = False) -> list[dict]:
+    """The ``count`` least stable modes at k (largest growth rate first).
+
+    Each is a dict ``growth_rate`` (Re s), ``frequency`` (Im s; the pattern moves at
+    ``phase_speed`` = -Im s / k), ``symmetry`` (sinuous | varicose), ``kind`` (shear | sound |
+    heat), ``resolved`` (the eigenvalue agrees within RESOLVED with ``check``, the same state at
+    a finer resolution; None without ``check``) and, with ``shapes``, the eigenfunctions
+    (``n``, ``u``, ``v``, ``T`` on ``y``, normalised to max |.| = 1 over the four fields).
+    """
+    spec = spectrum(b, k, gravity, vectors=True)
+    fine = spectrum(check, k, gravity) if check is not None else None
+    cf = coefficients(b)
+    rows = []
+    for name, (s, V) in spec.items():
+        for i in np.argsort(-s.real)[: max(count, 1) * 3]:
+            tl = tail(b, V[:, i])
+            mode = {"growth_rate": float(s[i].real), "frequency": float(s[i].imag),
+                    "phase_speed": float(-s[i].imag / k) if k != 0 else None,
+                    "symmetry": name, "kind": _kind(b, cf, V[:, i]), "tail": tl,
+                    "resolved": None if fine is None else False}
+            if fine is not None:
+                other = fine[name][0]
+                scale = max(abs(s[i]), 1e-3 * np.max(np.abs(s)))  # a neutral mode: |s| ~ 0
+                err = float(np.min(np.abs(other - s[i]))) / scale
+                mode["resolved"] = bool(err < RESOLVED and tl < TAIL)
+                mode["resolution_error"] = err
+            if shapes:
+                P = len(b.y)
+                vec = V[:, i] / V[np.argmax(abs(V[:, i])), i]
+                mode.update(y=b.y.tolist(), **{key: vec[j * P:(j + 1) * P]
+                                               for j, key in enumerate("nuvT")})
+            rows.append(mode)
+    rows.sort(key=lambda m: -m["growth_rate"])
+    if fine is not None:
+        rows = [m for m in rows if m["resolved"]] + [m for m in rows if not m["resolved"]]
+    return rows[:count]
+
+
+# --------------------------------------------------------------------------------------------
+# the state, the dispersion relation, the critical length
+# --------------------------------------------------------------------------------------------
+def steady_state(R: float, f: float, eps: float, closure="enskog", wall: Wall = NO_SLIP,
+                 tol: float = 1e-8):
+    """The one-phase steady state at (R, f) with a tight tolerance (the stability problem
+    inherits the base state's error)."""
+    from .solver import one_phase
+
+    return one_phase(R, f, closure, tol=tol, wall=wall)
+
+
+def critical_length(ks, growth) -> float | None:
+    """The smallest L/H for which the channel's fundamental k = 2 pi / L grows.
+
+    From the largest k of the grid at which the leading growth rate is positive, the zero
+    crossing above it interpolated linearly; None when no k of the grid grows. When the
+    largest k of the grid grows, the bound 2 pi / k_max is returned (the true value is
+    smaller; the caller says so).
+    """
+    ks, growth = np.asarray(ks, float), np.asarray(growth, float)
+    order = np.argsort(ks)
+    ks, growth = ks[order], growth[order]
+    up = np.nonzero((growth > 0) & (ks > 0))[0]
+    if len(up) == 0:
+        return None
+    i = up[-1]
+    if i == len(ks) - 1:
+        return 2 * math.pi / ks[i]
+    k0 = ks[i] + (ks[i + 1] - ks[i]) * growth[i] / (growth[i] - growth[i + 1])
+    return 2 * math.pi / k0
+
+
+def analyse(R: float, f: float, eps: float, ks, closure="enskog", wall: Wall = NO_SLIP,
+            count: int = 6, points: int = POINTS, tol: float = 1e-8, progress=None) -> dict:
+    """Dispersion relation of the steady state at (R, f, eps): the public ``plugflow hydro
+    stability`` result (JSON keys ``k``, ``modes``, ``critical_L_over_H``, ``status``).
+
+    ``status``: ``unstable`` (a resolved mode grows at some k of the grid), ``stable``, or
+    ``refused`` (no analysable state: the reason in ``message``).
+    """
+    t0 = time.perf_counter()
+    out = {"R": R, "f": f, "eps": eps, "closure": get(closure).name, **wall.describe(),
+           "points": points, "k": [float(k) for k in ks],
+           "units": "k in 1/H, growth_rate and frequency in sqrt(g/H), phase_speed in sqrt(gH)"}
+    sol = steady_state(R, f, eps, closure, wall, tol)
+    try:
+        base = base_state(sol, eps, points, wall)
+        fine = base_state(sol, eps, (3 * points) // 2, wall)
+    except StabilityError as exc:
+        out.update(status="refused", message=str(exc), modes=[], critical_L_over_H=None,
+                   phases=sol.phases)
+        return out
+    rows = []
+    for i, k in enumerate(out["k"]):
+        rows.append(modes(base, k, count, check=fine))
+        if progress:
+            lead = rows[-1][0] if rows[-1] else None
+            progress(f"k = {k:.4g} ({i + 1}/{len(out['k'])}): leading s = "
+                     f"{lead['growth_rate']:.4g} {lead['frequency']:+.4g}i ({lead['symmetry']})"
+                     if lead else f"k = {k:.4g}: no mode")
+    lead = [max((m["growth_rate"] for m in r if m["resolved"]), default=-math.inf)
+            for r in rows]
+    Lc = critical_length(out["k"], lead)
+    out.update(modes=rows, critical_L_over_H=Lc,
+               critical_is_bound=bool(Lc is not None and lead[int(np.argmax(out["k"]))] > 0),
+               status="unstable" if any(x > 0 for x in lead) else "stable",
+               message="", phases=sol.phases, H=base.H, seconds=time.perf_counter() - t0,
+               state={"n_center": float(np.max(base.n)), "u0": float(np.max(base.u)),
+                      "T0": float(base.T[len(base.y) // 2]), "P": base.p})
+    return out
