@@ -173,6 +173,37 @@ def cmd_scene(args) -> int:
     return 0 if sols and not any(s.status == "failed" for s in sols) else 1
 
 
+def cmd_stability(args) -> int:
+    """Dispersion relation s(k) of the steady one-phase state at (R, f, eps)."""
+    from .stability import analyse
+
+    if args.eps is None:
+        raise ValueError("hydro stability needs --eps (the time-dependent equations keep eps: "
+                         "inertia against viscosity; eps = sqrt(3)/(4 sqrt(pi)) d/H)")
+    wall = _wall(args)
+    res = analyse(args.R, args.f, args.eps, args.k, args.closure, wall, count=args.modes,
+                  points=args.points, tol=args.tol,
+                  progress=None if args.json else (lambda m: print(m, file=sys.stderr)))
+    data = _clean(res)
+    if args.out:
+        write_json(args.out, data)
+    if args.plot and res["status"] != "refused":
+        from .plots import dispersion
+
+        dispersion(data, args.plot)
+    if args.json:
+        _print(data)
+    elif res["status"] == "refused":
+        print(f"hydro stability: {res['message']}", file=sys.stderr)
+    else:
+        Lc = res["critical_L_over_H"]
+        print(f"{res['status']}: critical L/H = "
+              + ("none (no k of the grid grows)" if Lc is None else
+                 f"{Lc:.4g}" + (" (a bound: the largest k grows)" if res["critical_is_bound"]
+                                else "")))
+    return 1 if res["status"] == "refused" else 0
+
+
 def cmd_accuracy(args) -> int:
     """Solver knobs (tolerance, mesh cap) of one scene against a tight-tolerance reference."""
     from .accuracy import MAX_NODES, TOLS, study
@@ -252,6 +283,22 @@ def register_cli(sub) -> None:
     common(c)
     c.set_defaults(func=cmd_scene)
 
+    st = hs.add_parser("stability", help="linear stability s(k) of the x-independent state "
+                       "(one-phase states; docs/stability.md)")
+    st.add_argument("--f", type=A.density, required=True, help="mean density / close packing")
+    st.add_argument("--R", type=A.positive, required=True, help="heat-loss parameter")
+    st.add_argument("--eps", type=A.positive, default=None,
+                    help="Knudsen parameter sqrt(3)/(4 sqrt(pi)) d/H (required)")
+    st.add_argument("--k", type=A.non_negative, nargs="+", required=True,
+                    help="wavenumbers k H (the channel of length L has k = 2 pi j H / L)")
+    st.add_argument("--modes", type=A.count, default=6, help="least stable modes kept per k")
+    st.add_argument("--points", type=A.count, default=64,
+                    help="Chebyshev intervals across the channel (checked at 3/2 of it)")
+    st.add_argument("--out", help="write the JSON here")
+    st.add_argument("--plot", help="dispersion relation and leading eigenfunctions (PNG)")
+    common(st)
+    walls(st)
+    st.set_defaults(func=cmd_stability, tol=1e-8)
     a = hs.add_parser("accuracy", help="solve_bvp tolerance and mesh cap: error against CPU time")
     a.add_argument("scene", help="scene.json written by `plugflow scene`")
     a.add_argument("--out", required=True, help="JSON with one row per setting")

@@ -88,3 +88,32 @@ def profiles(solutions, eps, path, title: str = "") -> None:
     fig.tight_layout()
     fig.savefig(path, dpi=130)
     plt.close(fig)
+
+
+def dispersion(result: dict, path) -> None:
+    """Growth rate against k of the least stable resolved mode of each symmetry, and the
+    eigenfunctions of the least stable mode of the curve (``hydro stability`` result)."""
+    fig, axs = plt.subplots(1, 2, figsize=(10, 3.8))
+    ks = np.asarray(result["k"])
+    for sym, mk in (("sinuous", "o-"), ("varicose", "s--")):
+        g = [max((m["growth_rate"] for m in row if m["symmetry"] == sym and m["resolved"]),
+                 default=np.nan) for row in result["modes"]]
+        axs[0].plot(ks, g, mk, ms=3, label=sym)
+    axs[0].axhline(0.0, color="0.5", lw=0.8)
+    axs[0].set_xlabel("$k H$")
+    axs[0].set_ylabel(r"growth rate Re $s$ / $\sqrt{g/H}$")
+    axs[0].legend(fontsize=8)
+    axs[0].set_title(f"R = {result['R']:.4g}, f = {result['f']:.3g}, eps = {result['eps']:.3g}, "
+                     f"{result['closure']}, {result['boundary']}", fontsize=8)
+    lm = result.get("leading_mode")
+    if lm:
+        y = np.asarray(lm["y"])
+        for key, lab in (("n", "$n_1$"), ("u", "$u_1$"), ("v", "$v_1$"), ("T", "$T_1$")):
+            axs[1].plot(y, lm[f"{key}_real"], label=f"Re {lab}")
+        axs[1].set_xlabel("$y/H$")
+        axs[1].set_title(f"least stable mode: k H = {lm['k']:.3g}, s = {lm['growth_rate']:.3g} "
+                         f"{lm['frequency']:+.3g} i ({lm['symmetry']}, {lm['kind']})", fontsize=8)
+        axs[1].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)

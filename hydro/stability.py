@@ -24,14 +24,15 @@ sideways, the S-shape of the seed's Fig. 4). The two classes are solved as two s
 problems on the reflection's eigenspaces, so they separate exactly.
 
 **Which eigenvalues are trusted.** Collocation of the compressible equations has spurious
-modes: the density has no wall condition, so a density (and pressure) perturbation that is the
-highest Chebyshev polynomial T_N, the saw-tooth of the grid, satisfies the discrete momentum
-equations at every interior point (the classic spurious pressure mode of equal-order
-collocation); it is neutral at k = 0. A mode is ``resolved`` when (i) its eigenfunction's
-Chebyshev coefficients have decayed, the last three below ``TAIL`` of the largest (each field
-measured in the base state's own scale), and (ii) the same eigenvalue (relative difference below
-``RESOLVED``) is found at 3/2 of the resolution. Unresolved modes are reported as such, never as
-the leading mode.
+modes: the density has no wall condition, and a density perturbation near the highest
+Chebyshev polynomial T_N (the saw-tooth of the grid) can satisfy the discrete equations (the
+spurious pressure mode of equal-order collocation; neutral at k = 0). Imposing v1 = 0 in place
+of the mass equation at the walls, so that the y-momentum equation holds at every point,
+removes it from the varicose class; one such mode is left in the sinuous class. A mode is
+``resolved`` when (i) its eigenfunction's Chebyshev coefficients have decayed, the last three
+below ``TAIL`` of the largest (each field measured in the base state's own scale), and (ii) the
+same eigenvalue (relative difference below ``RESOLVED``) is found at 3/2 of the resolution.
+Unresolved modes are reported as such, never as the leading mode.
 
 **What is absent.** Plug (two-phase) states: their linearisation needs the perturbed, curved
 fluid-solid interface and the solid's equations (MODEL.md section 2b); :func:`base_state`
@@ -122,6 +123,8 @@ class BaseState:
     wall: Wall = NO_SLIP
     phases: int = 1
     plug_width: float = 0.0
+    #: no walls: D is i q for a single Fourier mode exp(i q y) of a uniform state
+    periodic: bool = False
 
     @property
     def H(self) -> float:
@@ -183,6 +186,17 @@ def uniform_state(n: float, T: float, R: float, eps: float, closure="enskog", u:
     return BaseState(y=y, D=D, n=n * one, u=u * one, T=T * one, du=0 * one, dT=0 * one,
                      p=float(n * T * c.Z(np.asarray(n))), R=R, f=n, eps=eps, closure=c,
                      wall=wall)
+
+
+def periodic_state(n: float, T: float, R: float, eps: float, q: float,
+                   closure="enskog") -> BaseState:
+    """A uniform state without walls and one Fourier mode exp(i q y) across: the operator is
+    the same code with d/dy = i q (the homogeneous cooling state of the validation tests)."""
+    c = get(closure)
+    one = np.ones(1)
+    return BaseState(y=np.zeros(1), D=np.array([[1j * q]]), n=n * one, u=0 * one, T=T * one,
+                     du=0 * one, dT=0 * one, p=float(n * T * c.Z(np.asarray(n))), R=R, f=n,
+                     eps=eps, closure=c, periodic=True)
 
 
 # --------------------------------------------------------------------------------------------
@@ -262,7 +276,8 @@ def operator(b: BaseState, k: float, gravity: float = 1.0):
     put(3, 3, -ik * dg(n * u) + D @ dg(cf.kap) @ D + D @ dg(dT * cf.kap_T)
         - k * k * dg(cf.kap) + dg(du * du * cf.eta_T) - dg(cf.gam_T))
     Bd = np.concatenate([np.ones(P), n, n, n]).astype(complex)
-    _wall_rows(A, Bd, b, cf, k)
+    if not b.periodic:
+        _wall_rows(A, Bd, b, cf, k)
     return A, np.diag(Bd)
 
 
@@ -337,7 +352,9 @@ def spectrum(b: BaseState, k: float, gravity: float = 1.0, vectors: bool = False
     """
     A, B = operator(b, k, gravity)
     out = {}
-    for name, Q in _symmetric_bases(len(b.y)).items():
+    bases = ({"none": np.eye(4 * len(b.y))} if b.periodic
+             else _symmetric_bases(len(b.y)))
+    for name, Q in bases.items():
         Ar, Br = Q.T @ A @ Q, Q.T @ B @ Q
         if vectors:
             w, V = sla.eig(Ar, Br, homogeneous_eigvals=True)
@@ -392,8 +409,9 @@ def modes(b: BaseState, k: float, count: int = 6, gravity: float = 1.0,
 
     Each is a dict ``growth_rate`` (Re s), ``frequency`` (Im s; the pattern moves at
     ``phase_speed`` = -Im s / k), ``symmetry`` (sinuous | varicose), ``kind`` (shear | sound |
-    heat), ``resolved`` (the eigenvalue agrees within RESOLVED with ``check``, the same state at
-    a finer resolution; None without ``check``) and, with ``shapes``, the eigenfunctions
+    heat), ``resolved`` (the eigenfunction's Chebyshev tail is below TAIL and, with ``check``
+    (the same state at a finer resolution), the eigenvalue agrees with it within RESOLVED;
+    resolved modes come first) and, with ``shapes``, the eigenfunctions
     (``n``, ``u``, ``v``, ``T`` on ``y``, normalised to max |.| = 1 over the four fields).
     """
     spec = spectrum(b, k, gravity, vectors=True)
@@ -406,7 +424,7 @@ def modes(b: BaseState, k: float, count: int = 6, gravity: float = 1.0,
             mode = {"growth_rate": float(s[i].real), "frequency": float(s[i].imag),
                     "phase_speed": float(-s[i].imag / k) if k != 0 else None,
                     "symmetry": name, "kind": _kind(b, cf, V[:, i]), "tail": tl,
-                    "resolved": None if fine is None else False}
+                    "resolved": bool(tl < TAIL)}
             if fine is not None:
                 other = fine[name][0]
                 scale = max(abs(s[i]), 1e-3 * np.max(np.abs(s)))  # a neutral mode: |s| ~ 0
@@ -420,8 +438,7 @@ def modes(b: BaseState, k: float, count: int = 6, gravity: float = 1.0,
                                                for j, key in enumerate("nuvT")})
             rows.append(mode)
     rows.sort(key=lambda m: -m["growth_rate"])
-    if fine is not None:
-        rows = [m for m in rows if m["resolved"]] + [m for m in rows if not m["resolved"]]
+    rows = [m for m in rows if m["resolved"]] + [m for m in rows if not m["resolved"]]
     return rows[:count]
 
 
@@ -431,10 +448,23 @@ def modes(b: BaseState, k: float, count: int = 6, gravity: float = 1.0,
 def steady_state(R: float, f: float, eps: float, closure="enskog", wall: Wall = NO_SLIP,
                  tol: float = 1e-8):
     """The one-phase steady state at (R, f) with a tight tolerance (the stability problem
-    inherits the base state's error)."""
-    from .solver import one_phase
+    inherits the base state's error). Above the phase border R_c(f) every state has a plug,
+    which this module does not analyse: StabilityError with R_c."""
+    from .solver import border_point, one_phase
 
-    return one_phase(R, f, closure, tol=tol, wall=wall)
+    if f >= N_ETA:
+        raise StabilityError(f"f = {f} >= n_eta: every state has a plug, and the linear "
+                             "stability of plug (two-phase) states is not implemented")
+    bp = border_point(f, closure, tol=max(tol, 1e-6), wall=wall)
+    if bp.converged and R >= bp.R:
+        raise StabilityError(
+            f"R = {R:.6g} is at or above the phase border R_c(f = {f:g}) = {bp.R:.6g}: every "
+            "state has a plug, and the linear stability of plug (two-phase) states is not "
+            "implemented")
+    sol = one_phase(R, f, closure, tol=tol, wall=wall)
+    if not sol.converged and bp.converged:
+        sol = one_phase(R, f, closure, tol=tol, wall=wall, guess=bp)
+    return sol
 
 
 def critical_length(ks, growth) -> float | None:
@@ -470,13 +500,14 @@ def analyse(R: float, f: float, eps: float, ks, closure="enskog", wall: Wall = N
     out = {"R": R, "f": f, "eps": eps, "closure": get(closure).name, **wall.describe(),
            "points": points, "k": [float(k) for k in ks],
            "units": "k in 1/H, growth_rate and frequency in sqrt(g/H), phase_speed in sqrt(gH)"}
-    sol = steady_state(R, f, eps, closure, wall, tol)
+    sol = None
     try:
+        sol = steady_state(R, f, eps, closure, wall, tol)
         base = base_state(sol, eps, points, wall)
         fine = base_state(sol, eps, (3 * points) // 2, wall)
     except StabilityError as exc:
         out.update(status="refused", message=str(exc), modes=[], critical_L_over_H=None,
-                   phases=sol.phases)
+                   phases=sol.phases if sol is not None else 2)
         return out
     rows = []
     for i, k in enumerate(out["k"]):
@@ -489,6 +520,16 @@ def analyse(R: float, f: float, eps: float, ks, closure="enskog", wall: Wall = N
     lead = [max((m["growth_rate"] for m in r if m["resolved"]), default=-math.inf)
             for r in rows]
     Lc = critical_length(out["k"], lead)
+    # the least stable resolved mode of the whole curve, with its eigenfunctions (for figures)
+    best = int(np.argmax(lead)) if np.isfinite(np.max(lead)) else None
+    if best is not None:
+        top = [m for m in modes(base, out["k"][best], count, check=fine, shapes=True)
+               if m["resolved"]][0]
+        out["leading_mode"] = {
+            "k": out["k"][best], **{key: top[key] for key in
+                                    ("growth_rate", "frequency", "symmetry", "kind")},
+            "y": top["y"], **{f"{key}_{part}": getattr(np.asarray(top[key]), part).tolist()
+                              for key in "nuvT" for part in ("real", "imag")}}
     out.update(modes=rows, critical_L_over_H=Lc,
                critical_is_bound=bool(Lc is not None and lead[int(np.argmax(out["k"]))] > 0),
                status="unstable" if any(x > 0 for x in lead) else "stable",

@@ -1,0 +1,231 @@
+"""Linear stability of the x-independent states (hydro/stability.py) against known results.
+
+Each test compares with a result obtained independently of the operator: closed-form modes of
+the quiescent gas, the homogeneous cooling state's shear threshold from the physical
+(dimensional) coefficients, the derivative of the steady solver's own family of states.
+"""
+
+import json
+import math
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+
+from hydro import stability as S
+from hydro.walls import kinetic
+from plugflow.scene import N_MAX
+
+
+def _sorted(values):
+    return np.array(sorted(values, key=lambda z: (-z.real, z.imag)))
+
+
+def test_chebyshev_differentiates_polynomials_exactly():
+    y, D = S.chebyshev(12)
+    assert np.allclose(y, -y[::-1], rtol=0, atol=0)  # exact mirror points
+    for p in range(13):  # degree <= N: exact up to round-off (entries of D are O(N^2))
+        assert np.allclose(D @ y**p, p * y ** max(p - 1, 0) * (p > 0), atol=1e-10)
+
+
+# ------------------------------------------------------------------------------------------
+# quiescent elastic gas between no-slip adiabatic walls (g = 0, r = 1): closed form at k = 0
+# ------------------------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def quiescent():
+    return S.uniform_state(n=0.3, T=0.01, R=0.0, eps=0.005, points=32)
+
+
+def test_quiescent_gas_modes_in_closed_form(quiescent):
+    """At k = 0 the x-velocity decouples: n s u1 = eta u1'', u1(+-1/2) = 0, so
+    s = -(eta/n)(j pi)^2. (n1, v1, T1) ~ (cos, sin, cos)(j pi (y + 1/2)) meet v1 = 0 and
+    T1' = 0, and s is an eigenvalue of a 3 x 3 matrix per j (sound pair and heat mode)."""
+    b = quiescent
+    cf = S.coefficients(b)
+    n, eta, zeta, kap = b.n[0], cf.eta[0], cf.zeta[0], cf.kap[0]
+    p_n, p_T, p = cf.p_n[0], cf.p_T[0], b.p
+    spec = S.spectrum(b, 0.0, gravity=0.0, vectors=True)
+    found = np.concatenate([spec["varicose"][0], spec["sinuous"][0]])
+    tails = np.array([S.tail(b, v) for cls in ("varicose", "sinuous") for v in spec[cls][1].T])
+    for j in range(1, 5):
+        q = j * math.pi
+        expected = [-(eta / n) * q * q]
+        M = np.array([[0, -n * q, 0],
+                      [q * p_n / n, -(eta + zeta) * q * q / n, q * p_T / n],
+                      [0, -p * q / n, -kap * q * q / n]])
+        expected += list(np.linalg.eigvals(M))
+        for s in expected:
+            # 32 Chebyshev intervals resolve sin(4 pi y) to round-off; 1e-9 leaves room for
+            # the O(N^4) conditioning of the second-derivative matrix
+            assert np.min(np.abs(found - s)) < 1e-9 * abs(s), (j, s)
+    # the two neutral modes: a uniform change of density, and of temperature (mass and
+    # energy are conserved between elastic, impenetrable, adiabatic walls); the third neutral
+    # eigenvalue is the collocation's saw-tooth density (module docstring), which the
+    # spectral-tail test must flag
+    neutral = np.abs(found) < 1e-10
+    assert np.sum(neutral & (tails < S.TAIL)) == 2
+    assert np.all(tails[neutral & (tails >= S.TAIL)] > 0.5)
+
+
+def test_quiescent_gas_modes_come_in_both_symmetries(quiescent):
+    """The shear mode j = 1 (u1 ~ cos(pi y)) is varicose, j = 2 (sin(2 pi y)) sinuous."""
+    b = quiescent
+    cf = S.coefficients(b)
+    s1, s2 = (-(cf.eta[0] / b.n[0]) * (j * math.pi) ** 2 for j in (1, 2))
+    spec = S.spectrum(b, 0.0, gravity=0.0)
+    assert np.min(np.abs(spec["varicose"][0] - s1)) < 1e-9 * abs(s1)
+    assert np.min(np.abs(spec["sinuous"][0] - s1)) > 1e-3 * abs(s1)
+    assert np.min(np.abs(spec["sinuous"][0] - s2)) < 1e-9 * abs(s2)
+
+
+# ------------------------------------------------------------------------------------------
+# homogeneous cooling state (no walls): the shear-mode threshold
+# ------------------------------------------------------------------------------------------
+@pytest.mark.parametrize("r", [0.9, 0.6])
+def test_homogeneous_cooling_shear_threshold(r):
+    """Transverse shear mode of the HCS. With velocities scaled by sqrt(T(t)) it grows at
+    zeta_c / 2 - (eta / n) k^2, zeta_c = Gamma / (n T) the cooling rate: unstable below
+    k_c^2 d^2 = pi (1 - r^2) n^2 d^4 G / F_eta (MODEL.md 2b), computed here from the physical
+    coefficients in units of d, independently of the operator's eps, R scaling."""
+    H, nrel, Tscaled = 60.0, 0.25, 0.02
+    eps = math.sqrt(3) / (4 * math.sqrt(math.pi) * H)
+    R = (2 * math.pi / 3) * (1 - r * r) * H * H
+    from hydro.closures import get
+
+    c = get("enskog")
+    n_d = nrel * N_MAX  # number density in 1/d^2
+    G, F_eta = float(c.G(nrel)), float(c.F_eta(nrel))
+    k_c_d = math.sqrt(math.pi * (1 - r * r) * G / F_eta) * n_d
+    T_d = Tscaled * H  # g = d = 1
+    zeta_c = math.sqrt(math.pi) * (1 - r * r) * n_d * math.sqrt(T_d) * G  # per unit MD time
+    zeta_scaled = zeta_c * math.sqrt(H)  # time unit sqrt(H / g)
+
+    def growth(k):
+        b = S.periodic_state(nrel, Tscaled, R, eps, q=0.0)
+        s, V = S.spectrum(b, k, gravity=0.0, vectors=True)["none"]
+        transverse = [si for si, v in zip(s, V.T, strict=True)
+                      if abs(v[2]) > 0.999 * np.linalg.norm(v)]  # v1 only
+        assert len(transverse) == 1
+        return transverse[0].real + zeta_scaled / 2
+
+    k_c = brentq(growth, 1e-3, 1e3, xtol=1e-12)
+    # the only error is brentq's and the closure's central-difference derivative (none enters
+    # the transverse mode): 1e-9 relative
+    assert k_c == pytest.approx(k_c_d * H, rel=1e-9)
+    # and the uniform temperature perturbation cools at (3/2) zeta_c (Gamma ~ T^{3/2})
+    b = S.periodic_state(nrel, Tscaled, R, eps, q=0.0)
+    s, V = S.spectrum(b, 0.0, gravity=0.0, vectors=True)["none"]
+    heat = [si for si, v in zip(s, V.T, strict=True) if abs(v[3]) > 0.999 * np.linalg.norm(v)]
+    assert heat[0].real == pytest.approx(-1.5 * zeta_scaled, rel=1e-9)
+
+
+# ------------------------------------------------------------------------------------------
+# channel states: consistency with the steady solver, symmetry, convergence
+# ------------------------------------------------------------------------------------------
+EPS = 0.005  # H = 49 d
+
+
+@pytest.fixture(scope="module", params=["no-slip", "kinetic"])
+def channel(request):
+    wall = kinetic(EPS) if request.param == "kinetic" else S.NO_SLIP
+    R, f = 100.0, 0.3
+    sol = S.steady_state(R, f, EPS, wall=wall)
+    assert sol.converged
+    return R, f, wall, sol
+
+
+def test_neutral_mode_is_the_neighbouring_steady_state(channel):
+    """At k = 0 the steady states at fixed R form a family in f (mass), so s = 0 is an
+    eigenvalue and its eigenfunction is d(n, u, T)/df of the steady solver, wall conditions
+    included. An error in any linearised term or in the wall rows breaks the match."""
+    R, f, wall, sol = channel
+    b = S.base_state(sol, EPS, 64, wall)
+    m = S.modes(b, 0.0, 1, shapes=True)[0]
+    assert abs(m["growth_rate"]) < 1e-8 and abs(m["frequency"]) < 1e-8
+    assert m["symmetry"] == "varicose"
+    d = 1e-4
+    plus, minus = (S.base_state(S.steady_state(R, f + sg * d, EPS, wall=wall), EPS, 64, wall)
+                   for sg in (1, -1))
+    ref = np.concatenate([(plus.n - minus.n), (plus.u - minus.u), 0 * plus.n,
+                          (plus.T - minus.T)]) / (2 * d)
+    vec = np.concatenate([m["n"], m["u"], m["v"], m["T"]])
+    c = np.vdot(ref, vec) / np.vdot(ref, ref)
+    # central difference in f: error O(d^2) ~ 1e-8, plus the steady solves' tolerance 1e-8
+    assert np.max(np.abs(vec - c * ref)) < 1e-6 * np.max(np.abs(vec))
+
+
+def test_operator_commutes_with_the_reflection(channel):
+    R, f, wall, sol = channel
+    b = S.base_state(sol, EPS, 32, wall)
+    A, _ = S.operator(b, 3.0)
+    P = S.reflection(len(b.y))
+    # entries of A reach ~ N^4 eps ~ 1e4; the base state is symmetric to round-off
+    assert np.max(np.abs(P @ A @ P - A)) < 1e-9 * np.max(np.abs(A))
+
+
+def test_leading_eigenvalues_converge(channel):
+    """Six digits at 48 Chebyshev intervals (the default, 64, has margin): docs/stability.md."""
+    R, f, wall, sol = channel
+    lead = {}
+    for N in (48, 96):
+        b = S.base_state(sol, EPS, N, wall)
+        lead[N] = [complex(m["growth_rate"], m["frequency"]) for m in S.modes(b, 5.0, 4)]
+    for a, z in zip(lead[48], lead[96], strict=True):
+        assert abs(a - z) < 1e-6 * abs(z)
+
+
+def test_k_to_zero_is_continuous(channel):
+    R, f, wall, sol = channel
+    b = S.base_state(sol, EPS, 48, wall)
+    s0 = _sorted(S.spectrum(b, 0.0)["sinuous"][0])[:3]
+    s1 = S.spectrum(b, 1e-4)["sinuous"][0]
+    for z in s0:  # s(k) - s(0) = O(k) (advection, i k u); 1e-4 * |u| ~ 1e-2 here
+        assert np.min(np.abs(s1 - z)) < 1e-4 * 10 * np.max(np.abs(b.u)) + 1e-9
+
+
+def test_one_phase_default_scene_is_stable(channel):
+    R, f, wall, sol = channel
+    res = S.analyse(R, f, EPS, [0.5, 2 * math.pi / 1.25, 20.0], wall=wall, count=3, points=48)
+    assert res["status"] == "stable" and res["critical_L_over_H"] is None
+    for row in res["modes"]:
+        assert all(m["resolved"] for m in row)
+        assert {m["symmetry"] for m in row} <= {"sinuous", "varicose"}
+
+
+def test_plug_states_and_the_border_are_refused():
+    from hydro.branch import solve
+
+    sol = [s for s in solve(1833.5, 0.5) if s.phases == 2][0]
+    with pytest.raises(S.StabilityError, match="plug"):
+        S.base_state(sol, 0.0025)
+    res = S.analyse(1833.5, 0.5, 0.0025, [1.0])
+    assert res["status"] == "refused" and "plug" in res["message"]
+
+
+def test_critical_length():
+    # growth positive for k < 2 (zero crossing at k = 2 by linear interpolation)
+    assert S.critical_length([1, 1.5, 2.5, 3], [0.2, 0.1, -0.1, -0.3]) == pytest.approx(
+        2 * math.pi / 2.0)
+    assert S.critical_length([1, 2], [-1, -2]) is None
+    assert S.critical_length([1, 2], [1, 2]) == pytest.approx(math.pi)  # a bound
+
+
+def test_cli_stability_json(cli, tmp_path):
+    png = tmp_path / "s.png"
+    p = cli("hydro", "stability", "--f", "0.3", "--R", "100", "--eps", str(EPS), "--k", "1",
+            "4", "--modes", "2", "--points", "32", "--json", "--plot", png)
+    assert p.returncode == 0, p.stderr
+    data = json.loads(p.stdout)
+    assert data["k"] == [1.0, 4.0] and data["status"] == "stable"
+    assert data["critical_L_over_H"] is None
+    assert len(data["modes"]) == 2 and len(data["modes"][0]) == 2
+    for m in data["modes"][0]:
+        assert set(m) >= {"growth_rate", "frequency", "symmetry", "kind"}
+        assert m["symmetry"] in ("sinuous", "varicose")
+        assert m["kind"] in ("shear", "sound", "heat")
+    assert png.stat().st_size > 1000
+
+
+def test_cli_stability_needs_eps(cli):
+    p = cli("hydro", "stability", "--f", "0.3", "--R", "100", "--k", "1")
+    assert p.returncode != 0 and "--eps" in p.stderr
