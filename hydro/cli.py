@@ -204,6 +204,25 @@ def cmd_stability(args) -> int:
     return 1 if res["status"] == "refused" else 0
 
 
+def cmd_stability_map(args) -> int:
+    """Stable / unstable / plug over a grid of (f, R) at one L/H (hydro/stability.py)."""
+    from .stability import stability_map
+
+    res = _clean(stability_map(args.r, args.f, args.R, args.L_over_H, args.boundary,
+                               args.closure, args.harmonics, args.points,
+                               progress=None if args.json else
+                               (lambda m: print(m, file=sys.stderr))))
+    if args.out:
+        write_json(args.out, res)
+    if args.plot:
+        from .plots import stability_map as plot
+
+        plot(res, args.plot)
+    if args.json or not args.out:
+        _print(res)
+    return 0
+
+
 def cmd_accuracy(args) -> int:
     """Solver knobs (tolerance, mesh cap) of one scene against a tight-tolerance reference."""
     from .accuracy import MAX_NODES, TOLS, study
@@ -299,6 +318,22 @@ def register_cli(sub) -> None:
     common(st)
     walls(st)
     st.set_defaults(func=cmd_stability, tol=1e-8)
+    sm = hs.add_parser("stability-map", help="linear stability over a grid of (f, R) at one L/H")
+    sm.add_argument("--r", type=A.restitution, required=True,
+                    help="restitution (with R it fixes H and so eps)")
+    sm.add_argument("--f", type=A.density, nargs="+", required=True)
+    sm.add_argument("--R", type=A.positive, nargs="+", required=True)
+    sm.add_argument("--L-over-H", dest="L_over_H", type=A.positive, required=True,
+                    help="channel aspect ratio: k = 2 pi j / (L/H), j = 1 .. --harmonics")
+    sm.add_argument("--harmonics", type=A.count, default=4)
+    sm.add_argument("--points", type=A.count, default=48)
+    sm.add_argument("--boundary", choices=("no-slip", "kinetic"), default="kinetic",
+                    help="wall conditions (kinetic: touching wall disks)")
+    sm.add_argument("--closure", default="enskog", type=_closure_arg)
+    sm.add_argument("--out", help="write the JSON here")
+    sm.add_argument("--plot", help="the map (PNG)")
+    sm.add_argument("--json", action="store_true")
+    sm.set_defaults(func=cmd_stability_map)
     a = hs.add_parser("accuracy", help="solve_bvp tolerance and mesh cap: error against CPU time")
     a.add_argument("scene", help="scene.json written by `plugflow scene`")
     a.add_argument("--out", required=True, help="JSON with one row per setting")

@@ -100,6 +100,14 @@ def dispersion(result: dict, path) -> None:
                  default=np.nan) for row in result["modes"]]
         axs[0].plot(ks, g, mk, ms=3, label=sym)
     axs[0].axhline(0.0, color="0.5", lw=0.8)
+    if np.all(ks > 0) and len(ks) > 1:
+        axs[0].set_xscale("log")
+    lead = [max((m["growth_rate"] for m in row if m["resolved"]), default=np.nan)
+            for row in result["modes"]]
+    top = np.nanmax(lead) if np.any(np.isfinite(lead)) else np.nan
+    if np.isfinite(top):  # the band near zero is what matters: the rest drops off steeply
+        span = max(abs(top), 0.05 * np.nanmax(np.abs(lead)))
+        axs[0].set_ylim(top - 6 * span, top + 2 * span)
     axs[0].set_xlabel("$k H$")
     axs[0].set_ylabel(r"growth rate Re $s$ / $\sqrt{g/H}$")
     axs[0].legend(fontsize=8)
@@ -114,6 +122,34 @@ def dispersion(result: dict, path) -> None:
         axs[1].set_title(f"least stable mode: k H = {lm['k']:.3g}, s = {lm['growth_rate']:.3g} "
                          f"{lm['frequency']:+.3g} i ({lm['symmetry']}, {lm['kind']})", fontsize=8)
         axs[1].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+
+
+def stability_map(result: dict, path) -> None:
+    """The (R, f) plane at one L/H: unstable (growth > 0), stable, plug (not analysed)."""
+    fig, ax = plt.subplots(figsize=(5.5, 4.2))
+    style = {"unstable": ("o", "C3"), "stable": ("o", "C0"), "plug": ("s", "0.6"),
+             "failed": ("x", "k")}
+    seen = set()
+    for i, f in enumerate(result["f"]):
+        for j, R in enumerate(result["R"]):
+            state, g = result["state"][i][j], result["growth"][i][j]
+            kind = state if state != "one-phase" else ("unstable" if g is not None and g > 0
+                                                       else "stable")
+            mk, col = style[kind]
+            ax.semilogy(f, R, mk, color=col, ms=7, label=None if kind in seen else kind)
+            if g is not None:
+                ax.annotate(f"{g:.2g}", (f, R), fontsize=6, xytext=(4, 3),
+                            textcoords="offset points")
+            seen.add(kind)
+    ax.set_xlabel("mean density $f$")
+    ax.set_ylabel("$R$")
+    ax.set_title(f"linear stability at L/H = {result['L_over_H']:g}, r = {result['r']:g} "
+                 f"({result['boundary']} walls; numbers: growth rate in $\\sqrt{{g/H}}$)",
+                 fontsize=8)
+    ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=130)
     plt.close(fig)

@@ -49,6 +49,7 @@ Example
 
 from __future__ import annotations
 
+import functools
 import math
 import time
 from dataclasses import dataclass
@@ -336,6 +337,7 @@ def reflection(P: int) -> np.ndarray:
     return np.block([[J, Z, Z, Z], [Z, J, Z, Z], [Z, Z, -J, Z], [Z, Z, Z, J]])
 
 
+@functools.lru_cache(maxsize=8)
 def _symmetric_bases(P: int):
     S = reflection(P)
     I = np.eye(4 * P)
@@ -417,27 +419,31 @@ def modes(b: BaseState, k: float, count: int = 6, gravity: float = 1.0,
     spec = spectrum(b, k, gravity, vectors=True)
     fine = spectrum(check, k, gravity) if check is not None else None
     cf = coefficients(b)
-    rows = []
-    for name, (s, V) in spec.items():
-        for i in np.argsort(-s.real)[: max(count, 1) * 3]:
-            tl = tail(b, V[:, i])
-            mode = {"growth_rate": float(s[i].real), "frequency": float(s[i].imag),
-                    "phase_speed": float(-s[i].imag / k) if k != 0 else None,
-                    "symmetry": name, "kind": _kind(b, cf, V[:, i]), "tail": tl,
-                    "resolved": bool(tl < TAIL)}
-            if fine is not None:
-                other = fine[name][0]
-                scale = max(abs(s[i]), 1e-3 * np.max(np.abs(s)))  # a neutral mode: |s| ~ 0
-                err = float(np.min(np.abs(other - s[i]))) / scale
-                mode["resolved"] = bool(err < RESOLVED and tl < TAIL)
-                mode["resolution_error"] = err
-            if shapes:
-                P = len(b.y)
-                vec = V[:, i] / V[np.argmax(abs(V[:, i])), i]
-                mode.update(y=b.y.tolist(), **{key: vec[j * P:(j + 1) * P]
-                                               for j, key in enumerate("nuvT")})
-            rows.append(mode)
-    rows.sort(key=lambda m: -m["growth_rate"])
+    smax = max(float(np.max(np.abs(s))) for s, _ in spec.values() if len(s))
+    candidates = sorted(((float(s[i].real), name, i) for name, (s, _) in spec.items()
+                         for i in range(len(s))), reverse=True)
+    rows, resolved = [], 0
+    for _, name, i in candidates[: 6 * max(count, 1)]:
+        s, V = spec[name]
+        tl = tail(b, V[:, i])
+        mode = {"growth_rate": float(s[i].real), "frequency": float(s[i].imag),
+                "phase_speed": float(-s[i].imag / k) if k != 0 else None,
+                "symmetry": name, "kind": _kind(b, cf, V[:, i]), "tail": tl,
+                "resolved": bool(tl < TAIL)}
+        if fine is not None:
+            scale = max(abs(s[i]), 1e-3 * smax)  # a neutral mode has |s| ~ 0
+            err = float(np.min(np.abs(fine[name][0] - s[i]))) / scale
+            mode["resolved"] = bool(err < RESOLVED and tl < TAIL)
+            mode["resolution_error"] = err
+        if shapes:
+            P = len(b.y)
+            vec = V[:, i] / V[np.argmax(abs(V[:, i])), i]
+            mode.update(y=b.y.tolist(), **{key: vec[j * P:(j + 1) * P]
+                                           for j, key in enumerate("nuvT")})
+        rows.append(mode)
+        resolved += mode["resolved"]
+        if resolved >= count:
+            break
     rows = [m for m in rows if m["resolved"]] + [m for m in rows if not m["resolved"]]
     return rows[:count]
 
@@ -536,4 +542,59 @@ def analyse(R: float, f: float, eps: float, ks, closure="enskog", wall: Wall = N
                message="", phases=sol.phases, H=base.H, seconds=time.perf_counter() - t0,
                state={"n_center": float(np.max(base.n)), "u0": float(np.max(base.u)),
                       "T0": float(base.T[len(base.y) // 2]), "P": base.p})
+    return out
+
+
+def channel_eps(R: float, r: float) -> float:
+    """eps of the channel whose heat-loss parameter is R at restitution r (MODEL.md section 2:
+    R = (2 pi / 3)(1 - r^2) H^2, eps = sqrt(3) / (4 sqrt(pi) H), H the hydro width in d)."""
+    H = math.sqrt(3.0 * R / (2.0 * math.pi * (1.0 - r * r)))
+    return math.sqrt(3.0) / (4.0 * math.sqrt(math.pi) * H)
+
+
+def stability_map(r: float, fs, Rs, L_over_H: float, boundary: str = "kinetic",
+                  closure="enskog", harmonics: int = 4, points: int = 48,
+                  progress=None) -> dict:
+    """Leading growth rate over the channel's own wavenumbers k = 2 pi j / (L/H),
+    j = 1 .. ``harmonics``, on a grid of (f, R) at restitution r (so eps follows from R).
+
+    Per grid point: ``growth`` (largest resolved Re s, in sqrt(g/H)), the ``symmetry`` and ``j``
+    of that mode, and ``state``: ``one-phase`` (analysed), ``plug`` (R at or above the border:
+    not analysed) or ``failed``. JSON keys of ``plugflow hydro stability-map``.
+    """
+    from .walls import kinetic
+
+    if not (0.0 < r < 1.0):
+        raise StabilityError(f"r = {r} is outside (0, 1): R = 0 at r = 1")
+    ks = [2.0 * math.pi * j / L_over_H for j in range(1, harmonics + 1)]
+    out = {"r": r, "L_over_H": L_over_H, "boundary": boundary, "closure": get(closure).name,
+           "f": [float(x) for x in fs], "R": [float(x) for x in Rs], "k": ks,
+           "growth": [], "symmetry": [], "j": [], "state": [], "points": points}
+    for f in fs:
+        rows = {key: [] for key in ("growth", "symmetry", "j", "state")}
+        for R in Rs:
+            eps = channel_eps(R, r)
+            wall = kinetic(eps) if boundary == "kinetic" else NO_SLIP
+            try:
+                sol = steady_state(R, f, eps, closure, wall)
+                base = base_state(sol, eps, points, wall)
+                fine = base_state(sol, eps, (3 * points) // 2, wall)
+            except StabilityError as exc:
+                state = "plug" if "plug" in str(exc) else "failed"
+                for key, val in (("growth", None), ("symmetry", None), ("j", None),
+                                 ("state", state)):
+                    rows[key].append(val)
+                continue
+            best = (-math.inf, None, None)
+            for j, k in enumerate(ks, start=1):
+                m = [x for x in modes(base, k, 1, check=fine) if x["resolved"]]
+                if m and m[0]["growth_rate"] > best[0]:
+                    best = (m[0]["growth_rate"], m[0]["symmetry"], j)
+            for key, val in zip(("growth", "symmetry", "j"), best, strict=True):
+                rows[key].append(val if val != -math.inf else None)
+            rows["state"].append("one-phase")
+            if progress:
+                progress(f"f = {f:g}, R = {R:.4g}: growth {best[0]:.4g} ({best[1]}, j = {best[2]})")
+        for key in rows:
+            out[key].append(rows[key])
     return out

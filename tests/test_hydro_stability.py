@@ -229,3 +229,15 @@ def test_cli_stability_json(cli, tmp_path):
 def test_cli_stability_needs_eps(cli):
     p = cli("hydro", "stability", "--f", "0.3", "--R", "100", "--k", "1")
     assert p.returncode != 0 and "--eps" in p.stderr
+
+
+def test_cli_stability_map(cli, tmp_path):
+    """A stable and a plug point: the map says which, and the plug is not analysed."""
+    p = cli("hydro", "stability-map", "--r", "0.9", "--f", "0.3", "--R", "100", "3000",
+            "--L-over-H", "1.25", "--harmonics", "1", "--points", "32", "--json",
+            "--plot", tmp_path / "m.png")
+    assert p.returncode == 0, p.stderr
+    d = json.loads(p.stdout)
+    assert d["state"] == [["one-phase", "plug"]]
+    assert d["growth"][0][0] < 0 and d["growth"][0][1] is None
+    assert (tmp_path / "m.png").stat().st_size > 1000
