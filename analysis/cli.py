@@ -342,9 +342,25 @@ def _read_box(path):
 
 
 def cmd_closures(args) -> int:
-    from .closures import measure, plot, to_json, verdict
+    from .closures import NotSteady, measure, plot, plot_absent, to_json, verdict
 
-    m = measure(args.trajectory, t_start=args.t_start)
+    try:
+        m = measure(args.trajectory, t_start=args.t_start)
+    except NotSteady as exc:
+        if args.if_unsteady != "record":
+            raise
+        # the pipeline's choice: a scene that never becomes steady (a growing wave, a flow
+        # that heats for ever) is a result, recorded as such, not a failed job
+        print(f"plugflow closures: {exc}", file=sys.stderr)
+        with atomic_path(args.out) as tmp:
+            tmp.write_text(json.dumps({"status": "not_steady", "message": str(exc),
+                                       "trajectory": str(args.trajectory)}, indent=1))
+        if args.plot:
+            plot_absent(str(exc), args.plot)
+        if args.json:
+            json.dump({"status": "not_steady", "message": str(exc)}, sys.stdout, indent=2)
+            sys.stdout.write("\n")
+        return 0
     v = verdict(m)
 
     box = _read_box(args.box_file)
@@ -460,6 +476,10 @@ def register_cli(sub) -> None:
     cl.add_argument("--plot", help="PNG: measured functions against the closures")
     cl.add_argument("--t-start", type=float, default=None, help="start of the average")
     cl.add_argument("--json", action="store_true", help="print the verdict")
+    cl.add_argument("--if-unsteady", dest="if_unsteady", choices=("fail", "record"),
+                    default="fail",
+                    help="a run without a steady state: fail (exit 2, no output) or record "
+                         "it (JSON with status not_steady and the reason; exit 0)")
     cl.add_argument("--box-file", dest="box_file",
                     help="periodic-box measurements to draw beside the channel's (JSON from "
                          "plugflow edmd box)")

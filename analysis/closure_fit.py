@@ -285,12 +285,25 @@ def write(data: dict, path) -> None:
 
 
 def load_measurements(paths) -> list[dict]:
-    out = []
+    """The measurements of steady runs; files recorded as ``not_steady`` by
+    ``plugflow closures --if-unsteady record`` are left out, with a note on stderr."""
+    import sys
+
+    out, skipped = [], []
     for p in paths:
         p = Path(p)
         if not p.is_file():
             raise ValueError(f"closure measurement {p} does not exist")
+        data = read_json(p, "closure measurement")
+        if data.get("status") == "not_steady":
+            skipped.append(p)
+            print(f"closure-fit: {p} left out: {data.get('message', 'not steady')}",
+                  file=sys.stderr)
+            continue
         out.append(read_json(p, "closure measurement", needs=("n", "r")))
+    if not out:
+        raise ValueError(f"none of the {len(skipped)} closure measurements comes from a steady "
+                         "run; nothing to fit")
     return out
 
 

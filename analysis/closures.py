@@ -36,6 +36,10 @@ from plugflow.scene import N_ETA, N_MAX
 from .trajectory import open_trajectory
 
 
+class NotSteady(ValueError):
+    """The run has not reached a steady state: no closure is measured from it."""
+
+
 def measure(path, t_start: float | None = None, blocks: int = 8) -> dict:
     """Per-slab measurements with block errors from an EDMD trajectory with accumulators."""
     from plugflow.steady import steady_start, steady_state
@@ -65,7 +69,7 @@ def measure(path, t_start: float | None = None, blocks: int = 8) -> dict:
             t_T, steady_T, detail = steady_state(t_obs, {"temperature": temperature})
             t_start, steady = max(t_start, t_T), steady and steady_T
         if not steady:
-            raise ValueError(
+            raise NotSteady(
                 f"{path}: the run has not reached a steady state (mean velocity or temperature "
                 "still changing over the averaging window); closures are measured only in a "
                 "steady state (pass --t-start to choose the window yourself)")
@@ -236,6 +240,23 @@ def finish_panel(ax, label: str) -> None:
     ax.set_xlabel("$n/n_{max}$")
     ax.set_ylabel(label)
     ax.set_xlim(0, 1)
+
+
+def plot_absent(message: str, path) -> None:
+    """The figure of a run whose closures were not measured: the reason, in words."""
+    import textwrap
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(8, 2.2))
+    ax.axis("off")
+    ax.text(0.5, 0.5, "closures not measured:\n" + textwrap.fill(message, 90), ha="center",
+            va="center", fontsize=8, transform=ax.transAxes)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
 
 
 def plot(m: dict, path, box: dict | None = None) -> None:

@@ -78,3 +78,13 @@ def test_a_heating_run_is_not_steady(heating_run, cli):
     q = cli("closures", d / "run.h5", "--out", d / "c.json")
     assert q.returncode == 2 and "steady state" in q.stderr
     assert not (d / "c.json").exists()
+    # the pipeline's way: the run is recorded as not steady (a result), and the fit leaves it out
+    q = cli("closures", d / "run.h5", "--out", d / "c.json", "--plot", d / "c.png",
+            "--if-unsteady", "record")
+    assert q.returncode == 0, q.stderr
+    rec = json.loads((d / "c.json").read_text())
+    assert rec["status"] == "not_steady" and "steady state" in rec["message"]
+    assert (d / "c.png").stat().st_size > 1000
+    q = cli("closure-fit", d / "c.json", "--out", d / "fit.json")
+    assert q.returncode == 2 and "none of the 1 closure measurements" in q.stderr
+    assert not (d / "fit.json").exists()

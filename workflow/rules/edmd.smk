@@ -245,7 +245,8 @@ rule edmd_closures:
     log:
         RESULTS + "/" + SCENE + "/logs/edmd_closures.log",
     shell:
-        "{PLUGFLOW} closures {input} --out {output.json} --plot {output.png} --json > {log} 2>&1"
+        "{PLUGFLOW} closures {input} --out {output.json} --plot {output.png} --json "
+        "--if-unsteady record > {log} 2>&1"
 
 
 rule edmd_box:
