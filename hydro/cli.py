@@ -182,7 +182,7 @@ def cmd_stability(args) -> int:
                          "inertia against viscosity; eps = sqrt(3)/(4 sqrt(pi)) d/H)")
     wall = _wall(args)
     res = analyse(args.R, args.f, args.eps, args.k, args.closure, wall, count=args.modes,
-                  points=args.points, tol=args.tol,
+                  points=args.points, tol=args.tol, regularise=args.regularise,
                   progress=None if args.json else (lambda m: print(m, file=sys.stderr)))
     data = _clean(res)
     if args.out:
@@ -313,6 +313,10 @@ def register_cli(sub) -> None:
     st.add_argument("--modes", type=A.count, default=6, help="least stable modes kept per k")
     st.add_argument("--points", type=A.count, default=64,
                     help="Chebyshev intervals across the channel (checked at 3/2 of it)")
+    st.add_argument("--regularise", type=A.positive, default=None, metavar="DELTA",
+                    help="give the plug a finite viscosity (fluidity floored at DELTA, "
+                         "MODEL.md section 2b), so that plug states can be analysed; "
+                         "docs/stability.md shows how the result depends on DELTA")
     st.add_argument("--out", help="write the JSON here")
     st.add_argument("--plot", help="dispersion relation and leading eigenfunctions (PNG)")
     common(st)

@@ -39,6 +39,9 @@ class Closure:
 
     name = "base"
     description = ""
+    #: True for a closure whose viscosity stays finite above n_eta (:class:`Regularised`): its
+    #: "one-phase" states may be denser than n_eta (a plug of finite viscosity)
+    single_phase = False
 
     def Z(self, n):
         raise NotImplementedError
@@ -229,6 +232,54 @@ class Fitted(Enskog):
 
     def F_k(self, n):
         return super().F_k(n) * self.correction("F_k", n)
+
+
+class Regularised(Closure):
+    """A closure whose plug has a finite viscosity: the fluidity phi = 1/F_eta of ``base``
+    replaced by the smooth floor (phi + sqrt(phi^2 + 4 delta^2)) / 2.
+
+    phi is unchanged where phi >> delta (the fluid), equals delta at n_eta, and goes as
+    delta^2 / |phi| inside the plug (phi < 0 above n_eta), so the viscosity is large but finite
+    there and the whole channel is one fluid: the steady states are the ``one_phase`` solver's
+    (plug states included, as its dense middle), and the time-dependent equations are closed
+    (MODEL.md section 2b). delta -> 0 recovers ``base``'s plug; docs/stability.md measures how
+    fast. Z, F_k, G and F_zeta are ``base``'s.
+    """
+
+    single_phase = True
+
+    def __init__(self, base, delta: float):
+        if not (math.isfinite(delta) and delta > 0):
+            raise ValueError(f"regularisation delta = {delta} must be positive")
+        self.base = get(base)
+        self.delta = float(delta)
+        self.name = f"{self.base.name}~{self.delta:g}"
+        self.description = f"{self.base.name} with the plug's fluidity floored at {delta:g}"
+
+    def Z(self, n):
+        return self.base.Z(n)
+
+    def dZ(self, n):
+        return self.base.dZ(n)
+
+    def F_eta_base(self, n):
+        return self.base.F_eta_base(n)
+
+    def F_k(self, n):
+        return self.base.F_k(n)
+
+    def G(self, n):
+        return self.base.G(n)
+
+    def F_zeta(self, n):
+        return self.base.F_zeta(n)
+
+    def fluidity(self, n):
+        phi = self.base.fluidity(n)
+        return 0.5 * (phi + np.sqrt(phi * phi + 4.0 * self.delta**2))
+
+    def F_eta(self, n):
+        return 1.0 / self.fluidity(n)
 
 
 def load_fitted(path) -> Fitted:

@@ -278,7 +278,7 @@ def _one_phase_result(raw, R, f, c, gap, t0, border=False, wall: Wall = NO_SLIP)
     y, (n_, v_, tau_) = _mirror(raw.x, [n, raw.y[3], tau])
     ok = bool(raw.success) and np.all(np.isfinite(raw.y)) and Pi > 0 and np.all(tau > 0)
     msg = raw.message
-    if ok and np.max(n) > N_ETA * (1 + 1e-6) and not border:
+    if ok and np.max(n) > N_ETA * (1 + 1e-6) and not border and not c.single_phase:
         ok, msg = False, (f"the one-phase solution would need n = {np.max(n):.4f} > n_eta "
                           f"= {N_ETA:.4f} at the centre: R = {R_:.6g} is above the phase border")
     return HydroSolution(

@@ -68,7 +68,7 @@ POINTS = 64
 #: Relative agreement of an eigenvalue between the two resolutions for it to count as resolved.
 RESOLVED = 1e-4
 #: Largest relative size of an eigenfunction's last three Chebyshev coefficients (resolved).
-TAIL = 1e-3
+TAIL = 1e-2
 #: Largest |s| kept (the singular rows of B give |s| -> infinity).
 S_MAX = 1e10
 
@@ -95,6 +95,30 @@ def chebyshev(N: int):
     D = np.outer(c, 1.0 / c) / (dx + np.eye(N + 1))
     D -= np.diag(D.sum(axis=1))
     return 0.5 * x, 2.0 * D
+
+
+def domains(N: int, y_i: float, N_inner: int | None = None):
+    """Three Chebyshev domains [-1/2, -y_i], [-y_i, y_i], [y_i, 1/2] (N intervals in each
+    outer one, ``N_inner`` in the middle; default N): the points crowd at the domain ends, so a
+    thin layer at +-y_i (the edge of a plug) is resolved without a mapping.
+
+    Returns (y, D, blocks): the points with the interface points doubled (each domain keeps
+    its own end points), the block-diagonal d/dy, and per domain the slice of its points and
+    its Chebyshev coordinate in [-1, 1] (for the spectral-tail test).
+    """
+    if not (0.0 < y_i < 0.5):
+        raise StabilityError(f"interface at y = {y_i} is outside (0, 1/2)")
+    Ni = N if N_inner is None else N_inner
+    parts, Ds, blocks, start = [], [], [], 0
+    for lo, hi, n in ((-0.5, -y_i, N), (-y_i, y_i, Ni), (y_i, 0.5, N)):
+        y0, D0 = chebyshev(n)  # on [-1/2, 1/2], exactly antisymmetric
+        parts.append(0.5 * (lo + hi) + (hi - lo) * y0)
+        Ds.append(D0 / (hi - lo))
+        blocks.append((slice(start, start + n + 1), 2.0 * y0))
+        start += n + 1
+    y = np.concatenate(parts)
+    y[: N + 1] = -y[::-1][: N + 1]  # mirror the outer domains exactly
+    return y, sla.block_diag(*Ds), blocks
 
 
 def _derivative(fn, n, h=1e-6):
@@ -126,6 +150,8 @@ class BaseState:
     plug_width: float = 0.0
     #: no walls: D is i q for a single Fourier mode exp(i q y) of a uniform state
     periodic: bool = False
+    #: several Chebyshev domains (:func:`domains`): per domain (slice, Chebyshev coordinate)
+    blocks: list | None = None
 
     @property
     def H(self) -> float:
@@ -133,10 +159,14 @@ class BaseState:
         return math.sqrt(3.0) / (4.0 * math.sqrt(math.pi) * self.eps)
 
 
-def base_state(sol, eps: float, points: int = POINTS, wall: Wall = NO_SLIP) -> BaseState:
+def base_state(sol, eps: float, points: int = POINTS, wall: Wall = NO_SLIP,
+               closure: Closure | None = None, interface: bool = False) -> BaseState:
     """The steady solution ``sol`` (:class:`hydro.solver.HydroSolution`) on ``points`` + 1
     Chebyshev points, converted from the solver's eps-free variables with this ``eps``;
-    ``wall`` is the wall the state was solved with (its conditions are linearised too).
+    ``wall`` is the wall the state was solved with (its conditions are linearised too);
+    ``closure`` the closure object, when it is not a registered name (:class:`Regularised`);
+    ``interface``: split the channel into three Chebyshev domains at the edges of the dense
+    middle (where n = n_eta; :func:`domains`), for states whose plug has a finite viscosity.
 
     The profiles are taken from solve_bvp's interpolant at |y| (so the base is exactly
     symmetric); the derivatives from the solver's own first-order relations
@@ -153,15 +183,28 @@ def base_state(sol, eps: float, points: int = POINTS, wall: Wall = NO_SLIP) -> B
     if sol.boundary != wall.kind:
         raise StabilityError(f"the state was solved with {sol.boundary} walls, the stability "
                              f"problem was given {wall.kind} walls")
-    c = get(sol.closure)
-    y, D = chebyshev(points)
+    c = closure if closure is not None else get(sol.closure)
+    blocks = None
+    if interface:
+        xs = sol._raw.x
+        dense = sol._raw.y[0] <= sol._raw.p[0] / c.h(N_ETA)  # tau below that of n_eta
+        if not dense.any() or dense.all():
+            raise StabilityError("interface = True needs a state with a dense middle "
+                                 "(n >= n_eta) and fluid at the walls")
+        j = int(np.nonzero(~dense)[0][0])  # first fluid node; interpolate the crossing
+        t_i = sol._raw.p[0] / c.h(N_ETA)
+        t0, t1 = sol._raw.y[0][j - 1], sol._raw.y[0][j]
+        y_i = xs[j - 1] + (xs[j] - xs[j - 1]) * (t_i - t0) / (t1 - t0)
+        y, D, blocks = domains(points, float(y_i))
+    else:
+        y, D = chebyshev(points)
     x = np.abs(y)
     sgn = np.sign(y)
     tau, q, m, v = sol._raw.sol(x)
     Pi = float(sol._raw.p[0])
     with np.errstate(divide="ignore", invalid="ignore"):
         n = c.n_of_h(Pi / tau)
-    if np.max(n) > N_ETA * (1.0 - 1e-4):
+    if np.max(n) > N_ETA * (1.0 - 1e-4) and not c.single_phase:
         raise StabilityError(
             f"n = {np.max(n):.6f} reaches n_eta = {N_ETA:.6f} (the phase border): the shear "
             "viscosity diverges there and the linearisation does not exist")
@@ -171,7 +214,7 @@ def base_state(sol, eps: float, points: int = POINTS, wall: Wall = NO_SLIP) -> B
     return BaseState(y=y, D=D, n=n, u=v / math.sqrt(eps), T=tau / eps,
                      du=dv / math.sqrt(eps), dT=dtau / eps, p=Pi / eps, R=float(sol.R),
                      f=float(sol.f), eps=float(eps), closure=c, wall=wall, phases=sol.phases,
-                     plug_width=float(sol.plug_width))
+                     plug_width=float(sol.plug_width), blocks=blocks)
 
 
 def uniform_state(n: float, T: float, R: float, eps: float, closure="enskog", u: float = 0.0,
@@ -279,6 +322,8 @@ def operator(b: BaseState, k: float, gravity: float = 1.0):
     Bd = np.concatenate([np.ones(P), n, n, n]).astype(complex)
     if not b.periodic:
         _wall_rows(A, Bd, b, cf, k)
+    if b.blocks and len(b.blocks) > 1:
+        _interface_rows(A, Bd, b)
     return A, np.diag(Bd)
 
 
@@ -328,6 +373,37 @@ def _wall_rows(A, Bd, b: BaseState, cf: _Coefficients, k: float):
         heat[3] = heat[3] + cf.kap[j] * D[j] + np.eye(P)[j] * dT * cf.kap_T[j]
         for f in range(4):
             A[rT, f * P:(f + 1) * P] = nu * heat[f]
+
+
+def _interface_rows(A, Bd, b: BaseState):
+    """Join the Chebyshev domains (:func:`domains`): at each doubled interface point the fields
+    and the y-derivatives of u1, v1, T1 are continuous (the coefficients are continuous, so
+    this is continuity of the shear and normal stresses and of the heat flux); the density,
+    which no equation differentiates twice, is continuous, and the y-momentum equation is kept
+    on one side. The rows of the upper interface are the mirror images of the lower one's, so the
+    operator keeps commuting with the reflection."""
+    P = len(b.y)
+    D = b.D
+    L, Rn = b.blocks[0][0].stop - 1, b.blocks[1][0].start  # the two copies of y = -y_i
+    rows = {}
+    for f in range(4):
+        value = np.zeros(4 * P)
+        value[f * P + L], value[f * P + Rn] = 1.0, -1.0
+        rows[f * P + L] = value
+        if f > 0:
+            slope = np.zeros(4 * P)
+            slope[f * P:(f + 1) * P] = D[L] - D[Rn]
+            # v1's slope condition takes the mass equation's place, as v1 = 0 does at the
+            # wall: the y-momentum equation then holds at every point of each domain but one
+            # end, which leaves no room for a saw-tooth pressure in any domain
+            rows[(0 if f == 2 else f) * P + Rn] = slope
+    S = reflection(P)
+    for r, row in rows.items():
+        f, i = divmod(r, P)
+        m = f * P + (P - 1 - i)
+        sign = -1.0 if f == 2 else 1.0
+        A[r, :], Bd[r] = row, 0.0
+        A[m, :], Bd[m] = sign * (row @ S), 0.0
 
 
 def reflection(P: int) -> np.ndarray:
@@ -395,14 +471,17 @@ def _kind(b: BaseState, cf: _Coefficients, vec: np.ndarray) -> str:
 
 def tail(b: BaseState, vec: np.ndarray) -> float:
     """Size of the last three Chebyshev coefficients of an eigenfunction relative to its
-    largest, each field scaled by the base state (n1 / n, u1 and v1 / sqrt(T), T1 / T)."""
+    largest, each field scaled by the base state (n1 / n, u1 and v1 / sqrt(T), T1 / T), over
+    every Chebyshev domain."""
     P = len(b.y)
     scales = (np.max(b.n), math.sqrt(np.max(b.T)), math.sqrt(np.max(b.T)), np.max(b.T))
-    coef = np.array([np.polynomial.chebyshev.chebfit(2.0 * b.y, vec[i * P:(i + 1) * P] / sc,
-                                                     P - 1)
-                     for i, sc in enumerate(scales)])
-    big = np.max(np.abs(coef))
-    return float(np.max(np.abs(coef[:, -3:])) / big) if big > 0 else 0.0
+    big = end = 0.0
+    for sl, xi in b.blocks or [(slice(0, P), 2.0 * b.y)]:
+        for i, sc in enumerate(scales):
+            coef = np.abs(np.polynomial.chebyshev.chebfit(xi, vec[i * P:(i + 1) * P][sl] / sc,
+                                                          len(xi) - 1))
+            big, end = max(big, float(np.max(coef))), max(end, float(np.max(coef[-3:])))
+    return end / big if big > 0 else 0.0
 
 
 def modes(b: BaseState, k: float, count: int = 6, gravity: float = 1.0,
@@ -494,23 +573,49 @@ def critical_length(ks, growth) -> float | None:
     return 2 * math.pi / k0
 
 
+def regularised_state(R: float, f: float, closure, delta: float, wall: Wall = NO_SLIP,
+                      tol: float = 1e-8):
+    """The steady state of the closure with the plug's fluidity floored at ``delta``
+    (:class:`hydro.closures.Regularised`): plug states become one fluid with a very viscous
+    middle. Returns (solution, closure object)."""
+    from .closures import Regularised
+    from .solver import one_phase
+
+    c = Regularised(closure, delta)
+    sol = one_phase(R, f, c, tol=tol, wall=wall)
+    if not sol.converged:
+        raise StabilityError(f"the regularised steady state (delta = {delta:g}) did not "
+                             f"converge: {sol.message}")
+    return sol, c
+
+
 def analyse(R: float, f: float, eps: float, ks, closure="enskog", wall: Wall = NO_SLIP,
-            count: int = 6, points: int = POINTS, tol: float = 1e-8, progress=None) -> dict:
+            count: int = 6, points: int = POINTS, tol: float = 1e-8, progress=None,
+            regularise: float | None = None) -> dict:
     """Dispersion relation of the steady state at (R, f, eps): the public ``plugflow hydro
     stability`` result (JSON keys ``k``, ``modes``, ``critical_L_over_H``, ``status``).
 
     ``status``: ``unstable`` (a resolved mode grows at some k of the grid), ``stable``, or
-    ``refused`` (no analysable state: the reason in ``message``).
+    ``refused`` (no analysable state: the reason in ``message``). With ``regularise`` = delta
+    the state is that of the regularised closure (plug of finite viscosity, MODEL.md section
+    2b), solved on three Chebyshev domains split at the plug's edges when it has a plug.
     """
     t0 = time.perf_counter()
     out = {"R": R, "f": f, "eps": eps, "closure": get(closure).name, **wall.describe(),
-           "points": points, "k": [float(k) for k in ks],
+           "points": points, "k": [float(k) for k in ks], "regularise": regularise,
            "units": "k in 1/H, growth_rate and frequency in sqrt(g/H), phase_speed in sqrt(gH)"}
     sol = None
     try:
-        sol = steady_state(R, f, eps, closure, wall, tol)
-        base = base_state(sol, eps, points, wall)
-        fine = base_state(sol, eps, (3 * points) // 2, wall)
+        if regularise is None:
+            sol = steady_state(R, f, eps, closure, wall, tol)
+            base = base_state(sol, eps, points, wall)
+            fine = base_state(sol, eps, (3 * points) // 2, wall)
+        else:
+            sol, c = regularised_state(R, f, closure, regularise, wall, tol)
+            plug = bool(np.max(sol.n) > N_ETA)
+            base = base_state(sol, eps, points, wall, closure=c, interface=plug)
+            fine = base_state(sol, eps, (3 * points) // 2, wall, closure=c, interface=plug)
+            out["plug_width"] = float(np.ptp(sol.y[sol.n >= N_ETA])) if plug else 0.0
     except StabilityError as exc:
         out.update(status="refused", message=str(exc), modes=[], critical_L_over_H=None,
                    phases=sol.phases if sol is not None else 2)

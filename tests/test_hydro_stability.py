@@ -241,3 +241,84 @@ def test_cli_stability_map(cli, tmp_path):
     assert d["state"] == [["one-phase", "plug"]]
     assert d["growth"][0][0] < 0 and d["growth"][0][1] is None
     assert (tmp_path / "m.png").stat().st_size > 1000
+
+
+# ------------------------------------------------------------------------------------------
+# plugs of finite viscosity (regularised closure) on three Chebyshev domains
+# ------------------------------------------------------------------------------------------
+def test_three_domains_reproduce_the_quiescent_gas(quiescent):
+    """The interface rows (continuity of the fields and of the slopes) must not change the
+    closed-form modes of a uniform gas; a wrong interface row would."""
+    from dataclasses import replace
+
+    y, D, blocks = S.domains(24, 0.2)
+    one = np.ones_like(y)
+    b = replace(quiescent, y=y, D=D, n=0.3 * one, u=0 * one, T=0.01 * one, du=0 * one,
+                dT=0 * one, blocks=blocks)
+    A, _ = S.operator(b, 0.0, gravity=0.0)
+    P = S.reflection(len(y))
+    assert np.max(np.abs(P @ A @ P - A)) < 1e-9 * np.max(np.abs(A))
+    cf = S.coefficients(quiescent)
+    n, eta = 0.3, cf.eta[0]
+    spec = S.spectrum(b, 0.0, gravity=0.0, vectors=True)
+    found = np.concatenate([spec["varicose"][0], spec["sinuous"][0]])
+    for j in range(1, 4):
+        s = -(eta / n) * (j * math.pi) ** 2
+        assert np.min(np.abs(found - s)) < 1e-9 * abs(s)
+    # exactly the two physical neutral modes have a converged Chebyshev tail (no extra
+    # spurious mode from the interfaces)
+    tails = [S.tail(b, v) for v in spec["varicose"][1].T]
+    neutral = np.abs(spec["varicose"][0]) < 1e-10
+    assert np.sum(neutral) == 2
+    assert all(t < S.TAIL for t, z in zip(tails, neutral, strict=True) if z)
+
+
+FIG1 = dict(R=(2 * math.pi / 3) * (1 - 0.95**2) * 93.757**2, f=0.5 * 94.757 / 93.757)
+
+
+def test_regularised_plug_tends_to_the_sharp_plug():
+    """The fluidity floor delta changes the plug state by O(delta): at delta = 1e-3 the
+    centre-line velocity and the plug width of the seed's Fig. 1 state are within 1e-3 of the
+    sharp-interface solver's (measured 2e-4 and 1e-3 of w)."""
+    from hydro.branch import solve
+    from plugflow.scene import N_ETA
+
+    sharp = [s for s in solve(FIG1["R"], FIG1["f"]) if s.phases == 2 and s.stable][0]
+    sol, c = S.regularised_state(FIG1["R"], FIG1["f"], "enskog", 1e-3)
+    assert sol.v0 == pytest.approx(sharp.v0, rel=1e-3)
+    b = S.base_state(sol, 0.0026, 48, closure=c, interface=True)
+    y_i = -b.y[b.blocks[0][0].stop - 1]
+    assert 2 * y_i == pytest.approx(sharp.plug_width, abs=3e-3)
+    assert np.interp(y_i, b.y, b.n) == pytest.approx(N_ETA, abs=1e-6)
+
+
+def test_regularised_plug_neutral_mode_is_the_neighbouring_state():
+    """The k = 0 neutral mode of a plug state of finite viscosity is d(n, u, T)/df of the
+    regularised steady states: the three-domain operator is consistent with the steady
+    solver across the plug's edge."""
+    eps, delta, N = 0.0026, 3e-3, 48
+    sol, c = S.regularised_state(FIG1["R"], FIG1["f"], "enskog", delta)
+    b = S.base_state(sol, eps, N, closure=c, interface=True)
+    m = S.modes(b, 0.0, 1, shapes=True)[0]
+    assert abs(m["growth_rate"]) < 1e-7 and m["symmetry"] == "varicose"
+    d = 1e-4
+    st = [S.regularised_state(FIG1["R"], FIG1["f"] + sg * d, "enskog", delta)[0]
+          for sg in (1, -1)]
+    from dataclasses import replace
+
+    # the neighbours on the same points (their plug edges move by O(d))
+    ev = []
+    for s_ in st:
+        tau, q, mm, v = s_._raw.sol(np.abs(b.y))
+        n = c.n_of_h(s_._raw.p[0] / tau)
+        ev.append(replace(b, n=n, u=v / math.sqrt(eps), T=tau / eps))
+    ref = np.concatenate([(ev[0].n - ev[1].n), (ev[0].u - ev[1].u), 0 * b.n,
+                          (ev[0].T - ev[1].T)]) / (2 * d)
+    vec = np.concatenate([m["n"], m["u"], m["v"], m["T"]])
+    cc = np.vdot(ref, vec) / np.vdot(ref, ref)
+    # measured 3.8e-3 of the maximum at 48 intervals (4.0e-3 at 32, 2.0e-3 at 96; the same
+    # for d = 2e-5, so not the finite difference): the profiles turn over the plug's edge
+    # layer (1.7e-3 H at delta = 3e-3), which the steady solver's piecewise-cubic interpolant
+    # carries to about this accuracy. 1e-2 holds that with margin; a dropped or wrong term of
+    # the operator moves the eigenfunction by O(1)
+    assert np.max(np.abs(vec - cc * ref)) < 1e-2 * np.max(np.abs(vec))
