@@ -52,6 +52,10 @@ closures:
   box: [0.1, 0.3, 0.5, 0.6, 0.65, 0.7, 0.72, 0.75]   # periodic boxes in the fit (area fractions)
   box_N: 1000
 
+# Optional figures (workflow/schemas/config.schema.yaml lists them)
+figures:
+  stability: true         # linear stability s(k) of each scene's hydro state (docs/stability.md)
+
 # Per-rule resources for cluster runs (`--workflow-profile workflow/profiles/slurm`, README);
 # runtime in minutes, mem_mb in MB. LAMMPS jobs ask for lammps.ranks tasks of lammps.threads cpus.
 resources:
@@ -61,6 +65,7 @@ resources:
   hydro_scene: {runtime: 5, mem_mb: 1000}
   hydro_border: {runtime: 30, mem_mb: 1000}
   hydro_branch: {runtime: 30, mem_mb: 1000}
+  hydro_stability: {runtime: 30, mem_mb: 2000}
   edmd_run: {runtime: 240, mem_mb: 2000}     # t_end 600 at N = 1155 takes ~2 min here
   lammps_run: {runtime: 240, mem_mb: 2000}
   profiles: {runtime: 60, mem_mb: 4000}

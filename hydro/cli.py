@@ -174,13 +174,34 @@ def cmd_scene(args) -> int:
 
 
 def cmd_stability(args) -> int:
-    """Dispersion relation s(k) of the steady one-phase state at (R, f, eps)."""
+    """Dispersion relation s(k) of the steady state at (R, f, eps) or of a pipeline scene."""
+    import numpy as np
+
     from .stability import analyse
 
-    if args.eps is None:
-        raise ValueError("hydro stability needs --eps (the time-dependent equations keep eps: "
-                         "inertia against viscosity; eps = sqrt(3)/(4 sqrt(pi)) d/H)")
-    wall = _wall(args)
+    if args.scene:
+        import math
+
+        from .walls import for_scene
+
+        scene = read_json(args.scene, "scene", needs=("hydro", "walls", "L", "L_over_H"))
+        hp = scene["hydro"]
+        args.R, args.f, args.eps = hp["R"], hp["f"], hp["eps"]
+        wall = for_scene(scene["walls"], "auto" if args.boundary is None else args.boundary,
+                         hp["eps"], scene["L"])
+        if args.k is None:  # the channel's own harmonics and a curve around them
+            LH = scene["L"] / hp["H"]
+            args.k = sorted({*(2 * math.pi * j / LH for j in range(1, 4)),
+                             *np.geomspace(0.5, 12.0, 16).tolist()})
+    else:
+        missing = [o for o, v in (("--f", args.f), ("--R", args.R), ("--k", args.k)) if v is None]
+        if missing:
+            raise ValueError(f"hydro stability needs {', '.join(missing)} (or --scene)")
+        if args.eps is None:
+            raise ValueError("hydro stability needs --eps (the time-dependent equations keep "
+                             "eps: inertia against viscosity; eps = sqrt(3)/(4 sqrt(pi)) d/H)")
+        args.boundary = args.boundary or "no-slip"
+        wall = _wall(args)
     res = analyse(args.R, args.f, args.eps, args.k, args.closure, wall, count=args.modes,
                   points=args.points, tol=args.tol, regularise=args.regularise,
                   progress=None if args.json else (lambda m: print(m, file=sys.stderr)))
@@ -191,6 +212,10 @@ def cmd_stability(args) -> int:
         from .plots import dispersion
 
         dispersion(data, args.plot)
+    elif args.plot and args.record_refusal:
+        from .plots import message_figure
+
+        message_figure(f"linear stability not computed: {res['message']}", args.plot)
     if args.json:
         _print(data)
     elif res["status"] == "refused":
@@ -201,7 +226,7 @@ def cmd_stability(args) -> int:
               + ("none (no k of the grid grows)" if Lc is None else
                  f"{Lc:.4g}" + (" (a bound: the largest k grows)" if res["critical_is_bound"]
                                 else "")))
-    return 1 if res["status"] == "refused" else 0
+    return 1 if res["status"] == "refused" and not args.record_refusal else 0
 
 
 def cmd_stability_map(args) -> int:
@@ -304,12 +329,16 @@ def register_cli(sub) -> None:
 
     st = hs.add_parser("stability", help="linear stability s(k) of the x-independent state "
                        "(one-phase states; docs/stability.md)")
-    st.add_argument("--f", type=A.density, required=True, help="mean density / close packing")
-    st.add_argument("--R", type=A.positive, required=True, help="heat-loss parameter")
+    st.add_argument("--f", type=A.density, default=None, help="mean density / close packing")
+    st.add_argument("--R", type=A.positive, default=None, help="heat-loss parameter")
     st.add_argument("--eps", type=A.positive, default=None,
-                    help="Knudsen parameter sqrt(3)/(4 sqrt(pi)) d/H (required)")
-    st.add_argument("--k", type=A.non_negative, nargs="+", required=True,
-                    help="wavenumbers k H (the channel of length L has k = 2 pi j H / L)")
+                    help="Knudsen parameter sqrt(3)/(4 sqrt(pi)) d/H (required with --R)")
+    st.add_argument("--k", type=A.non_negative, nargs="+", default=None,
+                    help="wavenumbers k H (the channel of length L has k = 2 pi j H / L; with "
+                         "--scene the default is its first three harmonics and 16 k in "
+                         "[0.5, 12])")
+    st.add_argument("--scene", help="take R, f, eps and the walls (boundary auto) from a "
+                                    "scene.json of the pipeline instead")
     st.add_argument("--modes", type=A.count, default=6, help="least stable modes kept per k")
     st.add_argument("--points", type=A.count, default=64,
                     help="Chebyshev intervals across the channel (checked at 3/2 of it)")
@@ -319,9 +348,12 @@ def register_cli(sub) -> None:
                          "docs/stability.md shows how the result depends on DELTA")
     st.add_argument("--out", help="write the JSON here")
     st.add_argument("--plot", help="dispersion relation and leading eigenfunctions (PNG)")
+    st.add_argument("--record-refusal", dest="record_refusal", action="store_true",
+                    help="a state that cannot be analysed is a result: write the JSON "
+                         "(status refused, message) and a figure saying why, and exit 0")
     common(st)
     walls(st)
-    st.set_defaults(func=cmd_stability, tol=1e-8)
+    st.set_defaults(func=cmd_stability, tol=1e-8, boundary=None)
     sm = hs.add_parser("stability-map", help="linear stability over a grid of (f, R) at one L/H")
     sm.add_argument("--r", type=A.restitution, required=True,
                     help="restitution (with R it fixes H and so eps)")

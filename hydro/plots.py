@@ -153,3 +153,15 @@ def stability_map(result: dict, path) -> None:
     fig.tight_layout()
     fig.savefig(path, dpi=130)
     plt.close(fig)
+
+
+def message_figure(message: str, path) -> None:
+    """A figure that says, in words, why the figure it stands for was not computed."""
+    import textwrap
+
+    fig, ax = plt.subplots(figsize=(8, 2.2))
+    ax.axis("off")
+    ax.text(0.5, 0.5, textwrap.fill(message, 90), ha="center", va="center", fontsize=8,
+            transform=ax.transAxes)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

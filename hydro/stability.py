@@ -597,8 +597,10 @@ def analyse(R: float, f: float, eps: float, ks, closure="enskog", wall: Wall = N
 
     ``status``: ``unstable`` (a resolved mode grows at some k of the grid), ``stable``, or
     ``refused`` (no analysable state: the reason in ``message``). With ``regularise`` = delta
-    the state is that of the regularised closure (plug of finite viscosity, MODEL.md section
-    2b), solved on three Chebyshev domains split at the plug's edges when it has a plug.
+    a plug state (R above the border) is replaced by that of the regularised closure (a plug of
+    finite viscosity, MODEL.md section 2b), solved on three Chebyshev domains split at the
+    plug's edges; one-phase states are analysed as they are (``regularise`` null in the
+    result).
     """
     t0 = time.perf_counter()
     out = {"R": R, "f": f, "eps": eps, "closure": get(closure).name, **wall.describe(),
@@ -606,8 +608,13 @@ def analyse(R: float, f: float, eps: float, ks, closure="enskog", wall: Wall = N
            "units": "k in 1/H, growth_rate and frequency in sqrt(g/H), phase_speed in sqrt(gH)"}
     sol = None
     try:
-        if regularise is None:
+        try:
             sol = steady_state(R, f, eps, closure, wall, tol)
+        except StabilityError as exc:
+            if regularise is None or "plug" not in str(exc):
+                raise
+        if sol is not None:  # a one-phase state: --regularise is for plug states only
+            out["regularise"] = None
             base = base_state(sol, eps, points, wall)
             fine = base_state(sol, eps, (3 * points) // 2, wall)
         else:

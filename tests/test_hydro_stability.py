@@ -322,3 +322,29 @@ def test_regularised_plug_neutral_mode_is_the_neighbouring_state():
     # carries to about this accuracy. 1e-2 holds that with margin; a dropped or wrong term of
     # the operator moves the eigenfunction by O(1)
     assert np.max(np.abs(vec - cc * ref)) < 1e-2 * np.max(np.abs(vec))
+
+
+def test_cli_stability_of_a_pipeline_scene(cli, tmp_path):
+    """--scene takes R, f, eps and the wall conditions (auto: kinetic for rough walls) from a
+    scene.json; a refused state is recorded with --record-refusal (the pipeline's way)."""
+    p = cli("scene", "--r", "0.9", "--f", "0.3", "--N", "300", "--L-over-H", "1.25",
+            "--out", tmp_path / "scene.json")
+    assert p.returncode == 0, p.stderr
+    q = cli("hydro", "stability", "--scene", tmp_path / "scene.json", "--k", "5.0",
+            "--points", "32", "--modes", "2", "--json")
+    assert q.returncode == 0, q.stderr
+    d = json.loads(q.stdout)
+    scene = json.loads((tmp_path / "scene.json").read_text())
+    assert d["R"] == scene["hydro"]["R"] and d["boundary"] == "kinetic"
+    assert d["status"] in ("stable", "unstable") and len(d["modes"][0]) == 2
+    # f = 0.8 > n_eta: every state has a plug; without --regularise it is refused
+    p = cli("scene", "--r", "0.9", "--f", "0.8", "--N", "300", "--L-over-H", "1.25",
+            "--out", tmp_path / "dense.json")
+    assert p.returncode == 0, p.stderr
+    q = cli("hydro", "stability", "--scene", tmp_path / "dense.json", "--k", "5.0",
+            "--points", "32", "--json", "--record-refusal", "--plot", tmp_path / "r.png")
+    assert q.returncode == 0, q.stderr
+    assert json.loads(q.stdout)["status"] == "refused"
+    assert (tmp_path / "r.png").stat().st_size > 1000
+    q = cli("hydro", "stability", "--scene", tmp_path / "dense.json", "--k", "5.0")
+    assert q.returncode == 1 and "plug" in q.stderr

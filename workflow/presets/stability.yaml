@@ -25,3 +25,5 @@ edmd:
   checkpoint_interval: 100.0
 closures:
   fit: false
+figures:
+  stability: true

@@ -6,7 +6,10 @@ BORDER_F = " ".join(str(x) for x in HYDRO["border_f"])
 def hydro_targets():
     if not ENGINES["hydro"]:
         return []
-    return (
+    extra = []
+    if config["figures"]["stability"]:
+        extra = expand(RESULTS + "/{scene}/stability.json", scene=SCENES)
+    return extra + (
         expand(RESULTS + "/{scene}/hydro.h5", scene=SCENES)
         + [f"{RESULTS}/hydro/border_{config['closure']}.json"]
         + expand(
@@ -44,6 +47,32 @@ rule hydro_scene:
         "{PLUGFLOW} hydro scene {input} --out {output.h5} --plot {output.png} "
         "--closure {params.closure} --gap {params.gap} --tol {params.tol} "
         "--boundary {params.boundary} --variants --json > {log} 2>&1"
+
+
+rule hydro_stability:
+    input:
+        RESULTS + "/" + SCENE + "/scene.json",
+    output:
+        json=RESULTS + "/" + SCENE + "/stability.json",
+        png=report(
+            RESULTS + "/" + SCENE + "/stability.png",
+            caption="../report/stability.rst",
+            category="Hydrodynamics",
+            subcategory="Linear stability",
+        ),
+    params:
+        closure=config["closure"],
+        regularise=config["figures"]["stability_regularise"],
+    resources:
+        **res("hydro_stability"),
+    log:
+        RESULTS + "/" + SCENE + "/logs/stability.log",
+    benchmark:
+        RESULTS + "/" + SCENE + "/benchmarks/stability.tsv"
+    shell:
+        "{PLUGFLOW} hydro stability --scene {input} --closure {params.closure} "
+        "--regularise {params.regularise} --record-refusal --out {output.json} "
+        "--plot {output.png} > {log} 2>&1"
 
 
 rule hydro_border:

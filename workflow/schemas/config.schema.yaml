@@ -180,6 +180,10 @@ properties:
     properties:
       md_branches: {type: boolean, default: false,
                     description: "MD plug widths on the hydro's w(R) of every closure and wall condition; the scenes must share N, f, L_over_H (true/false)"}
+      stability: {type: boolean, default: false,
+                  description: "linear stability s(k) of each scene's x-independent hydro state: dispersion relation and leading mode (docs/stability.md; minutes per plug scene) (true/false)"}
+      stability_regularise: {type: number, exclusiveMinimum: 0, maximum: 0.01, default: 3.0e-4,
+                             description: "fluidity floor that gives plug scenes a plug of finite viscosity for the stability figure, allowed range (0, 0.01]"}
   preset:
     type: object
     additionalProperties: false
@@ -212,7 +216,7 @@ properties:
       per-rule resources for cluster executors (workflow/profiles/slurm): a `default` entry and
       entries named after rules; locally only threads matter
     propertyNames:
-      enum: [default, scene, hydro_scene, hydro_border, hydro_branch, edmd_scene, edmd_run,
+      enum: [default, scene, hydro_scene, hydro_border, hydro_branch, hydro_stability, edmd_scene, edmd_run,
              lammps_run, profiles, profiles_insitu, compare, summary, md_figures, edmd_closures,
              edmd_box, closure_fit, md_branches]
     additionalProperties:
