@@ -244,19 +244,9 @@ def finish_panel(ax, label: str) -> None:
 
 def plot_absent(message: str, path) -> None:
     """The figure of a run whose closures were not measured: the reason, in words."""
-    import textwrap
+    from hydro.plots import message_figure
 
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(8, 2.2))
-    ax.axis("off")
-    ax.text(0.5, 0.5, "closures not measured:\n" + textwrap.fill(message, 90), ha="center",
-            va="center", fontsize=8, transform=ax.transAxes)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    message_figure("closures not measured: " + message, path)
 
 
 def plot(m: dict, path, box: dict | None = None) -> None:
