@@ -236,7 +236,8 @@ def cmd_stability_map(args) -> int:
     res = _clean(stability_map(args.r, args.f, args.R, args.L_over_H, args.boundary,
                                args.closure, args.harmonics, args.points,
                                progress=None if args.json else
-                               (lambda m: print(m, file=sys.stderr))))
+                               (lambda m: print(m, file=sys.stderr)),
+                               regularise=args.regularise))
     if args.out:
         write_json(args.out, res)
     if args.plot:
@@ -366,6 +367,8 @@ def register_cli(sub) -> None:
     sm.add_argument("--boundary", choices=("no-slip", "kinetic"), default="kinetic",
                     help="wall conditions (kinetic: touching wall disks)")
     sm.add_argument("--closure", default="enskog", type=_closure_arg)
+    sm.add_argument("--regularise", type=A.positive, default=None, metavar="DELTA",
+                    help="analyse plug points too, the plug's fluidity floored at DELTA")
     sm.add_argument("--out", help="write the JSON here")
     sm.add_argument("--plot", help="the map (PNG)")
     sm.add_argument("--json", action="store_true")

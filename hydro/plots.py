@@ -131,13 +131,16 @@ def stability_map(result: dict, path) -> None:
     """The (R, f) plane at one L/H: unstable (growth > 0), stable, plug (not analysed)."""
     fig, ax = plt.subplots(figsize=(5.5, 4.2))
     style = {"unstable": ("o", "C3"), "stable": ("o", "C0"), "plug": ("s", "0.6"),
-             "failed": ("x", "k")}
+             "failed": ("x", "k"), "unstable (plug)": ("s", "C3"),
+             "stable (plug)": ("s", "C0")}
     seen = set()
     for i, f in enumerate(result["f"]):
         for j, R in enumerate(result["R"]):
             state, g = result["state"][i][j], result["growth"][i][j]
-            kind = state if state != "one-phase" else ("unstable" if g is not None and g > 0
-                                                       else "stable")
+            kind = state
+            if state in ("one-phase", "plug-regularised"):
+                kind = "unstable" if g is not None and g > 0 else "stable"
+                kind += " (plug)" if state == "plug-regularised" else ""
             mk, col = style[kind]
             ax.semilogy(f, R, mk, color=col, ms=7, label=None if kind in seen else kind)
             if g is not None:

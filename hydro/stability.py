@@ -589,6 +589,26 @@ def regularised_state(R: float, f: float, closure, delta: float, wall: Wall = NO
     return sol, c
 
 
+def prepared(R, f, eps, closure, wall, points, tol=1e-8, regularise=None):
+    """The state at (R, f, eps) on the analysis points and on 3/2 of them (the check).
+
+    One-phase states as they are; above the phase border, with ``regularise`` = delta, the
+    state of the regularised closure on three Chebyshev domains (StabilityError without it).
+    Returns (solution, base, fine, regularised).
+    """
+    try:
+        sol = steady_state(R, f, eps, closure, wall, tol)
+    except StabilityError as exc:
+        if regularise is None or "plug" not in str(exc):
+            raise
+        sol, c = regularised_state(R, f, closure, regularise, wall, tol)
+        plug = bool(np.max(sol.n) > N_ETA)
+        return (sol, base_state(sol, eps, points, wall, closure=c, interface=plug),
+                base_state(sol, eps, (3 * points) // 2, wall, closure=c, interface=plug), True)
+    return (sol, base_state(sol, eps, points, wall),
+            base_state(sol, eps, (3 * points) // 2, wall), False)
+
+
 def analyse(R: float, f: float, eps: float, ks, closure="enskog", wall: Wall = NO_SLIP,
             count: int = 6, points: int = POINTS, tol: float = 1e-8, progress=None,
             regularise: float | None = None) -> dict:
@@ -608,21 +628,11 @@ def analyse(R: float, f: float, eps: float, ks, closure="enskog", wall: Wall = N
            "units": "k in 1/H, growth_rate and frequency in sqrt(g/H), phase_speed in sqrt(gH)"}
     sol = None
     try:
-        try:
-            sol = steady_state(R, f, eps, closure, wall, tol)
-        except StabilityError as exc:
-            if regularise is None or "plug" not in str(exc):
-                raise
-        if sol is not None:  # a one-phase state: --regularise is for plug states only
-            out["regularise"] = None
-            base = base_state(sol, eps, points, wall)
-            fine = base_state(sol, eps, (3 * points) // 2, wall)
-        else:
-            sol, c = regularised_state(R, f, closure, regularise, wall, tol)
-            plug = bool(np.max(sol.n) > N_ETA)
-            base = base_state(sol, eps, points, wall, closure=c, interface=plug)
-            fine = base_state(sol, eps, (3 * points) // 2, wall, closure=c, interface=plug)
-            out["plug_width"] = float(np.ptp(sol.y[sol.n >= N_ETA])) if plug else 0.0
+        sol, base, fine, used = prepared(R, f, eps, closure, wall, points, tol, regularise)
+        out["regularise"] = regularise if used else None
+        if used:
+            out["plug_width"] = float(np.ptp(sol.y[sol.n >= N_ETA])) if np.max(sol.n) > N_ETA \
+                else 0.0
     except StabilityError as exc:
         out.update(status="refused", message=str(exc), modes=[], critical_L_over_H=None,
                    phases=sol.phases if sol is not None else 2)
@@ -666,13 +676,14 @@ def channel_eps(R: float, r: float) -> float:
 
 def stability_map(r: float, fs, Rs, L_over_H: float, boundary: str = "kinetic",
                   closure="enskog", harmonics: int = 4, points: int = 48,
-                  progress=None) -> dict:
+                  progress=None, regularise: float | None = None) -> dict:
     """Leading growth rate over the channel's own wavenumbers k = 2 pi j / (L/H),
     j = 1 .. ``harmonics``, on a grid of (f, R) at restitution r (so eps follows from R).
 
     Per grid point: ``growth`` (largest resolved Re s, in sqrt(g/H)), the ``symmetry`` and ``j``
     of that mode, and ``state``: ``one-phase`` (analysed), ``plug`` (R at or above the border:
-    not analysed) or ``failed``. JSON keys of ``plugflow hydro stability-map``.
+    not analysed), ``plug-regularised`` (analysed with the plug's fluidity floored at
+    ``regularise``) or ``failed``. JSON keys of ``plugflow hydro stability-map``.
     """
     from .walls import kinetic
 
@@ -681,16 +692,16 @@ def stability_map(r: float, fs, Rs, L_over_H: float, boundary: str = "kinetic",
     ks = [2.0 * math.pi * j / L_over_H for j in range(1, harmonics + 1)]
     out = {"r": r, "L_over_H": L_over_H, "boundary": boundary, "closure": get(closure).name,
            "f": [float(x) for x in fs], "R": [float(x) for x in Rs], "k": ks,
-           "growth": [], "symmetry": [], "j": [], "state": [], "points": points}
+           "growth": [], "symmetry": [], "j": [], "state": [], "points": points,
+           "regularise": regularise}
     for f in fs:
         rows = {key: [] for key in ("growth", "symmetry", "j", "state")}
         for R in Rs:
             eps = channel_eps(R, r)
             wall = kinetic(eps) if boundary == "kinetic" else NO_SLIP
             try:
-                sol = steady_state(R, f, eps, closure, wall)
-                base = base_state(sol, eps, points, wall)
-                fine = base_state(sol, eps, (3 * points) // 2, wall)
+                _, base, fine, used = prepared(R, f, eps, closure, wall, points,
+                                               regularise=regularise)
             except StabilityError as exc:
                 state = "plug" if "plug" in str(exc) else "failed"
                 for key, val in (("growth", None), ("symmetry", None), ("j", None),
@@ -704,7 +715,7 @@ def stability_map(r: float, fs, Rs, L_over_H: float, boundary: str = "kinetic",
                     best = (m[0]["growth_rate"], m[0]["symmetry"], j)
             for key, val in zip(("growth", "symmetry", "j"), best, strict=True):
                 rows[key].append(val if val != -math.inf else None)
-            rows["state"].append("one-phase")
+            rows["state"].append("plug-regularised" if used else "one-phase")
             if progress:
                 progress(f"f = {f:g}, R = {R:.4g}: growth {best[0]:.4g} ({best[1]}, j = {best[2]})")
         for key in rows:

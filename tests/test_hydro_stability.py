@@ -348,3 +348,11 @@ def test_cli_stability_of_a_pipeline_scene(cli, tmp_path):
     assert (tmp_path / "r.png").stat().st_size > 1000
     q = cli("hydro", "stability", "--scene", tmp_path / "dense.json", "--k", "5.0")
     assert q.returncode == 1 and "plug" in q.stderr
+
+
+def test_stability_map_with_regularised_plugs():
+    """With regularise, the plug point is analysed too, and labelled so."""
+    d = S.stability_map(0.9, [0.3], [100.0, 3000.0], 1.25, harmonics=1, points=24,
+                        regularise=3e-3)
+    assert d["state"] == [["one-phase", "plug-regularised"]]
+    assert all(g is not None for g in d["growth"][0])
