@@ -132,14 +132,16 @@ def stability_map(result: dict, path) -> None:
     fig, ax = plt.subplots(figsize=(5.5, 4.2))
     style = {"unstable": ("o", "C3"), "stable": ("o", "C0"), "plug": ("s", "0.6"),
              "failed": ("x", "k"), "unstable (plug)": ("s", "C3"),
-             "stable (plug)": ("s", "C0")}
+             "stable (plug)": ("s", "C0"), "no resolved mode": ("x", "C1")}
     seen = set()
     for i, f in enumerate(result["f"]):
         for j, R in enumerate(result["R"]):
             state, g = result["state"][i][j], result["growth"][i][j]
             kind = state
-            if state in ("one-phase", "plug-regularised"):
-                kind = "unstable" if g is not None and g > 0 else "stable"
+            if state in ("one-phase", "plug-regularised") and g is None:
+                kind = "no resolved mode"
+            elif state in ("one-phase", "plug-regularised"):
+                kind = "unstable" if g > 0 else "stable"
                 kind += " (plug)" if state == "plug-regularised" else ""
             mk, col = style[kind]
             ax.semilogy(f, R, mk, color=col, ms=7, label=None if kind in seen else kind)

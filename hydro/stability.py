@@ -683,7 +683,8 @@ def stability_map(r: float, fs, Rs, L_over_H: float, boundary: str = "kinetic",
     Per grid point: ``growth`` (largest resolved Re s, in sqrt(g/H)), the ``symmetry`` and ``j``
     of that mode, and ``state``: ``one-phase`` (analysed), ``plug`` (R at or above the border:
     not analysed), ``plug-regularised`` (analysed with the plug's fluidity floored at
-    ``regularise``) or ``failed``. JSON keys of ``plugflow hydro stability-map``.
+    ``regularise``) or ``failed``; ``growth`` is null for an analysed point without a resolved
+    mode at this resolution. JSON keys of ``plugflow hydro stability-map``.
     """
     from .walls import kinetic
 
