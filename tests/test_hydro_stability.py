@@ -299,8 +299,17 @@ def test_regularised_plug_neutral_mode_is_the_neighbouring_state():
     eps, delta, N = 0.0026, 3e-3, 48
     sol, c = S.regularised_state(FIG1["R"], FIG1["f"], "enskog", delta)
     b = S.base_state(sol, eps, N, closure=c, interface=True)
-    m = S.modes(b, 0.0, 1, shapes=True)[0]
+    first, second = S.modes(b, 0.0, 2, shapes=True)
+    m = first
     assert abs(m["growth_rate"]) < 1e-7 and m["symmetry"] == "varicose"
+    # every other k = 0 mode decays: the sign the steady solver's criterion gives this state
+    # (on the plug branch with dR/dw > 0, marked stable; hydro/branch.py). Measured -0.199
+    # sqrt(g/H); -0.05 asks for a clear sign, not the value
+    from hydro.branch import solve
+
+    sharp = [s for s in solve(FIG1["R"], FIG1["f"]) if s.phases == 2]
+    assert len(sharp) == 1 and sharp[0].stable
+    assert second["growth_rate"] < -0.05
     d = 1e-4
     st = [S.regularised_state(FIG1["R"], FIG1["f"] + sg * d, "enskog", delta)[0]
           for sg in (1, -1)]
