@@ -352,9 +352,8 @@ def cmd_closures(args) -> int:
         # the pipeline's choice: a scene that never becomes steady (a growing wave, a flow
         # that heats for ever) is a result, recorded as such, not a failed job
         print(f"plugflow closures: {exc}", file=sys.stderr)
-        with atomic_path(args.out) as tmp:
-            tmp.write_text(json.dumps({"status": "not_steady", "message": str(exc),
-                                       "trajectory": str(args.trajectory)}, indent=1))
+        write_json(args.out, {"status": "not_steady", "message": str(exc),
+                              "trajectory": str(args.trajectory)})
         if args.plot:
             plot_absent(str(exc), args.plot)
         if args.json:

@@ -30,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-from plugflow.io import atomic_path, read_json
+from plugflow.io import atomic_path, read_json, require_keys
 from plugflow.scene import N_ETA, NU_MAX
 
 from .closures import FUNCTIONS, draw_closure, finish_panel
@@ -300,7 +300,7 @@ def load_measurements(paths) -> list[dict]:
             print(f"closure-fit: {p} left out: {data.get('message', 'not steady')}",
                   file=sys.stderr)
             continue
-        out.append(read_json(p, "closure measurement", needs=("n", "r")))
+        out.append(require_keys(data, p, "closure measurement", ("n", "r")))
     if not out:
         raise ValueError(f"none of the {len(skipped)} closure measurements comes from a steady "
                          "run; nothing to fit")

@@ -34,17 +34,20 @@ below ``TAIL`` of the largest (each field measured in the base state's own scale
 same eigenvalue (relative difference below ``RESOLVED``) is found at 3/2 of the resolution.
 Unresolved modes are reported as such, never as the leading mode.
 
-**What is absent.** Plug (two-phase) states: their linearisation needs the perturbed, curved
-fluid-solid interface and the solid's equations (MODEL.md section 2b); :func:`base_state`
-refuses them with that reason. States at the phase border (n = n_eta at the centre, where the
-viscosity diverges) are refused too.
+**Plug states.** The sharp plug (a solid with a perturbed, curved phase boundary) is not
+analysed: the model does not define its dynamics (MODEL.md section 2b), and such states are
+refused (:class:`PlugState`). With ``regularise`` = delta they are analysed as a fluid whose
+plug has a finite viscosity (:class:`hydro.closures.Regularised`), on three Chebyshev domains
+split at the plug's edges (:func:`domains`). States at the phase border (n = n_eta at the
+centre, where the viscosity diverges) are refused too.
 
 Example
 -------
 >>> from hydro.solver import one_phase
 >>> sol = one_phase(50.0, 0.3, tol=1e-8)
 >>> res = modes(base_state(sol, eps=0.005), k=2.0, count=2)
->>> [m["symmetry"] for m in res], all(m["growth_rate"] < 0 for m in res)  # doctest: +SKIP
+>>> [m["symmetry"] for m in res], all(m["growth_rate"] < 0 for m in res)
+(['varicose', 'varicose'], True)
 """
 
 from __future__ import annotations
@@ -77,6 +80,11 @@ class StabilityError(ValueError):
     """A state whose linear stability this module cannot compute (with the reason)."""
 
 
+class PlugState(StabilityError):
+    """The state has a plug (R at or above the phase border, or f >= n_eta): analysed only
+    with ``regularise``."""
+
+
 def chebyshev(N: int):
     """Gauss-Lobatto points on [-1/2, 1/2] (ascending, exactly antisymmetric) and d/dy there.
 
@@ -97,10 +105,10 @@ def chebyshev(N: int):
     return 0.5 * x, 2.0 * D
 
 
-def domains(N: int, y_i: float, N_inner: int | None = None):
-    """Three Chebyshev domains [-1/2, -y_i], [-y_i, y_i], [y_i, 1/2] (N intervals in each
-    outer one, ``N_inner`` in the middle; default N): the points crowd at the domain ends, so a
-    thin layer at +-y_i (the edge of a plug) is resolved without a mapping.
+def domains(N: int, y_i: float):
+    """Three Chebyshev domains [-1/2, -y_i], [-y_i, y_i], [y_i, 1/2] of N intervals each: the
+    points crowd at the domain ends, so a thin layer at +-y_i (the edge of a plug) is resolved
+    without a mapping.
 
     Returns (y, D, blocks): the points with the interface points doubled (each domain keeps
     its own end points), the block-diagonal d/dy, and per domain the slice of its points and
@@ -108,14 +116,12 @@ def domains(N: int, y_i: float, N_inner: int | None = None):
     """
     if not (0.0 < y_i < 0.5):
         raise StabilityError(f"interface at y = {y_i} is outside (0, 1/2)")
-    Ni = N if N_inner is None else N_inner
-    parts, Ds, blocks, start = [], [], [], 0
-    for lo, hi, n in ((-0.5, -y_i, N), (-y_i, y_i, Ni), (y_i, 0.5, N)):
-        y0, D0 = chebyshev(n)  # on [-1/2, 1/2], exactly antisymmetric
+    y0, D0 = chebyshev(N)  # on [-1/2, 1/2], exactly antisymmetric
+    parts, Ds, blocks = [], [], []
+    for d, (lo, hi) in enumerate(((-0.5, -y_i), (-y_i, y_i), (y_i, 0.5))):
         parts.append(0.5 * (lo + hi) + (hi - lo) * y0)
         Ds.append(D0 / (hi - lo))
-        blocks.append((slice(start, start + n + 1), 2.0 * y0))
-        start += n + 1
+        blocks.append((slice(d * (N + 1), (d + 1) * (N + 1)), 2.0 * y0))
     y = np.concatenate(parts)
     y[: N + 1] = -y[::-1][: N + 1]  # mirror the outer domains exactly
     return y, sla.block_diag(*Ds), blocks
@@ -146,8 +152,6 @@ class BaseState:
     eps: float
     closure: Closure
     wall: Wall = NO_SLIP
-    phases: int = 1
-    plug_width: float = 0.0
     #: no walls: D is i q for a single Fourier mode exp(i q y) of a uniform state
     periodic: bool = False
     #: several Chebyshev domains (:func:`domains`): per domain (slice, Chebyshev coordinate)
@@ -177,31 +181,30 @@ def base_state(sol, eps: float, points: int = POINTS, wall: Wall = NO_SLIP,
     if not sol.converged:
         raise StabilityError(f"the steady state did not converge ({sol.message})")
     if sol.phases != 1:
-        raise StabilityError(
+        raise PlugState(
             "the linear stability of plug (two-phase) states needs the perturbed fluid-solid "
             "interface, which is not implemented; only one-phase states are analysed")
     if sol.boundary != wall.kind:
         raise StabilityError(f"the state was solved with {sol.boundary} walls, the stability "
                              f"problem was given {wall.kind} walls")
     c = closure if closure is not None else get(sol.closure)
+    Pi = float(sol._raw.p[0])
     blocks = None
     if interface:
-        xs = sol._raw.x
-        dense = sol._raw.y[0] <= sol._raw.p[0] / c.h(N_ETA)  # tau below that of n_eta
+        xs, taus = sol._raw.x, sol._raw.y[0]
+        t_i = Pi / c.h(N_ETA)  # the temperature at which n = n_eta
+        dense = taus <= t_i
         if not dense.any() or dense.all():
             raise StabilityError("interface = True needs a state with a dense middle "
                                  "(n >= n_eta) and fluid at the walls")
         j = int(np.nonzero(~dense)[0][0])  # first fluid node; interpolate the crossing
-        t_i = sol._raw.p[0] / c.h(N_ETA)
-        t0, t1 = sol._raw.y[0][j - 1], sol._raw.y[0][j]
-        y_i = xs[j - 1] + (xs[j] - xs[j - 1]) * (t_i - t0) / (t1 - t0)
+        y_i = xs[j - 1] + (xs[j] - xs[j - 1]) * (t_i - taus[j - 1]) / (taus[j] - taus[j - 1])
         y, D, blocks = domains(points, float(y_i))
     else:
         y, D = chebyshev(points)
     x = np.abs(y)
     sgn = np.sign(y)
     tau, q, m, v = sol._raw.sol(x)
-    Pi = float(sol._raw.p[0])
     with np.errstate(divide="ignore", invalid="ignore"):
         n = c.n_of_h(Pi / tau)
     if np.max(n) > N_ETA * (1.0 - 1e-4) and not c.single_phase:
@@ -213,8 +216,7 @@ def base_state(sol, eps: float, points: int = POINTS, wall: Wall = NO_SLIP,
     dtau = sgn * q / (st * c.F_k(n))
     return BaseState(y=y, D=D, n=n, u=v / math.sqrt(eps), T=tau / eps,
                      du=dv / math.sqrt(eps), dT=dtau / eps, p=Pi / eps, R=float(sol.R),
-                     f=float(sol.f), eps=float(eps), closure=c, wall=wall, phases=sol.phases,
-                     plug_width=float(sol.plug_width), blocks=blocks)
+                     f=float(sol.f), eps=float(eps), closure=c, wall=wall, blocks=blocks)
 
 
 def uniform_state(n: float, T: float, R: float, eps: float, closure="enskog", u: float = 0.0,
@@ -354,23 +356,25 @@ def _wall_rows(A, Bd, b: BaseState, cf: _Coefficients, k: float):
         # kinetic wall: Phi(u / sqrt T) (-syy) + nu sxy = 0 and kappa T' + u sxy = 0 (MODEL 2a)
         eta, zeta = cf.eta[j], cf.zeta[j]
         T, u, du, dT, p = b.T[j], b.u[j], b.du[j], b.dT[j], b.p
+        e = np.zeros(P)
+        e[j] = 1.0  # picks the field's value at the wall
         s0 = u / math.sqrt(T)
         phi = float(b.wall.friction(s0))
         dphi = float(_derivative(b.wall.friction, np.asarray(s0)))
         # sxy1 = eta u1' + ik eta v1 + u' (eta_n n1 + eta_T T1): row vectors per field
-        sxy = {0: np.eye(P)[j] * du * cf.eta_n[j], 1: eta * D[j],
-               2: ik * eta * np.eye(P)[j], 3: np.eye(P)[j] * du * cf.eta_T[j]}
+        sxy = {0: e * du * cf.eta_n[j], 1: eta * D[j],
+               2: ik * eta * e, 3: e * du * cf.eta_T[j]}
         # -syy1 = p_n n1 + p_T T1 - ik (zeta - eta) u1 - (eta + zeta) v1'
-        nsyy = {0: np.eye(P)[j] * cf.p_n[j], 1: -ik * (zeta - eta) * np.eye(P)[j],
-                2: -(eta + zeta) * D[j], 3: np.eye(P)[j] * cf.p_T[j]}
+        nsyy = {0: e * cf.p_n[j], 1: -ik * (zeta - eta) * e,
+                2: -(eta + zeta) * D[j], 3: e * cf.p_T[j]}
         for f in range(4):
             A[ra, f * P:(f + 1) * P] = phi * nsyy[f] + nu * sxy[f]
         A[ra, P + j] += dphi * p / math.sqrt(T)
         A[ra, 3 * P + j] += -dphi * p * u / (2.0 * T**1.5)
         heat = {f: u * sxy[f] for f in range(4)}
-        heat[0] = heat[0] + np.eye(P)[j] * dT * cf.kap_n[j]
-        heat[1] = heat[1] + np.eye(P)[j] * eta * du
-        heat[3] = heat[3] + cf.kap[j] * D[j] + np.eye(P)[j] * dT * cf.kap_T[j]
+        heat[0] = heat[0] + e * dT * cf.kap_n[j]
+        heat[1] = heat[1] + e * eta * du
+        heat[3] = heat[3] + cf.kap[j] * D[j] + e * dT * cf.kap_T[j]
         for f in range(4):
             A[rT, f * P:(f + 1) * P] = nu * heat[f]
 
@@ -450,7 +454,7 @@ def _kind(b: BaseState, cf: _Coefficients, vec: np.ndarray) -> str:
     """A label for a mode from where its energy sits (heuristic; docs/stability.md).
 
     Kinetic part n (|u1|^2 + |v1|^2), pressure part |p1|^2 / (n p_n) and isobaric (heat) part
-    |p_T T1|^2 / (n p_n), each integrated over y with the Clenshaw-Curtis-like trapezoid rule.
+    |p_T T1|^2 / (n p_n), each integrated over y with the point spacing as weights.
     ``sound`` when the pressure part holds over a fifth of the sum, else ``shear`` or ``heat``
     by the larger of the other two.
     """
@@ -538,11 +542,11 @@ def steady_state(R: float, f: float, eps: float, closure="enskog", wall: Wall = 
     from .solver import border_point, one_phase
 
     if f >= N_ETA:
-        raise StabilityError(f"f = {f} >= n_eta: every state has a plug, and the linear "
+        raise PlugState(f"f = {f} >= n_eta: every state has a plug, and the linear "
                              "stability of plug (two-phase) states is not implemented")
     bp = border_point(f, closure, tol=max(tol, 1e-6), wall=wall)
     if bp.converged and R >= bp.R:
-        raise StabilityError(
+        raise PlugState(
             f"R = {R:.6g} is at or above the phase border R_c(f = {f:g}) = {bp.R:.6g}: every "
             "state has a plug, and the linear stability of plug (two-phase) states is not "
             "implemented")
@@ -598,8 +602,8 @@ def prepared(R, f, eps, closure, wall, points, tol=1e-8, regularise=None):
     """
     try:
         sol = steady_state(R, f, eps, closure, wall, tol)
-    except StabilityError as exc:
-        if regularise is None or "plug" not in str(exc):
+    except PlugState:
+        if regularise is None:
             raise
         sol, c = regularised_state(R, f, closure, regularise, wall, tol)
         plug = bool(np.max(sol.n) > N_ETA)
@@ -637,9 +641,9 @@ def analyse(R: float, f: float, eps: float, ks, closure="enskog", wall: Wall = N
         out.update(status="refused", message=str(exc), modes=[], critical_L_over_H=None,
                    phases=sol.phases if sol is not None else 2)
         return out
-    rows = []
+    rows = []  # with eigenfunctions, which only the leading mode keeps in the result
     for i, k in enumerate(out["k"]):
-        rows.append(modes(base, k, count, check=fine))
+        rows.append(modes(base, k, count, check=fine, shapes=True))
         if progress:
             lead = rows[-1][0] if rows[-1] else None
             progress(f"k = {k:.4g} ({i + 1}/{len(out['k'])}): leading s = "
@@ -651,13 +655,14 @@ def analyse(R: float, f: float, eps: float, ks, closure="enskog", wall: Wall = N
     # the least stable resolved mode of the whole curve, with its eigenfunctions (for figures)
     best = int(np.argmax(lead)) if np.isfinite(np.max(lead)) else None
     if best is not None:
-        top = [m for m in modes(base, out["k"][best], count, check=fine, shapes=True)
-               if m["resolved"]][0]
+        top = [m for m in rows[best] if m["resolved"]][0]
         out["leading_mode"] = {
             "k": out["k"][best], **{key: top[key] for key in
                                     ("growth_rate", "frequency", "symmetry", "kind")},
             "y": top["y"], **{f"{key}_{part}": getattr(np.asarray(top[key]), part).tolist()
                               for key in "nuvT" for part in ("real", "imag")}}
+    shape_keys = {"y", *"nuvT"}
+    rows = [[{key: v for key, v in m.items() if key not in shape_keys} for m in r] for r in rows]
     out.update(modes=rows, critical_L_over_H=Lc,
                critical_is_bound=bool(Lc is not None and lead[int(np.argmax(out["k"]))] > 0),
                status="unstable" if any(x > 0 for x in lead) else "stable",
@@ -704,7 +709,7 @@ def stability_map(r: float, fs, Rs, L_over_H: float, boundary: str = "kinetic",
                 _, base, fine, used = prepared(R, f, eps, closure, wall, points,
                                                regularise=regularise)
             except StabilityError as exc:
-                state = "plug" if "plug" in str(exc) else "failed"
+                state = "plug" if isinstance(exc, PlugState) else "failed"
                 for key, val in (("growth", None), ("symmetry", None), ("j", None),
                                  ("state", state)):
                     rows[key].append(val)

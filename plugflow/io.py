@@ -53,6 +53,12 @@ def read_json(path, kind: str = "JSON", needs=()) -> dict:
                          f"{exc.msg})") from None
     if not isinstance(data, dict):
         raise InputError(f"{path} is not a {kind} file (not a JSON object)")
+    return require_keys(data, path, kind, needs)
+
+
+def require_keys(data: dict, path, kind: str, needs) -> dict:
+    """``data`` (read from ``path``) if it has every key of ``needs``; else the one-sentence
+    error of :func:`read_json`."""
     missing = [k for k in needs if k not in data]
     if missing:
         raise InputError(f"{path} is not a {kind} file (it lacks {', '.join(missing)})")
