@@ -18,7 +18,7 @@ import math
 import time
 
 from edmd import Simulation
-from edmd.cli import bench
+from edmd.bench import bench
 from plugflow.scene import Scene
 
 
@@ -59,11 +59,12 @@ def main():
           f"{'equal state':>12} {'box(0.5) coll/s':>16}")
     for N in Ns:
         coll = max(2_000_000, 3 * N)
-        r = bench(N=N, collisions=coll, warmup=2.0)
+        r = bench(N=N, collisions=coll, warmup=2.0, state="lattice", progress=False)
+        ev = r["events_per_collision"]
         eq = channel_equal_state(N)
         bc, _ = box(N, collisions=coll)
         print(f"{N:9d} {r['collisions_per_second']:15.4g} {r['events_per_second']:12.4g} "
-              f"{r['cell_crossing_fraction']:10.3f} {eq:12.4g} {bc:16.4g}", flush=True)
+              f"{ev['cell_crossing'] / ev['all']:10.3f} {eq:12.4g} {bc:16.4g}", flush=True)
 
 
 if __name__ == "__main__":

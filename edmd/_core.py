@@ -11,7 +11,7 @@ import numpy as np
 _HERE = Path(__file__).resolve().parent
 
 #: The ABI version this binding is written for (EDMD_ABI_VERSION in edmd.h).
-ABI_VERSION = 2
+ABI_VERSION = 3
 
 
 class Stats(ctypes.Structure):
@@ -66,6 +66,11 @@ _lib.edmd_get_stats.argtypes = [_p, ctypes.POINTER(Stats)]
 _lib.edmd_reset_stats.argtypes = [_p]
 _lib.edmd_min_gap.restype = ctypes.c_double
 _lib.edmd_min_gap.argtypes = [_p, ctypes.c_double]
+
+_lib.edmd_set_frame.restype = ctypes.c_int
+_lib.edmd_set_frame.argtypes = [_p, ctypes.c_double]
+_lib.edmd_frame_velocity.restype = ctypes.c_double
+_lib.edmd_frame_velocity.argtypes = [_p]
 
 _lib.edmd_check_order.argtypes = [_p, ctypes.c_int]
 _lib.edmd_set_bins.restype = ctypes.c_int

@@ -4,8 +4,8 @@ JSON keys are public interface (README.md): ``run --json`` prints the run summar
 ``pressure, temperature, number_density, collisions, collisions_per_second`` (pressure as force
 per unit length, temperature as MODEL.md defines it, both averaged over the second half of the
 run); ``bench --json`` prints ``collisions_per_second, events_per_second, N, f,
-events_per_collision`` ({pair, wall, cell_crossing, stale, all}) and ``state`` (what was
-timed).
+events_per_collision`` ({pair, wall, cell_crossing, stale, all}), ``state`` (what was timed:
+``steady, from t = 300`` by default, or the lattice start) and ``frame_velocity``.
 """
 
 from __future__ import annotations
@@ -49,44 +49,21 @@ def cmd_make_scene(args) -> int:
     return 0
 
 
-def bench(N=6480, f=0.5, L_over_H=1.25, r=0.95, walls="rough", tc=1e-4, warmup=2.0,
-          collisions=3_000_000, seed=1) -> dict:
-    """Collisions and events per second of the channel scene (default: seed Fig. 1)."""
-    from plugflow.scene import Scene
-
-    from .sim import Simulation
-
-    geo = Scene(r=r, f=f, N=N, L_over_H=L_over_H, walls="flat" if walls != "rough" else walls)
-    sim = Simulation.random(N, geo.L, geo.H, r, 1.0, walls, tc, seed=seed)
-    sim.run(duration=warmup)  # melt the initial lattice
-    sim.reset_stats()
-    t0 = time.perf_counter()
-    sim.run_collisions(collisions)
-    dt = time.perf_counter() - t0
-    st = sim.stats()
-    pc = max(st["pair_collisions"], 1.0)
-    return {"collisions_per_second": st["pair_collisions"] / dt,
-            "events_per_second": st["events"] / dt, "N": N, "f": f, "L_over_H": L_over_H,
-            "r": r, "walls": walls, "collisions": int(st["pair_collisions"]),
-            "seconds": dt, "stale_fraction": st["stale"] / st["events"],
-            "cell_crossing_fraction": st["cell_crossings"] / st["events"],
-            # events of each kind per pair collision (the core does not split cell crossings
-            # by direction, nor time by kind)
-            "events_per_collision": {"pair": 1.0, "wall": st["wall_collisions"] / pc,
-                                     "cell_crossing": st["cell_crossings"] / pc,
-                                     "stale": st["stale"] / pc,
-                                     "all": st["events"] / pc},
-            "state": f"lattice start, timed after t = {warmup:g}"}
-
-
 def cmd_bench(args) -> int:
-    res = bench(N=args.N, f=args.f, L_over_H=args.L_over_H, collisions=args.collisions)
+    from .bench import bench
+
+    res = bench(N=args.N, f=args.f, L_over_H=args.L_over_H, collisions=args.collisions,
+                state=args.state, t_steady=args.t_steady, frame_interval=args.frame_interval,
+                progress=True)  # (on stderr: the JSON on stdout stays clean)
     if args.json:
         json.dump(res, sys.stdout, indent=2, sort_keys=True)
         sys.stdout.write("\n")
     else:
-        print(f"N = {res['N']}, f = {res['f']}: {res['collisions_per_second']:.4g} collisions/s, "
-              f"{res['events_per_second']:.4g} events/s")
+        ev = res["events_per_collision"]
+        print(f"N = {res['N']}, f = {res['f']} ({res['state']}): "
+              f"{res['collisions_per_second']:.4g} collisions/s, "
+              f"{res['events_per_second']:.4g} events/s; per collision: "
+              + ", ".join(f"{k} {v:.3g}" for k, v in ev.items()))
     return 0
 
 
@@ -137,6 +114,13 @@ def register_cli(sub) -> None:
     b.add_argument("--f", type=float, default=0.5)
     b.add_argument("--L-over-H", dest="L_over_H", type=float, default=1.25)
     b.add_argument("--collisions", type=int, default=3_000_000)
+    b.add_argument("--state", choices=("steady", "lattice"), default="steady",
+                   help="time the steady state (cached after the first run, $PLUGFLOW_CACHE or "
+                        "~/.cache/plugflow) or the start (after 2 time units)")
+    b.add_argument("--t-steady", dest="t_steady", type=float, default=300.0,
+                   help="time the steady state is taken at (default 300: the Fig. 1 channel)")
+    b.add_argument("--frame-interval", dest="frame_interval", type=float, default=None,
+                   help="the cells' moving frame (0: fixed in the lab; default: the engine's)")
     b.add_argument("--json", action="store_true")
     b.set_defaults(func=cmd_bench)
     x = es.add_parser("box", help="Z and G in homogeneous periodic boxes (closure measurement)")

@@ -33,6 +33,11 @@ from plugflow.scene import filled_width
 
 from ._core import BIN_FIELDS, ERRORS, WALLS, Stats, lib
 
+#: Default time between choices of the cells' moving frame in channels (Simulation). A choice
+#: is a rebuild of every event, O(N): at N = 6480 it costs as much as ~3000 collisions, about
+#: 0.05 % of the 5e6 collisions the seed's Fig. 1 channel makes in this interval.
+FRAME_INTERVAL = 10.0
+
 
 class EDMDError(RuntimeError):
     """The engine refused a configuration or stopped with an error."""
@@ -48,10 +53,14 @@ class Simulation:
     restitution : r in (0, 1]; gravity : g along +x
     walls : ``rough`` | ``bounce-back`` | ``periodic``
     tc : TC-model time (a collision is elastic if either disk collided less than tc ago)
+    frame_interval : the cells move along x with the median x-velocity of the disks, chosen
+        afresh at every multiple of this time (``edmd_set_frame``; fewer cell crossings in a
+        flowing channel, the same physics); 0: cells fixed in the lab. Default (None):
+        :data:`FRAME_INTERVAL` for channels with gravity, 0 otherwise.
     """
 
     def __init__(self, positions, velocities, L, H, restitution, gravity=1.0, walls="rough",
-                 tc=0.0, time=0.0):
+                 tc=0.0, time=0.0, frame_interval=None):
         if walls not in WALLS:
             raise EDMDError(f"walls = {walls!r} is not one of {', '.join(WALLS)}")
         pos = np.ascontiguousarray(positions, dtype=np.float64).reshape(-1, 2)
@@ -68,10 +77,17 @@ class Simulation:
         if not self._h:
             raise EDMDError(f"cannot create the simulation: {ERRORS.get(err.value, err.value)}")
         self._cpu_time = 0.0
+        if frame_interval is None:
+            frame_interval = FRAME_INTERVAL if walls != "periodic" and self.gravity > 0 else 0.0
+        self.frame_interval = float(frame_interval)
+        if not (self.frame_interval >= 0 and math.isfinite(self.frame_interval)):
+            raise EDMDError(f"frame_interval must be >= 0 and finite, not {frame_interval}")
+        if self.frame_interval > 0 and lib.edmd_set_frame(self._h, self.frame_interval) != 0:
+            raise EDMDError("cannot set the moving frame: out of memory")
 
     @classmethod
     def random(cls, N, L, H, restitution, gravity=1.0, walls="rough", tc=0.0, seed=0,
-               temperature=1.0, profile=None):
+               temperature=1.0, profile=None, frame_interval=None):
         """Random non-overlapping disks with Maxwell velocities at ``temperature``.
 
         ``profile``: optional (y, n, u, T) arrays in MD units; density sampled from n(y),
@@ -82,7 +98,8 @@ class Simulation:
                                      profile)
         except PlacementError as exc:
             raise EDMDError(str(exc)) from None
-        return cls(pos, vel, L, H, restitution, gravity, walls, tc)
+        return cls(pos, vel, L, H, restitution, gravity, walls, tc,
+                   frame_interval=frame_interval)
 
     def __del__(self):
         h = getattr(self, "_h", None)
@@ -124,6 +141,11 @@ class Simulation:
             events += self.run(max_events=max(1000, int(2 * (target - self.stats()
                                                               ["pair_collisions"]))))
         return events
+
+    @property
+    def frame_velocity(self) -> float:
+        """The x-velocity U of the cells' frame (0: the lab frame; see ``frame_interval``)."""
+        return lib.edmd_frame_velocity(self._h)
 
     def check_event_order(self, on: bool = True) -> None:
         """Testing aid: verify at every event that the queue pops the disk with the smallest
@@ -278,7 +300,7 @@ def save_checkpoint(sim: Simulation, path, extra: dict | None = None,
         h5["positions"] = pos
         h5["velocities"] = vel
         h5["last_collision"] = sim.last_collision_times()
-        for k in ("L", "H", "restitution", "gravity", "tc", "walls"):
+        for k in ("L", "H", "restitution", "gravity", "tc", "walls", "frame_interval"):
             h5.attrs[k] = getattr(sim, k)
         h5.attrs["time"] = sim.report_time
         h5.attrs["cpu_time"] = sim.cpu_time
@@ -292,12 +314,16 @@ def save_checkpoint(sim: Simulation, path, extra: dict | None = None,
             b[k] = v + (base_bins or {}).get(k, 0.0)
 
 
-def load_checkpoint(path) -> tuple[Simulation, dict]:
+def load_checkpoint(path, frame_interval=None) -> tuple[Simulation, dict]:
+    """The simulation a checkpoint holds, and its attributes; ``frame_interval`` (None: the
+    checkpoint's own, or the default) sets the cells' moving frame (:class:`Simulation`)."""
     with h5py.File(path, "r") as h5:
         a = dict(h5.attrs)
+        if frame_interval is None:
+            frame_interval = a.get("frame_interval")
         sim = Simulation(h5["positions"][()], h5["velocities"][()], a["L"], a["H"],
                          a["restitution"], a["gravity"], str(a["walls"]), a["tc"],
-                         time=a["time"])
+                         time=a["time"], frame_interval=frame_interval)
         sim.set_last_collision_times(h5["last_collision"][()])
         sim._t_report = float(a["time"])
         sim._cpu_time = float(a.get("cpu_time", a.get("wall_clock", 0.0)))

@@ -29,9 +29,21 @@ def test_balances_close_in_the_bulk(measured):
     p = m["p"][bulk]
     p0 = np.average(p, weights=1 / m["p_err"][bulk] ** 2)
     assert np.all(np.abs(p - p0) < 3 * m["p_err"][bulk] + 0.02 * p0)
-    # x-momentum: the measured shear stress carries the weight of the disks above the centre
-    d = np.abs(m["sigma_xy"] - m["sigma_xy_weight"])[bulk]
-    assert np.all(d < 3 * m["sigma_xy_err"][bulk] + 0.02 * np.abs(m["sigma_xy_weight"]).max())
+    # x-momentum: the measured shear stress carries the weight of the disks above the centre.
+    # Each slab's error is the scatter of 8 block means (Student t, 7 degrees of freedom), so a
+    # per-slab 3 sigma bound over ~23 slabs fails by chance in about one run in three (seen:
+    # 3.8 sigma in one slab of one run, the other seven runs tried at most 2.5). Instead: the
+    # mean of z^2 (1.4 expected for t_7, 0.5-1.7 in eight runs; 3 is ~2.7 standard deviations
+    # of the mean over 23 independent slabs; a weight 10 % too small gives 4.0 on the run with
+    # the 3.8 sigma slab) and no slab beyond the t_7 quantile at 0.1 % with a Bonferroni
+    # factor (~9 sigma: a gross error); 1 % of the largest weight as a systematic part in
+    # quadrature for the slab discretisation.
+    from scipy.stats import t as student_t
+
+    d = (m["sigma_xy"] - m["sigma_xy_weight"])[bulk]
+    z = d / np.hypot(m["sigma_xy_err"][bulk], 0.01 * np.abs(m["sigma_xy_weight"]).max())
+    assert np.mean(z**2) < 3.0
+    assert np.abs(z).max() < student_t.ppf(1 - 0.001 / (2 * z.size), df=m["blocks"] - 1)
 
 
 def test_gradient_error_is_the_scatter_of_the_gradient():

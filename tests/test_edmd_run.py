@@ -100,8 +100,25 @@ def test_cli_run_json(cli, tmp_path):
     assert "edmd: t =" in p.stderr  # progress lines
 
 
+def test_cli_bench_steady_state_is_made_once(cli, tmp_path, monkeypatch):
+    """The steady state is run once and cached; the second bench times from the cache."""
+    monkeypatch.setenv("PLUGFLOW_CACHE", str(tmp_path))
+    args = ("edmd", "bench", "--N", 300, "--f", 0.4, "--collisions", 5000, "--t-steady", 3)
+    first = cli(*args)
+    assert first.returncode == 0, first.stderr
+    assert "running to t = 3 once" in first.stderr and len(list(tmp_path.iterdir())) == 1
+    second = cli(*args, "--json")
+    assert second.returncode == 0 and "running to" not in second.stderr
+    d = json.loads(second.stdout)
+    assert d["state"] == "steady, from t = 3" and d["N"] == 300
+    # another scene is another steady state
+    third = cli("edmd", "bench", "--N", 320, "--f", 0.4, "--collisions", 5000, "--t-steady", 3)
+    assert third.returncode == 0 and len(list(tmp_path.iterdir())) == 2
+
+
 def test_cli_bench_json(cli):
-    p = cli("edmd", "bench", "--N", 500, "--f", 0.4, "--collisions", 20000, "--json")
+    p = cli("edmd", "bench", "--N", 500, "--f", 0.4, "--collisions", 20000, "--json",
+            "--state", "lattice")
     assert p.returncode == 0, p.stderr
     d = json.loads(p.stdout)
     assert {"collisions_per_second", "events_per_second", "N", "f"} <= set(d)

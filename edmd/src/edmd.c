@@ -71,6 +71,11 @@ struct edmd {
     double L, H, r, g, tc;
     int walls;
     double t; /* current simulation time */
+    /* Cells, positions and cell crossings live in a frame moving along x at velocity U
+     * (edmd_set_frame): lab x = frame x + U (t - tf). Velocities are lab velocities. */
+    double U, tf;
+    double frame_dt;   /* the frame is chosen afresh at every multiple of frame_dt (0: U = 0) */
+    double frame_next; /* the next such time */
     disk_t *d;         /* per disk: state, collision count, cell list (one cache line) */
     int *id;           /* the caller's index of each disk (disks are stored in cell order) */
     sched_t *q;        /* per disk: predicted events and queue key (one cache line) */
@@ -354,6 +359,9 @@ static void q_from_top(edmd_t *s) {
         sum += key;
     }
     double mean = sum / s->qtop.cnt, cut = lo + 2.0 * (mean - lo);
+    /* many equal keys can round the mean below lo: the rung would take no key, and Top be
+     * spread again for ever; it takes at least the keys equal to lo */
+    if (!(cut > lo)) cut = nextafter(lo, INFINITY);
     qlog_t all = s->qtop;
     q_log_reset(&s->qtop);
     if (!(cut < hi)) {
@@ -561,7 +569,7 @@ static inline double wrap_y(const edmd_t *s, double y) {
 static inline void advance(edmd_t *s, int i, double t) {
     double dt = t - s->d[i].tl;
     if (dt != 0.0) {
-        s->d[i].x += (s->d[i].vx + 0.5 * s->g * dt) * dt;
+        s->d[i].x += (s->d[i].vx - s->U + 0.5 * s->g * dt) * dt;
         s->d[i].vx += s->g * dt;
         s->d[i].y += s->d[i].vy * dt;
         s->d[i].tl = t;
@@ -608,7 +616,7 @@ typedef struct {
 
 static inline kin_t kin_now(const edmd_t *s, int i) {
     double dt = s->t - s->d[i].tl;
-    return (kin_t){s->d[i].x + (s->d[i].vx + 0.5 * s->g * dt) * dt, s->d[i].y + s->d[i].vy * dt,
+    return (kin_t){s->d[i].x + (s->d[i].vx - s->U + 0.5 * s->g * dt) * dt, s->d[i].y + s->d[i].vy * dt,
                    s->d[i].vx + s->g * dt, s->d[i].vy};
 }
 
@@ -718,29 +726,34 @@ static double quartic_first_root(double Dx, double Dy, double vx, double vy, dou
 #undef DQ
 }
 
+/* max(a, 0) and min(a, 0) without a call into libm (GCC keeps fmax a call without
+ * -ffinite-math-only); they differ from fmax and fmin only in the sign of a zero */
+static inline double pos_part(double a) { return a > 0.0 ? a : 0.0; }
+static inline double neg_part(double a) { return a < 0.0 ? a : 0.0; }
+
 /* time to the next cell crossing of disk i (advanced to s->t), and its direction */
 static double cell_time(const edmd_t *s, int i, int *dir) {
     int c = s->d[i].cell, cx = c % s->nx, cy = c / s->nx;
-    double x = s->d[i].x, y = s->d[i].y, vx = s->d[i].vx, vy = s->d[i].vy;
+    double x = s->d[i].x, y = s->d[i].y, vx = s->d[i].vx - s->U, vy = s->d[i].vy;
     double best = INFINITY, t;
-    t = reach_up(vx, s->g, fmax((cx + 1) * s->cw - x, 0.0));
+    t = reach_up(vx, s->g, pos_part((cx + 1) * s->cw - x));
     if (t < best) {
         best = t;
         *dir = DIR_XP;
     }
-    t = reach_down(vx, s->g, fmin(cx * s->cw - x, 0.0));
+    t = reach_down(vx, s->g, neg_part(cx * s->cw - x));
     if (t < best) {
         best = t;
         *dir = DIR_XM;
     }
     if (vy > 0.0 && (s->walls == EDMD_WALL_PERIODIC || cy < s->ny - 1)) {
-        t = fmax(s->ylo + (cy + 1) * s->ch - y, 0.0) / vy;
+        t = pos_part(s->ylo + (cy + 1) * s->ch - y) / vy;
         if (t < best) {
             best = t;
             *dir = DIR_YP;
         }
     } else if (vy < 0.0 && (s->walls == EDMD_WALL_PERIODIC || cy > 0)) {
-        t = fmin(s->ylo + cy * s->ch - y, 0.0) / vy;
+        t = neg_part(s->ylo + cy * s->ch - y) / vy;
         if (t < best) {
             best = t;
             *dir = DIR_YM;
@@ -758,7 +771,19 @@ static inline void scan_cell(const edmd_t *s, int i, kin_t a, int cell, event_t 
     }
 }
 
-/* wall events of disk i: flat walls exactly; rough-wall disks up to time T ahead */
+/* how far the lab frame is ahead of the moving frame at time s->t, in [0, L) */
+static inline double lab_offset(const edmd_t *s) {
+    return s->U == 0.0 ? 0.0 : wrap_x(s, s->U * (s->t - s->tf));
+}
+
+/* lab x of disk i (advanced to s->t), in [0, L) */
+static inline double lab_x(const edmd_t *s, int i) {
+    return s->U == 0.0 ? s->d[i].x : wrap_x(s, s->d[i].x + lab_offset(s));
+}
+
+/* wall events of disk i: flat walls exactly; rough-wall disks up to time T ahead. The wall
+ * disks are fixed in the lab: in the moving frame they sweep -U T while the disk stays in its
+ * cell, so the cell's range is widened by that (in the lab, by U T ahead). */
 static void scan_walls(const edmd_t *s, int i, double T, event_t *e) {
     int c = s->d[i].cell, cx = c % s->nx, cy = c / s->nx;
     if (s->walls == EDMD_WALL_BOUNCE) {
@@ -772,15 +797,19 @@ static void scan_walls(const edmd_t *s, int i, double T, event_t *e) {
     }
     if (s->walls != EDMD_WALL_ROUGH || (cy != 0 && cy != s->ny - 1)) return;
     if (e->t - s->t < T) T = e->t - s->t;
-    double xlo = (cx - 1) * s->cw, xhi = (cx + 2) * s->cw;
+    double off = lab_offset(s), xlo = (cx - 1) * s->cw + off, xhi = (cx + 2) * s->cw + off;
+    double xl = lab_x(s, i);
+    if (s->U > 0.0) xhi += s->U * T;
+    if (s->U < 0.0) xlo += s->U * T;
     int k0 = (int)floor(xlo / s->sw - 0.5), k1 = (int)ceil(xhi / s->sw - 0.5);
+    if (k1 - k0 >= s->nw) k1 = k0 + s->nw - 1; /* the whole wall: each disk once */
     double reachable = sqrt(s->d[i].vx * s->d[i].vx + s->d[i].vy * s->d[i].vy) * T + 0.5 * s->g * T * T;
     for (int side = 0; side < 2; side++) {
         if (s->ny > 1 && side != (cy == 0 ? 0 : 1)) continue; /* one wall row per side */
         double ywall = side ? 0.5 * s->H : -0.5 * s->H;
         for (int k = k0; k <= k1; k++) {
             int kk = ((k % s->nw) + s->nw) % s->nw;
-            double Dx = wrap_dx(s, s->d[i].x - (kk + 0.5) * s->sw), Dy = s->d[i].y - ywall;
+            double Dx = wrap_dx(s, xl - (kk + 0.5) * s->sw), Dy = s->d[i].y - ywall;
             if (sqrt(Dx * Dx + Dy * Dy) - 1.0 > reachable) continue;
             double t = quartic_first_root(Dx, Dy, s->d[i].vx, s->d[i].vy, s->g, T);
             if (s->t + t < e->t) *e = (event_t){s->t + t, EV_WALLDISK, kk + side * s->nw, 0};
@@ -826,7 +855,8 @@ static void predict(edmd_t *s, int i) {
     }
     kin_t a = kin_now(s, i);
     for (int k = 0; k < nc; k++) scan_cell(s, i, a, cells[k], &e);
-    scan_walls(s, i, tcell, &e);
+    if (s->walls == EDMD_WALL_BOUNCE || (s->walls == EDMD_WALL_ROUGH && (cy == 0 || cy == s->ny - 1)))
+        scan_walls(s, i, tcell, &e); /* (no other disk can reach a wall) */
     s->q[i].ev = e;
     set_key(s, i);
 }
@@ -922,7 +952,7 @@ static void collide_walldisk(edmd_t *s, int i, int k) {
     advance(s, i, s->t);
     int side = k >= s->nw;
     double xk = ((k % s->nw) + 0.5) * s->sw, yk = side ? 0.5 * s->H : -0.5 * s->H;
-    double dx = wrap_dx(s, s->d[i].x - xk), dy = s->d[i].y - yk;
+    double dx = wrap_dx(s, lab_x(s, i) - xk), dy = s->d[i].y - yk;
     double d = sqrt(dx * dx + dy * dy), nx = dx / d, ny = dy / d;
     double vn = s->d[i].vx * nx + s->d[i].vy * ny;
     if (vn < 0.0) {
@@ -990,6 +1020,8 @@ static int cross_cell(edmd_t *s, int i, int dir) {
     return EDMD_OK;
 }
 
+static int reframe(edmd_t *s, double t);
+
 int edmd_run(edmd_t *s, double t_stop, int64_t max_events) {
     int64_t done = 0;
     while (max_events <= 0 || done < max_events) {
@@ -1001,6 +1033,11 @@ int edmd_run(edmd_t *s, double t_stop, int64_t max_events) {
             for (int j = 0; j < s->n; j++)
                 if (s->q[j].key < t || (s->q[j].key == t && j < i)) return EDMD_ERR_ORDER;
         if (!(t <= t_stop)) break;
+        if (t > s->frame_next) { /* (every event up to frame_next is done) */
+            int rc = reframe(s, s->frame_next);
+            if (rc != EDMD_OK) return rc;
+            continue;
+        }
         if (t > s->t)
             s->same_t = 0;
         else if (++s->same_t > 100 * (int64_t)s->n + 1000)
@@ -1123,6 +1160,10 @@ edmd_t *edmd_create(int n, double L, double H, int walls, double restitution, do
     s->g = gravity;
     s->tc = tc;
     s->t = t0;
+    s->U = 0.0;
+    s->tf = t0;
+    s->frame_dt = 0.0;
+    s->frame_next = INFINITY;
     double ymin = -0.5 * H, span = H;
     s->nx = (int)floor(L);
     s->ny = (int)floor(span);
@@ -1197,15 +1238,18 @@ void edmd_destroy(edmd_t *s) {
 double edmd_time(const edmd_t *s) { return s->t; }
 int edmd_count(const edmd_t *s) { return s->n; }
 
-/* positions and velocities at time t, disk i written at place map[i] (NULL: at i) */
-static void state_to(const edmd_t *s, double t, const int *map, double *pos, double *vel) {
+/* positions and velocities at time t, disk i written at place map[i] (NULL: at i); x in the
+ * lab (lab != 0) or in the moving frame */
+static void state_to(const edmd_t *s, double t, const int *map, double *pos, double *vel,
+                     int lab) {
+    double off = (lab && s->U != 0.0) ? s->U * (t - s->tf) : 0.0;
     for (int i = 0; i < s->n; i++) {
         double dt = t - s->d[i].tl;
-        double x = s->d[i].x + (s->d[i].vx + 0.5 * s->g * dt) * dt;
+        double x = s->d[i].x + (s->d[i].vx - s->U + 0.5 * s->g * dt) * dt;
         double y = s->d[i].y + s->d[i].vy * dt;
         int e = map ? map[i] : i;
         if (pos) {
-            pos[2 * e] = wrap_x(s, x);
+            pos[2 * e] = wrap_x(s, off != 0.0 ? x + off : x);
             pos[2 * e + 1] = wrap_y(s, y);
         }
         if (vel) {
@@ -1216,19 +1260,80 @@ static void state_to(const edmd_t *s, double t, const int *map, double *pos, dou
 }
 
 void edmd_state(const edmd_t *s, double t, double *pos, double *vel) {
-    state_to(s, t, s->id, pos, vel);
+    state_to(s, t, s->id, pos, vel, 1);
+}
+
+/* the median of the lab vx (the frame velocity that minimises sum |vx - U|, i.e. the rate of
+ * cell crossings along x if the disks flew straight), by quickselect on a copy */
+static int median_vx(const edmd_t *s, double *out) {
+    int n = s->n, k = n / 2;
+    double *v = malloc((size_t)n * sizeof(double));
+    if (!v) return EDMD_ERR_ALLOC;
+    for (int i = 0; i < n; i++) v[i] = s->d[i].vx;
+    int lo = 0, hi = n - 1;
+    while (lo < hi) { /* Hoare partition around the middle element */
+        double p = v[lo + (hi - lo) / 2];
+        int i = lo, j = hi;
+        while (i <= j) {
+            while (v[i] < p) i++;
+            while (v[j] > p) j--;
+            if (i <= j) {
+                double tmp = v[i];
+                v[i++] = v[j];
+                v[j--] = tmp;
+            }
+        }
+        if (k <= j)
+            hi = j;
+        else if (k >= i)
+            lo = i;
+        else
+            break;
+    }
+    *out = v[k];
+    free(v);
+    return EDMD_OK;
+}
+
+/* Move every disk to time t into the lab frame, choose the frame afresh (frame_dt > 0: moving
+ * with the median vx; else the lab), and rebuild every event. The result is a function of the
+ * lab state at t alone, as edmd_state reports it: a run created from that state continues bit
+ * for bit. */
+static int reframe(edmd_t *s, double t) {
+    double off = s->U != 0.0 ? s->U * (t - s->tf) : 0.0;
+    s->t = t;
+    for (int i = 0; i < s->n; i++) {
+        advance(s, i, t);
+        /* as edmd_state and edmd_create do */
+        s->d[i].x = wrap_x(s, off != 0.0 ? s->d[i].x + off : s->d[i].x);
+        s->d[i].y = wrap_y(s, s->d[i].y);
+    }
+    s->U = 0.0;
+    s->tf = t;
+    s->frame_next = INFINITY;
+    if (s->frame_dt > 0.0) {
+        int rc = median_vx(s, &s->U);
+        if (rc != EDMD_OK) return rc;
+        if (!isfinite(s->U)) s->U = 0.0;
+        double k = floor(t / s->frame_dt) + 1.0;
+        s->frame_next = k * s->frame_dt;
+        if (!(s->frame_next > t)) s->frame_next = (k + 1.0) * s->frame_dt;
+    }
+    return rebuild(s);
 }
 
 int edmd_synchronize(edmd_t *s, double t) {
     if (t < s->t) return EDMD_ERR_ARGS;
-    s->t = t;
-    for (int i = 0; i < s->n; i++) {
-        advance(s, i, t);
-        s->d[i].x = wrap_x(s, s->d[i].x); /* as edmd_state and edmd_create do */
-        s->d[i].y = wrap_y(s, s->d[i].y);
-    }
-    return rebuild(s);
+    return reframe(s, t);
 }
+
+int edmd_set_frame(edmd_t *s, double interval) {
+    if (!(interval >= 0.0 && isfinite(interval))) return EDMD_ERR_ARGS;
+    s->frame_dt = interval;
+    return reframe(s, s->t);
+}
+
+double edmd_frame_velocity(const edmd_t *s) { return s->U; }
 
 void edmd_get_last_collision(const edmd_t *s, double *t_last) {
     for (int i = 0; i < s->n; i++) t_last[s->id[i]] = s->d[i].tcoll;
@@ -1265,7 +1370,8 @@ void edmd_get_bins(const edmd_t *s, double *out) {
 double edmd_min_gap(const edmd_t *s, double t) {
     double *p = malloc((size_t)s->n * 2 * sizeof(double));
     if (!p) return NAN;
-    state_to(s, t, NULL, p, NULL);
+    state_to(s, t, NULL, p, NULL, 0); /* in the frame of the cells */
+    double off = s->U != 0.0 ? s->U * (t - s->tf) : 0.0;
     double best = INFINITY;
     for (int i = 0; i < s->n; i++) {
         int c = cell_of(s, p[2 * i], p[2 * i + 1]), cx = c % s->nx, cy = c / s->nx;
@@ -1285,10 +1391,11 @@ double edmd_min_gap(const edmd_t *s, double t) {
         }
         if (s->walls == EDMD_WALL_ROUGH) {
             double yw = p[2 * i + 1] > 0 ? 0.5 * s->H : -0.5 * s->H;
-            int k = (int)floor(p[2 * i] / s->sw);
+            double xl = off != 0.0 ? wrap_x(s, p[2 * i] + off) : p[2 * i]; /* the wall's frame */
+            int k = (int)floor(xl / s->sw);
             for (int kk = k - 2; kk <= k + 2; kk++) {
                 int m = ((kk % s->nw) + s->nw) % s->nw;
-                double dx = wrap_dx(s, p[2 * i] - (m + 0.5) * s->sw), dy = p[2 * i + 1] - yw;
+                double dx = wrap_dx(s, xl - (m + 0.5) * s->sw), dy = p[2 * i + 1] - yw;
                 double g = sqrt(dx * dx + dy * dy) - 1.0;
                 if (g < best) best = g;
             }

@@ -15,6 +15,10 @@
  * Events: one per particle (its earliest), kept in a ladder queue (O(1) amortized updates);
  * an event with a partner carries the partner's collision count at prediction, and is discarded
  * as stale when popped if that count changed. Cells of side >= 1 with cell-crossing events.
+ * Moving frame (edmd_set_frame): the cells, and so the cell crossings, may move along x with a
+ * velocity U chosen from the state (the median vx): in a plug flow most disks then cross no
+ * cell boundary along x. The physics is the same in every frame (the rough wall's disks are
+ * fixed in the lab, and are found there); velocities are always lab velocities.
  * Inelastic collapse: TC model (a collision is elastic if either partner collided less than tc
  * ago). Round-off overlaps: an overlapping pair that approaches collides at once.
  */
@@ -29,7 +33,7 @@ extern "C" {
 
 /* Bumped whenever a struct, an enum or a signature below changes: the binding (edmd/_core.py)
  * refuses a library of another version. */
-#define EDMD_ABI_VERSION 2
+#define EDMD_ABI_VERSION 3
 
 enum { EDMD_WALL_ROUGH = 0, EDMD_WALL_BOUNCE = 1, EDMD_WALL_PERIODIC = 2, EDMD_WALL_MODELS = 3 };
 
@@ -82,6 +86,14 @@ void edmd_state(const edmd_t *s, double t, double *pos, double *vel);
 /* Move every disk to time t (>= current time), then rebuild all events from scratch. The run
  * continues bit for bit as a run restored at t from the synchronized state would. */
 int edmd_synchronize(edmd_t *s, double t);
+
+/* Moving frame: with interval > 0 the cells move along x with the median vx of the disks,
+ * chosen afresh now and at every multiple of interval in time (each a synchronize: every disk
+ * moved to that time and every event rebuilt); interval = 0: the lab frame (the default).
+ * Positions and velocities in and out are lab values in every case. EDMD_ERR_ARGS for an
+ * interval that is negative or not finite. */
+int edmd_set_frame(edmd_t *s, double interval);
+double edmd_frame_velocity(const edmd_t *s); /* U: cells move at U along x */
 
 /* Time of each disk's last collision (TC model); get/set for checkpoints. */
 void edmd_get_last_collision(const edmd_t *s, double *t_last);
