@@ -39,10 +39,18 @@ def test_momentum_balance_closes_in_the_bulk():
     edges = np.cumsum(nm * h)
     W = edges - 0.5 * nm * h - 0.5 * edges[-1]  # weight between the centre and each bin centre
     bulk = np.abs(ys) < sc.H / 2 - 3.0
-    # 3 sigma of the block error, plus 2 % of the wall stress for the midpoint-rule weight;
-    # the 3 d next to each wall are left out: there a 2-3 sigma deficit of |J| remains
-    # (the kinetic flux of the hot, slipping wall layer), see the closing note
-    assert np.all(np.abs(Jm - W)[bulk] < 3 * eJ[bulk] + 0.02 * np.abs(W).max())
+    # The error of each slab is the scatter of 10 block means (Student t, 9 degrees of
+    # freedom): a per-slab 3 sigma bound over ~25 slabs fails by chance in a fair share of
+    # runs (it did once the engine's rounding changed). So: the mean of z^2 (9/7 expected;
+    # 3 leaves ~3 standard deviations of the mean over 25 independent slabs) and no slab
+    # beyond the t_9 quantile at 0.1 % with a Bonferroni factor; 1 % of the wall stress in
+    # quadrature for the midpoint-rule weight. The 3 d next to each wall are left out: there a
+    # 2-3 sigma deficit of |J| remains (the kinetic flux of the hot, slipping wall layer).
+    from scipy.stats import t as student_t
+
+    z = (Jm - W)[bulk] / np.hypot(eJ[bulk], 0.01 * np.abs(W).max())
+    assert np.mean(z**2) < 3.0
+    assert np.abs(z).max() < student_t.ppf(1 - 0.001 / (2 * z.size), df=len(J) - 1)
     # and the flux carries the whole weight to the walls
     assert Jm[-1] == pytest.approx(W[-1], rel=0.1)
     assert s.bins()["collisions"].sum() > 0 and np.all(s.bins()["dissipation"] >= 0)
