@@ -771,34 +771,24 @@ static inline void scan_cell(const edmd_t *s, int i, kin_t a, int cell, event_t 
     }
 }
 
-/* how far the lab frame is ahead of the moving frame at time s->t, in [0, L) */
-static inline double lab_offset(const edmd_t *s) {
-    return s->U == 0.0 ? 0.0 : wrap_x(s, s->U * (s->t - s->tf));
+/* how far the lab frame is ahead of the moving frame at time t (not wrapped) */
+static inline double frame_shift(const edmd_t *s, double t) {
+    return s->U != 0.0 ? s->U * (t - s->tf) : 0.0;
 }
 
-/* lab x of disk i (advanced to s->t), in [0, L) */
-static inline double lab_x(const edmd_t *s, int i) {
-    return s->U == 0.0 ? s->d[i].x : wrap_x(s, s->d[i].x + lab_offset(s));
+/* lab x of a frame position x, given the shift wrapped into [0, L) */
+static inline double lab_x(const edmd_t *s, double x, double off) {
+    return s->U == 0.0 ? x : wrap_x(s, x + off);
 }
 
-/* wall events of disk i: flat walls exactly; rough-wall disks up to time T ahead. The wall
- * disks are fixed in the lab: in the moving frame they sweep -U T while the disk stays in its
- * cell, so the cell's range is widened by that (in the lab, by U T ahead). */
-static void scan_walls(const edmd_t *s, int i, double T, event_t *e) {
-    int c = s->d[i].cell, cx = c % s->nx, cy = c / s->nx;
-    if (s->walls == EDMD_WALL_BOUNCE) {
-        double half = 0.5 * s->H - 0.5, vy = s->d[i].vy;
-        double t = INFINITY;
-        if (vy > 0.0) t = (half - s->d[i].y) / vy;
-        if (vy < 0.0) t = (-half - s->d[i].y) / vy;
-        if (t < 0.0) t = 0.0;
-        if (s->t + t < e->t) *e = (event_t){s->t + t, EV_BOUNCE, vy > 0.0 ? 1 : 0, 0};
-        return;
-    }
-    if (s->walls != EDMD_WALL_ROUGH || (cy != 0 && cy != s->ny - 1)) return;
+/* rough-wall disks in reach of disk i (in a wall row) up to time T ahead. The wall disks are
+ * fixed in the lab: in the moving frame they sweep -U T while the disk stays in its cell, so
+ * the cell's range is widened by that (in the lab, by U T ahead). */
+static void scan_wall_disks(const edmd_t *s, int i, int cx, int cy, double T, event_t *e) {
     if (e->t - s->t < T) T = e->t - s->t;
-    double off = lab_offset(s), xlo = (cx - 1) * s->cw + off, xhi = (cx + 2) * s->cw + off;
-    double xl = lab_x(s, i);
+    double off = wrap_x(s, frame_shift(s, s->t));
+    double xlo = (cx - 1) * s->cw + off, xhi = (cx + 2) * s->cw + off;
+    double xl = lab_x(s, s->d[i].x, off);
     if (s->U > 0.0) xhi += s->U * T;
     if (s->U < 0.0) xlo += s->U * T;
     int k0 = (int)floor(xlo / s->sw - 0.5), k1 = (int)ceil(xhi / s->sw - 0.5);
@@ -815,6 +805,23 @@ static void scan_walls(const edmd_t *s, int i, double T, event_t *e) {
             if (s->t + t < e->t) *e = (event_t){s->t + t, EV_WALLDISK, kk + side * s->nw, 0};
         }
     }
+}
+
+/* wall events of disk i: flat walls exactly; rough-wall disks (only a disk in a wall row can
+ * reach them) up to time T ahead */
+static inline void scan_walls(const edmd_t *s, int i, double T, event_t *e) {
+    if (s->walls == EDMD_WALL_BOUNCE) {
+        double half = 0.5 * s->H - 0.5, vy = s->d[i].vy;
+        double t = INFINITY;
+        if (vy > 0.0) t = (half - s->d[i].y) / vy;
+        if (vy < 0.0) t = (-half - s->d[i].y) / vy;
+        if (t < 0.0) t = 0.0;
+        if (s->t + t < e->t) *e = (event_t){s->t + t, EV_BOUNCE, vy > 0.0 ? 1 : 0, 0};
+        return;
+    }
+    int c = s->d[i].cell, cy = c / s->nx;
+    if (s->walls == EDMD_WALL_ROUGH && (cy == 0 || cy == s->ny - 1))
+        scan_wall_disks(s, i, c % s->nx, cy, T, e);
 }
 
 static inline void set_key(edmd_t *s, int i) {
@@ -855,8 +862,7 @@ static void predict(edmd_t *s, int i) {
     }
     kin_t a = kin_now(s, i);
     for (int k = 0; k < nc; k++) scan_cell(s, i, a, cells[k], &e);
-    if (s->walls == EDMD_WALL_BOUNCE || (s->walls == EDMD_WALL_ROUGH && (cy == 0 || cy == s->ny - 1)))
-        scan_walls(s, i, tcell, &e); /* (no other disk can reach a wall) */
+    scan_walls(s, i, tcell, &e);
     s->q[i].ev = e;
     set_key(s, i);
 }
@@ -952,7 +958,7 @@ static void collide_walldisk(edmd_t *s, int i, int k) {
     advance(s, i, s->t);
     int side = k >= s->nw;
     double xk = ((k % s->nw) + 0.5) * s->sw, yk = side ? 0.5 * s->H : -0.5 * s->H;
-    double dx = wrap_dx(s, lab_x(s, i) - xk), dy = s->d[i].y - yk;
+    double dx = wrap_dx(s, lab_x(s, s->d[i].x, wrap_x(s, frame_shift(s, s->t))) - xk), dy = s->d[i].y - yk;
     double d = sqrt(dx * dx + dy * dy), nx = dx / d, ny = dy / d;
     double vn = s->d[i].vx * nx + s->d[i].vy * ny;
     if (vn < 0.0) {
@@ -1242,7 +1248,7 @@ int edmd_count(const edmd_t *s) { return s->n; }
  * lab (lab != 0) or in the moving frame */
 static void state_to(const edmd_t *s, double t, const int *map, double *pos, double *vel,
                      int lab) {
-    double off = (lab && s->U != 0.0) ? s->U * (t - s->tf) : 0.0;
+    double off = lab ? frame_shift(s, t) : 0.0;
     for (int i = 0; i < s->n; i++) {
         double dt = t - s->d[i].tl;
         double x = s->d[i].x + (s->d[i].vx - s->U + 0.5 * s->g * dt) * dt;
@@ -1263,34 +1269,20 @@ void edmd_state(const edmd_t *s, double t, double *pos, double *vel) {
     state_to(s, t, s->id, pos, vel, 1);
 }
 
-/* the median of the lab vx (the frame velocity that minimises sum |vx - U|, i.e. the rate of
- * cell crossings along x if the disks flew straight), by quickselect on a copy */
+static int double_cmp(const void *a, const void *b) {
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* the (upper) median of the lab vx: the frame velocity that minimises sum |vx - U|, i.e. the
+ * rate of cell crossings along x if the disks flew straight. Sorting a copy costs O(N log N)
+ * once per frame interval, far below the events of that interval. */
 static int median_vx(const edmd_t *s, double *out) {
-    int n = s->n, k = n / 2;
-    double *v = malloc((size_t)n * sizeof(double));
+    double *v = malloc((size_t)s->n * sizeof(double));
     if (!v) return EDMD_ERR_ALLOC;
-    for (int i = 0; i < n; i++) v[i] = s->d[i].vx;
-    int lo = 0, hi = n - 1;
-    while (lo < hi) { /* Hoare partition around the middle element */
-        double p = v[lo + (hi - lo) / 2];
-        int i = lo, j = hi;
-        while (i <= j) {
-            while (v[i] < p) i++;
-            while (v[j] > p) j--;
-            if (i <= j) {
-                double tmp = v[i];
-                v[i++] = v[j];
-                v[j--] = tmp;
-            }
-        }
-        if (k <= j)
-            hi = j;
-        else if (k >= i)
-            lo = i;
-        else
-            break;
-    }
-    *out = v[k];
+    for (int i = 0; i < s->n; i++) v[i] = s->d[i].vx;
+    qsort(v, (size_t)s->n, sizeof(double), double_cmp);
+    *out = v[s->n / 2];
     free(v);
     return EDMD_OK;
 }
@@ -1300,7 +1292,7 @@ static int median_vx(const edmd_t *s, double *out) {
  * lab state at t alone, as edmd_state reports it: a run created from that state continues bit
  * for bit. */
 static int reframe(edmd_t *s, double t) {
-    double off = s->U != 0.0 ? s->U * (t - s->tf) : 0.0;
+    double off = frame_shift(s, t);
     s->t = t;
     for (int i = 0; i < s->n; i++) {
         advance(s, i, t);
@@ -1371,7 +1363,7 @@ double edmd_min_gap(const edmd_t *s, double t) {
     double *p = malloc((size_t)s->n * 2 * sizeof(double));
     if (!p) return NAN;
     state_to(s, t, NULL, p, NULL, 0); /* in the frame of the cells */
-    double off = s->U != 0.0 ? s->U * (t - s->tf) : 0.0;
+    double off = frame_shift(s, t);
     double best = INFINITY;
     for (int i = 0; i < s->n; i++) {
         int c = cell_of(s, p[2 * i], p[2 * i + 1]), cx = c % s->nx, cy = c / s->nx;
