@@ -3,12 +3,21 @@
 The initial state comes from :func:`plugflow.placement.initial_state`, so LAMMPS and the EDMD start
 from the same random placement and velocities for the same seed. Wall models:
 
-* ``rough`` (default): wall disks (type 2, frozen with ``fix freeze``, so a contact uses the
-  flowing disk's full mass) centred on y = +-H/2 at spacing L/ceil(L), as in the EDMD; their
-  contacts are elastic (e = 1) with twice the pair stiffness, so the contact time and the peak
-  overlap match those of two flowing disks.
+* ``rough`` (default): wall disks (type 2, outside the integrated group, so they never move)
+  centred on y = +-H/2 at spacing L/ceil(L), as in the EDMD; their contacts are elastic (e = 1)
+  with twice the pair stiffness, so the contact time and the peak overlap match those of two
+  flowing disks. A damped wall contact (``wall_restitution`` < 1) needs the flowing disk's full
+  mass as the contact's effective mass, which ``pair granular`` takes only for disks of a
+  ``fix freeze`` group: the freeze is written then, and only then (an elastic contact's force
+  does not depend on the mass).
 * ``flat``: ``fix wall/gran`` planes at y = +-H/2 with twice the pair k_n (the wall has
   infinite mass; shared notes measured e_wall = e^2 otherwise), damping chosen elastic.
+
+The contact is frictionless (tangential coefficients 0), so no force has a torque and no disk
+spins: ``fix nve`` integrates exactly what ``fix nve/sphere`` would (bit for bit, tested), and,
+as every force and velocity has z component exactly 0 in a 2D box with gravity along x, no
+``fix enforce2d`` is needed either (also tested bit for bit). :func:`contact_commands` is the
+one definition of these lines, shared by the channel input and the restitution check.
 """
 
 from __future__ import annotations
@@ -64,6 +73,27 @@ def wall_disks(L: float, H: float) -> np.ndarray:
                       np.column_stack([x, np.full(nw, H / 2)])])
 
 
+def contact_commands(k_n: float, restitution: float, walls: str, wall_restitution: float,
+                     planes: tuple[str, str]) -> list[str]:
+    """LAMMPS commands of the contact model: pair style and coefficients (flowing disks type 1,
+    wall disks type 2, wall stiffness 2 k_n), the integrator of group ``flow`` and the wall
+    (``fix freeze`` of the wall disks when their contact is damped, or ``fix wall/gran``
+    planes at y = ``planes``, e.g. ``("-9.5", "NULL")``)."""
+    e_w = float(wall_restitution)
+    coeff = "tangential linear_nohistory 0.0 0.0 damping coeff_restitution"
+    cmds = ["pair_style      granular",
+            f"pair_coeff      1 1 hooke {k_n!r} {float(restitution)!r} {coeff}",
+            f"pair_coeff      1 2 hooke {2 * k_n!r} {e_w!r} {coeff}",
+            f"pair_coeff      2 2 hooke {k_n!r} 1.0 {coeff}",
+            "fix             integrate flow nve"]
+    if walls == "rough" and e_w < 1:
+        cmds.append("fix             frozen wall freeze")
+    elif walls == "flat":
+        cmds.append(f"fix             wlo flow wall/gran granular hooke {2 * k_n!r} {e_w!r} "
+                    f"{coeff} yplane {planes[0]} {planes[1]}")
+    return cmds
+
+
 def derived(scene: Scene, s: LammpsSettings) -> dict:
     c = Contact.from_overlap(scene.r, s.overlap, s.v_ref)
     dt = c.timestep(s.dt_factor)
@@ -78,7 +108,7 @@ def derived(scene: Scene, s: LammpsSettings) -> dict:
 
 
 def write_inputs(scene: Scene, s: LammpsSettings, workdir, extend_to: float | None = None,
-                 profile=None) -> Path:
+                 profile=None, start=None) -> Path:
     """Write ``in.lmp``, ``init.data`` and ``trajectory.dump.meta.json`` into ``workdir``.
 
     ``extend_to``: instead, write ``extend.lmp`` that reads ``final.restart`` of a finished
@@ -86,6 +116,8 @@ def write_inputs(scene: Scene, s: LammpsSettings, workdir, extend_to: float | No
     ``profile``: (y, n, u, T) in MD units (e.g. from :func:`hydro.io.load_hydro`): the disks
     are placed with density ~ n(y) and given velocities u(y) + sqrt(T(y)) * normal noise, so the
     run starts near the hydrodynamic steady state.
+    ``start``: (positions, velocities) of the N flowing disks, (N, 2) arrays in MD units with
+    x in [0, L) and |y| < H/2 (e.g. an EDMD state, as ``benchmarks/bench_lammps.py`` uses).
     """
     from plugflow.placement import initial_state
 
@@ -95,7 +127,20 @@ def write_inputs(scene: Scene, s: LammpsSettings, workdir, extend_to: float | No
     d = derived(scene, s)
     rng = np.random.default_rng(s.seed)
     walls_for_placement = "rough" if s.walls == "rough" else "bounce-back"
-    pos, vel = initial_state(N, L, H, walls_for_placement, rng, profile=profile)
+    if start is not None:
+        if profile is not None:
+            raise ValueError("give either a start state or a profile, not both")
+        pos, vel = (np.array(a, dtype=float) for a in start)
+        if pos.shape != (N, 2) or vel.shape != (N, 2):
+            raise ValueError(f"start state: positions {pos.shape} and velocities {vel.shape}, "
+                             f"expected ({N}, 2) each")
+        if not (np.isfinite(pos).all() and np.isfinite(vel).all()):
+            raise ValueError("start state has non-finite positions or velocities")
+        pos[:, 0] %= L
+        if np.abs(pos[:, 1]).max() >= H / 2:
+            raise ValueError("start state: a disk centre lies on or beyond a wall (|y| >= H/2)")
+    else:
+        pos, vel = initial_state(N, L, H, walls_for_placement, rng, profile=profile)
     ylo, yhi = -H / 2 - 1.0, H / 2 + 1.0
     atoms = [(pos, vel, 1)]
     if s.walls == "rough":
@@ -128,12 +173,8 @@ def write_inputs(scene: Scene, s: LammpsSettings, workdir, extend_to: float | No
         "t_c (pair)": d["t_c"], "dt = t_c/factor": d["dt"], "dt_factor": s.dt_factor,
         "steps": d["steps"], "overlap/d at v_ref": d["overlap_at_v_ref"], "v_ref": s.v_ref,
         "t_end": s.t_end, "dump interval": d["dump_dt"], "seed": s.seed}.items())
-    flat = ""
-    if s.walls == "flat":
-        flat = (f"fix             wlo flow wall/gran granular hooke {d['k_wall']!r} "
-                f"{float(s.wall_restitution)!r} "
-                f"tangential linear_nohistory 0.0 0.0 damping coeff_restitution "
-                f"yplane {-H / 2!r} {H / 2!r}")
+    contact = "\n".join(contact_commands(d["k_n"], scene.r, s.walls, s.wall_restitution,
+                                          (repr(-H / 2), repr(H / 2))))
     steps, read, name = d["steps"], "read_data       init.data", "in.lmp"
     if extend_to is not None:
         if not (workdir / "final.restart").is_file():
@@ -141,9 +182,8 @@ def write_inputs(scene: Scene, s: LammpsSettings, workdir, extend_to: float | No
         steps = int(math.ceil(extend_to / d["dt"]))
         read, name = "read_restart    final.restart", "extend.lmp"
     text = Template(TEMPLATE.read_text()).substitute(
-        header=header, read=read, skin="0.3", wall_e=repr(float(s.wall_restitution)),
-        k_n=repr(d["k_n"]), k_wall=repr(d["k_wall"]), restitution=repr(scene.r),
-        gravity=repr(s.gravity), flatwall=flat, dt=repr(d["dt"]),
+        header=header, read=read, skin="0.3", contact=contact,
+        gravity=repr(s.gravity), dt=repr(d["dt"]),
         thermo_every=max(1, d["dump_every"] // 10), prof_every=max(1, d["dump_every"] // 10),
         prof_repeat=10, prof_window=d["dump_every"],
         prof_file="profiles_insitu.txt" if s.dump else "profiles_insitu.txt.part",

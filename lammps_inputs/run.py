@@ -14,6 +14,7 @@ import numpy as np
 
 from plugflow.io import write_json
 
+from .generate import contact_commands
 from .runtime import executable, lammps, mpiexec
 from .soft import Contact
 
@@ -109,7 +110,8 @@ def measure_restitution(r: float, k_n: float, wall: str = "rough", speed: float 
     """Head-on two-disk and disk-wall collisions in LAMMPS; measured restitution and peak
     overlap. The wall is a frozen disk (``rough``) or a ``wall/gran`` plane (``flat``), with
     twice the pair stiffness (MODEL.md section 7) and restitution ``wall_restitution``
-    (default: r, so that one number is tested for both)."""
+    (default: r, so that one number is tested for both). The contact, integrator and wall
+    commands are the channel input's own (:func:`~lammps_inputs.generate.contact_commands`)."""
     e_w = r if wall_restitution is None else wall_restitution
     c = Contact(r, k_n)
     dt = c.t_c / dt_factor
@@ -128,23 +130,12 @@ def measure_restitution(r: float, k_n: float, wall: str = "rough", speed: float 
         cmds += [
             "set type 1 diameter 1.0", "set type 2 diameter 1.0",
             f"set type 1 density/disc {4 / math.pi!r}", f"set type 2 density/disc {4 / math.pi!r}",
-            "pair_style granular",
-            f"pair_coeff 1 1 hooke {k_n!r} {r!r} tangential linear_nohistory 0.0 0.0 "
-            "damping coeff_restitution",
-            f"pair_coeff 1 2 hooke {2 * k_n!r} {e_w!r} tangential linear_nohistory 0.0 0.0 "
-            "damping coeff_restitution",
-            f"pair_coeff 2 2 hooke {k_n!r} 1.0 tangential linear_nohistory 0.0 0.0 "
-            "damping coeff_restitution",
             "group flow type 1", "group wall type 2", "velocity all set 0 0 0",
             f"set atom 1 vx {speed / 2!r}", f"set atom 2 vx {-speed / 2!r}",
             f"set atom 3 vy {-speed!r}",
-            "fix 1 flow nve/sphere disc", "fix 3 all enforce2d",
         ]
-        if wall == "rough":
-            cmds.append("fix 2 wall freeze")
-        else:
-            cmds.append(f"fix 2 flow wall/gran granular hooke {2 * k_n!r} {e_w!r} tangential "
-                        "linear_nohistory 0.0 0.0 damping coeff_restitution yplane -9.5 NULL")
+        # the channel's own contact lines (pair, integrator, wall), no gravity
+        cmds += contact_commands(k_n, r, wall, e_w, ("-9.5", "NULL"))
         # the wall disk sits at y = -10 (rough) and the plane at -9.5 (flat): contact at
         # y = -9 either way for the disk that starts at y = -8
         cmds.append(f"timestep {dt!r}")

@@ -45,7 +45,15 @@ def test_input_lists_every_derived_number(tmp_path):
                 "overlap/d at v_ref"):
         assert key in text
     assert f"{d['k_n']:.8g}" in text
-    assert "dimension       2" in text and "enforce2d" in text and "comm_modify     vel yes" in text
+    assert "dimension       2" in text and "comm_modify     vel yes" in text
+    commands = [ln.split() for ln in text.splitlines() if ln and not ln.startswith("#")]
+    fixes = {c[1]: c[3] for c in commands if c[0] == "fix"}
+    # frictionless contacts: plain nve, no enforce2d, and no freeze with an elastic wall
+    assert fixes["integrate"] == "nve" and "enforce2d" not in fixes.values()
+    assert "freeze" not in fixes.values()
+    damped = write_inputs(sc, LammpsSettings(t_end=2.0, dump_interval=0.5, wall_restitution=0.8),
+                          tmp_path / "damped").read_text()
+    assert "fix             frozen wall freeze" in damped  # full-mass damping needs the freeze
     assert "dump" in text and "x y z vx vy vz" in text
     meta = json.loads((tmp_path / "trajectory.dump.meta.json").read_text())
     assert meta["N"] == 300
@@ -64,6 +72,31 @@ def test_short_run_end_to_end_and_profiles(tmp_path, cli):
     p = cli("profiles", tmp_path / "trajectory.dump", "--out", tmp_path / "p.h5", "--json")
     assert p.returncode == 0, p.stderr
     assert json.loads(p.stdout)["frames"] >= 2
+
+
+@pytest.mark.parametrize("walls", ["rough", "flat"])
+def test_cheap_fixes_are_the_same_dynamics(tmp_path, walls):
+    # The input integrates with fix nve and writes neither enforce2d nor (elastic wall) freeze.
+    # With frictionless contacts in a 2D box that must be the very dynamics of nve/sphere +
+    # enforce2d + freeze: the same trajectory and in-situ profiles, byte for byte (serial
+    # LAMMPS is deterministic). Any torque, z force or wall-mass effect would break it.
+    sc = Scene(r=0.9, f=0.5, N=300, L_over_H=1.25)
+    s = LammpsSettings(t_end=3.0, dump_interval=0.5, overlap=0.05, walls=walls)
+    out = {}
+    for name in ("now", "full"):
+        work = tmp_path / name
+        text = write_inputs(sc, s, work).read_text()
+        if name == "full":
+            extra = "fix             twod all enforce2d\n"
+            if walls == "rough":
+                extra += "fix             frozen wall freeze\n"
+            text = text.replace("flow nve\n", "flow nve/sphere disc\n" + extra)
+            assert "nve/sphere" in text
+            (work / "in.lmp").write_text(text)
+        run_lammps(work)
+        out[name] = [(work / f).read_bytes() for f in ("trajectory.dump.part",
+                                                         "profiles_insitu.txt")]
+    assert out["now"] == out["full"]
 
 
 def test_lammps_error_is_reported(tmp_path):
