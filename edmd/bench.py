@@ -39,7 +39,7 @@ def _channel(N, f, L_over_H, r, walls, tc, seed, frame_interval=None):
 def steady_checkpoint(N=6480, f=0.5, L_over_H=1.25, r=0.95, walls="rough", tc=1e-4, seed=1,
                       t_steady=300.0, progress=True) -> Path:
     """Path of a cached checkpoint of the channel run from its random start to ``t_steady``
-    (made on first use: 90 CPU s for the Fig. 1 channel)."""
+    (made on first use: 151 CPU s for the Fig. 1 channel on 2026-12-16)."""
     from .sim import save_checkpoint
 
     key = dict(N=int(N), f=float(f), L_over_H=float(L_over_H), r=float(r), walls=str(walls),

@@ -20,6 +20,8 @@ run is renamed to ``RUN.h5``.
 
 from __future__ import annotations
 
+import contextlib
+import gc
 import json
 import math
 import os
@@ -32,6 +34,7 @@ import numpy as np
 import yaml
 
 from plugflow import __version__
+from plugflow.io import DiskFullError, disk_full_errno
 from plugflow.scene import Scene, SceneError
 
 from .sim import EDMDError, Simulation, kinetic_temperature, load_checkpoint, save_checkpoint
@@ -219,6 +222,13 @@ def run_scene(scene, out, progress: bool = True, resume: bool = True, force: boo
     out = Path(out)
     part = out.with_name(out.name + ".part")
     ckpt = out.with_name(out.stem + ".ckpt.h5")
+    with _disk_full_is_one_error(part, ckpt):
+        return _run_scene(scene, out, part, ckpt, progress, resume, force, profile,
+                          abort_after_checkpoints)
+
+
+def _run_scene(scene, out, part, ckpt, progress, resume, force, profile,
+               abort_after_checkpoints):
     if out.exists() and not force:
         raise EDMDError(f"{out} exists (a completed run); use --force to overwrite it")
     if scene["start"] == "hydro" and profile is None:
@@ -356,6 +366,48 @@ def run_scene(scene, out, progress: bool = True, resume: bool = True, force: boo
     if ckpt.exists():
         ckpt.unlink()
     return summary
+
+
+@contextlib.contextmanager
+def _disk_full_is_one_error(part: Path, ckpt: Path):
+    """Turn a write that found no space into one :class:`~plugflow.io.DiskFullError` that
+    says what a rerun does (the checkpoint is written atomically, so it is the last complete
+    one; a trajectory HDF5 failed to flush is usually unreadable, and the rerun then starts
+    afresh: :func:`run_scene` checks both).
+
+    HDF5 cannot flush a file whose writes fail, and h5py then reports the failed write once
+    for every object it releases (a traceback through ``sys.excepthook`` and another through
+    ``sys.unraisablehook``, from ``ObjectID.__dealloc__``; hundreds of them): while the run
+    lasts, those reports, and only those, are dropped; the error says it once.
+    """
+    unraisable_hook, excepthook = sys.unraisablehook, sys.excepthook
+
+    def failed_write(exc):
+        return disk_full_errno(exc) or "file write failed" in str(exc)
+
+    def drop_unraisable(unraisable):
+        if not failed_write(unraisable.exc_value):
+            unraisable_hook(unraisable)
+
+    def drop_except(kind, value, tb):
+        if not failed_write(value):
+            excepthook(kind, value, tb)
+
+    sys.unraisablehook, sys.excepthook = drop_unraisable, drop_except
+    try:
+        yield
+    except BaseException as exc:
+        code = disk_full_errno(exc)
+        if not code:
+            raise
+        gc.collect()  # release h5py's objects of the failed file while the filter is on
+        kept = (f"free space and rerun: it resumes from the last checkpoint ({ckpt.name}) if "
+                f"HDF5 left the partial trajectory readable, else starts afresh (and says so)"
+                if ckpt.exists() else "free space and rerun (it starts afresh)")
+        raise DiskFullError(code, f"{os.strerror(code)} while writing the run {part}; "
+                                  f"{kept}") from None
+    finally:
+        sys.unraisablehook, sys.excepthook = unraisable_hook, excepthook
 
 
 def _write_frame(h5, sim, step, t, pos=None, vel=None):

@@ -7,12 +7,13 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 
 from . import __version__
 from . import args as A
 from .config import ConfigError, load
-from .io import write_json
+from .io import DiskFullError, disk_full_errno, write_json
 from .scene import Scene, SceneError
 
 
@@ -119,17 +120,35 @@ def main(argv=None) -> int:
         return 2
     try:
         return int(args.func(args) or 0)
-    except (SceneError, ConfigError, FileNotFoundError, ValueError, RuntimeError) as exc:
-        print(f"plugflow {args.command}: error: {exc}", file=sys.stderr)
-        return 2
-    except KeyError as exc:  # an input file without a key the command needs
-        print(f"plugflow {args.command}: error: an input file lacks the key {exc}",
-              file=sys.stderr)
-        return 2
-    except OSError as exc:  # e.g. an HDF5 file that is truncated or not HDF5
-        print(f"plugflow {args.command}: error: {exc}", file=sys.stderr)
-        return 2
+    except BaseException as exc:
+        return _failure(args.command, exc)
 
+
+def _failure(command: str, exc: BaseException) -> int:
+    """Exit code 2 and one line on stderr for an error the user can act on; anything else is
+    a defect and keeps its traceback."""
+    code = disk_full_errno(exc)
+    if code:
+        msg = str(exc) if isinstance(exc, DiskFullError) else (
+            f"{os.strerror(code)} (errno {code}); outputs of completed jobs are kept, this "
+            "one's are not complete: free space and rerun")
+        print(f"plugflow {command}: error: {msg}", file=sys.stderr)
+        # HDF5 still holds the file it could not flush: its exit handler would try again,
+        # print a traceback per open object and crash. Completed outputs and checkpoints are
+        # closed files (written atomically), so nothing is lost by ending the process here.
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(2)
+    if isinstance(exc, (SceneError, ConfigError, FileNotFoundError, ValueError, RuntimeError)):
+        msg = str(exc)
+    elif isinstance(exc, KeyError):  # an input file without a key the command needs
+        msg = f"an input file lacks the key {exc}"
+    elif isinstance(exc, OSError):  # e.g. an HDF5 file that is truncated or not HDF5
+        msg = str(exc)
+    else:
+        raise exc
+    print(f"plugflow {command}: error: {msg}", file=sys.stderr)
+    return 2
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -3,8 +3,10 @@ leaves a file that looks complete."""
 
 from __future__ import annotations
 
+import errno
 import json
 import os
+import re
 import tempfile
 from contextlib import contextmanager
 from pathlib import Path
@@ -36,6 +38,32 @@ def write_json(path, data) -> None:
 
 class InputError(ValueError):
     """An input file that is missing, truncated, corrupt or of the wrong kind."""
+
+
+#: errno values of a write that found no space: no space left on the device, a file larger
+#: than the process may write (``ulimit -f``), disk quota exceeded
+DISK_FULL = (errno.ENOSPC, errno.EFBIG, errno.EDQUOT)
+
+
+class DiskFullError(OSError):
+    """A write failed for lack of space; the message says what was kept."""
+
+
+def disk_full_errno(exc: BaseException | None) -> int:
+    """The errno if ``exc``, or an exception it was raised from or during, is a write that
+    found no space (:data:`DISK_FULL`); else 0."""
+    seen = set()
+    while exc is not None and id(exc) not in seen:
+        seen.add(id(exc))
+        if isinstance(exc, OSError) and exc.errno in DISK_FULL:
+            return exc.errno
+        # HDF5's own failed writes reach Python as RuntimeError/OSError with the C errno only
+        # in the message ("... errno = 28, error message = 'No space left on device'")
+        for m in re.finditer(r"errno = (\d+)", str(exc)):
+            if int(m.group(1)) in DISK_FULL:
+                return int(m.group(1))
+        exc = exc.__cause__ or exc.__context__
+    return 0
 
 
 def read_json(path, kind: str = "JSON", needs=()) -> dict:

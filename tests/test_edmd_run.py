@@ -204,3 +204,50 @@ def test_a_checkpoint_of_another_scene_needs_force(tmp_path, capsys):
     run_scene(changed, out, progress=False, force=True)  # what the pipeline does
     assert "another scene" in capsys.readouterr().err
     assert out.exists() and not (tmp_path / "run.ckpt.h5").exists()
+
+
+FULL_DISK_SCENE = {**SCENE, "t_end": 30.0, "sample_interval": 0.5, "checkpoint_interval": 5.0}
+
+
+@pytest.fixture(scope="module")
+def full_disk_reference(tmp_path_factory):
+    ref = tmp_path_factory.mktemp("ref") / "ref.h5"
+    run_scene(FULL_DISK_SCENE, ref, progress=False)
+    return frames(ref)
+
+
+@pytest.mark.parametrize("limit_kb, says", [(100, "it starts afresh"),
+                                             (1000, "resumes from the last checkpoint")])
+def test_a_full_disk_is_one_clean_error_and_the_rerun_finishes(tmp_path, limit_kb, says,
+                                                              full_disk_reference):
+    # A write that finds no space, simulated by a file-size limit (ulimit -f: the writes fail
+    # with EFBIG, the same path as ENOSPC): exit 2 with one line that says what a rerun does,
+    # no traceback and no crash (it used to flood h5py tracebacks and end in a segfault), no
+    # output that looks complete; the plain rerun then ends with the trajectory of an
+    # undisturbed run. 100 kB fails at the first frame, 1000 kB after the first checkpoints
+    # (the whole trajectory is 1.5 MB: 61 frames of 300 disks).
+    import os
+    import resource
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    (tmp_path / "s.yaml").write_text(yaml.safe_dump(FULL_DISK_SCENE))
+    plugflow = str(Path(sys.executable).parent / "plugflow")
+
+    def limited():
+        resource.setrlimit(resource.RLIMIT_FSIZE, (limit_kb * 1024, resource.RLIM_INFINITY))
+
+    p = subprocess.run([plugflow, "edmd", "run", "s.yaml", "--out", "run.h5", "--quiet"],
+                       cwd=tmp_path, capture_output=True, text=True, preexec_fn=limited,
+                       env=dict(os.environ), timeout=300)
+    assert p.returncode == 2, (p.returncode, p.stderr[-2000:])
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and "File too large" in lines[0] and says in lines[0], lines[:5]
+    assert not (tmp_path / "run.h5").exists()
+    again = subprocess.run([plugflow, "edmd", "run", "s.yaml", "--out", "run.h5", "--quiet"],
+                           cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert again.returncode == 0, again.stderr[-2000:]
+    pa, va, ta = full_disk_reference
+    pb, vb, tb = frames(tmp_path / "run.h5")
+    assert np.array_equal(ta, tb) and np.array_equal(pa, pb) and np.array_equal(va, vb)
