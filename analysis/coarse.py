@@ -196,9 +196,17 @@ def coarse_grain(traj, grid: Grid, blocks: int = 8, t_start: float | None = None
 
 
 def plug_widths(p: Profiles, H_fill: float) -> dict:
-    """Plug width from MD: (a) where the area fraction >= 0.71, (b) where |du/dy| is below
-    its noise (2 sigma of the block error of the finite-difference shear rate), each the
-    contiguous region around the centre; in units of d and of the filled width H_fill."""
+    """Plug width from MD: (a) where the area fraction >= 0.71, (b) where |du/dy| is
+    consistent with 0 (below 3 sigma of the central difference's error, propagated from the
+    block errors of the two neighbouring bins), each the contiguous region around the
+    centre; in units of d and of the filled width H_fill. Errors: (a) from the area fraction
+    moved by its error, (b) from the thresholds 2 and 4 sigma, each plus half a bin.
+
+    Why 3 sigma: the walk outward stops at the first bin above the threshold, so the
+    threshold must be one that a bin inside a rigid plug rarely exceeds by chance. With 8
+    blocks (Student t, 7 dof) a bin exceeds 2 sigma with probability 0.09 and 3 sigma with
+    0.02: at 2 sigma a synthetic plug of 12 d was found 6 d wide (tests/test_analysis_coarse.py).
+    """
     y = p.y
     dy = y[1] - y[0]
     nu = p.area_fraction
@@ -218,9 +226,14 @@ def plug_widths(p: Profiles, H_fill: float) -> dict:
     w_nu = run_width(nu >= NU_ETA)
     w_nu_lo, w_nu_hi = run_width(nu - nu_err >= NU_ETA), run_width(nu + nu_err >= NU_ETA)
     du = np.gradient(p.u, y)
-    du_err = np.sqrt(2) * p.u_err / (2 * dy)
-    w_sh = run_width(np.abs(du) < 2 * du_err)
-    w_sh_lo, w_sh_hi = run_width(np.abs(du) < du_err), run_width(np.abs(du) < 3 * du_err)
+    # the central difference (u[i+1] - u[i-1]) / (2 dy) has the error of its two bins; at the
+    # ends np.gradient takes a one-sided difference of the end bin and its neighbour
+    ue = np.asarray(p.u_err, dtype=float)
+    du_err = np.empty_like(ue)
+    du_err[1:-1] = np.hypot(ue[2:], ue[:-2]) / (2 * dy)
+    du_err[0], du_err[-1] = np.hypot(ue[0], ue[1]) / dy, np.hypot(ue[-1], ue[-2]) / dy
+    w_sh = run_width(np.abs(du) < 3 * du_err)
+    w_sh_lo, w_sh_hi = run_width(np.abs(du) < 2 * du_err), run_width(np.abs(du) < 4 * du_err)
     return {
         "area_fraction": w_nu, "area_fraction_err": 0.5 * (w_nu_hi - w_nu_lo) + 0.5 * dy,
         "shear": w_sh, "shear_err": 0.5 * (w_sh_hi - w_sh_lo) + 0.5 * dy,

@@ -84,6 +84,39 @@ def test_plug_width_from_area_fraction():
     assert w["area_fraction"] == 0.0  # this fake flow is far below 0.71
 
 
+class FakePlug(FakeTrajectory):
+    """A plug of known width 12 d: area fraction 0.80 for |y| < 6 (0.27 outside), moving as a
+    rigid body (u' = 0) inside, sheared at rate 0.2 outside."""
+
+    half = 6.0
+
+    def __init__(self):
+        # N such that the slab's number density is 0.80 / (pi/4): 50 * (12 * n + 28 * n / 3)
+        super().__init__(N=1086)
+
+    def n_shape(self, y):
+        return np.where(np.abs(y) < self.half, 1.5, 0.5)
+
+    def u(self, y):
+        return 6.0 - 0.2 * np.maximum(np.abs(y) - self.half, 0.0)
+
+
+def test_a_real_plug_is_found_with_its_width():
+    tr = FakePlug()
+    p = coarse_grain(tr, Grid(tr.H, bins=40), t_start=0.0)
+    w = plug_widths(p, tr.H)
+    # bins of 1 d with edges at +-6: the area fraction is 0.80 +- 0.01 inside and 0.27
+    # outside against the threshold 0.71, so the width is the slab's, exactly 12 bins
+    assert w["area_fraction"] == pytest.approx(12.0)
+    assert w["area_fraction_over_H"] == pytest.approx(12.0 / tr.H)
+    # shear criterion: |u'| = 0.2 outside is 15-40 times the noise of the finite difference,
+    # 0 inside; the central difference straddles the edge in one bin on each side (|u'| 0.05
+    # there, ~8 sigma), so the width is 10 d, and a noisy inner bin may cut one more bin per
+    # side: 12 noise realisations gave 10 d eleven times and 8 d once. The criterion at
+    # 2 sigma (before) gave 6 d on this realisation.
+    assert 8.0 <= w["shear"] <= 12.0, w
+
+
 SCENE = {"N": 200, "f": 0.5, "L_over_H": 1.25, "r": 0.9, "gravity": 1.0, "walls": "rough",
          "t_end": 4.0, "sample_interval": 0.5, "seed": 1, "tc": 1e-4}
 

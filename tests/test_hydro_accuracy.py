@@ -2,8 +2,6 @@
 
 import json
 
-import pytest
-
 from hydro.accuracy import study
 
 
@@ -37,4 +35,6 @@ def test_cli_writes_rows(cli, tmp_path):
     rows = json.loads(out.read_text())["rows"]
     assert [r["knob"] for r in rows] == ["hydro_tol", "hydro_max_nodes"]
     assert {"error", "cost", "plug_width_error", "flow_rate_relative", "status"} <= set(rows[0])
-    assert rows[0]["error"] == pytest.approx(rows[0]["error"])  # a number, not null
+    # a number, not null, and below the tolerance asked for (as in the study itself above)
+    err = rows[0]["error"]
+    assert isinstance(err, float) and 0 < err < 1e-3, err

@@ -68,7 +68,9 @@ def test_short_run_end_to_end_and_profiles(tmp_path, cli):
     assert (tmp_path / "trajectory.dump").exists()
     assert not (tmp_path / "trajectory.dump.part").exists()
     assert 0 < summary["max_overlap_over_d"] < 0.2
-    assert summary["steady_state_reached"] in (True, False)
+    # 4 time units from rest under gravity: the flow is still accelerating (the mean velocity
+    # grows by ~g t), so the run must not be called steady
+    assert summary["steady_state_reached"] is False
     p = cli("profiles", tmp_path / "trajectory.dump", "--out", tmp_path / "p.h5", "--json")
     assert p.returncode == 0, p.stderr
     assert json.loads(p.stdout)["frames"] >= 2
