@@ -19,8 +19,10 @@ setup(
     ext_modules=[
         Extension(
             "edmd._edmd",
+            # one translation unit: edmd.c includes internal.h and the four parts in order
             sources=["edmd/src/edmd.c"],
-            depends=["edmd/src/edmd.h"],
+            depends=["edmd/src/edmd.h", "edmd/src/internal.h", "edmd/src/queue.c",
+                     "edmd/src/flight.c", "edmd/src/events.c", "edmd/src/api.c"],
             extra_compile_args=["-std=c11", "-O3", "-Wall", "-Wextra", "-Wpedantic"],
             libraries=["m"],
         )

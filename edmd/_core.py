@@ -11,7 +11,7 @@ import numpy as np
 _HERE = Path(__file__).resolve().parent
 
 #: The ABI version this binding is written for (EDMD_ABI_VERSION in edmd.h).
-ABI_VERSION = 3
+ABI_VERSION = 4
 
 
 class Stats(ctypes.Structure):
@@ -76,6 +76,10 @@ _lib.edmd_check_order.argtypes = [_p, ctypes.c_int]
 _lib.edmd_set_bins.restype = ctypes.c_int
 _lib.edmd_set_bins.argtypes = [_p, ctypes.c_int]
 _lib.edmd_get_bins.argtypes = [_p, _dp]
+_lib.edmd_cubic_roots.restype = ctypes.c_int
+_lib.edmd_cubic_roots.argtypes = [ctypes.c_double] * 3 + [_dp]
+_lib.edmd_quartic_first_root.restype = ctypes.c_double
+_lib.edmd_quartic_first_root.argtypes = [ctypes.c_double] * 6
 
 #: columns of the per-bin accumulators (edmd.h, EDMD_ACC_*)
 BIN_FIELDS = ("flux_xy", "flux_yy", "dissipation", "collisions")

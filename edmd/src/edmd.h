@@ -33,7 +33,7 @@ extern "C" {
 
 /* Bumped whenever a struct, an enum or a signature below changes: the binding (edmd/_core.py)
  * refuses a library of another version. */
-#define EDMD_ABI_VERSION 3
+#define EDMD_ABI_VERSION 4
 
 enum { EDMD_WALL_ROUGH = 0, EDMD_WALL_BOUNCE = 1, EDMD_WALL_PERIODIC = 2, EDMD_WALL_MODELS = 3 };
 
@@ -128,6 +128,14 @@ const char *edmd_error_message(int code);
  * disks, that the disk it pops has the smallest (key, index), as a binary heap would give, and
  * stops with EDMD_ERR_ORDER otherwise. O(n) per event. */
 void edmd_check_order(edmd_t *s, int on);
+
+/* For tests of the contact-time roots against an independent method: the real roots of
+ * t^3 + a t^2 + b t + c, sorted, into r (returns how many), and the first time in (0, T] at
+ * which a disk at offset (Dx, Dy) from a fixed wall disk, moving at (vx, vy) and falling with
+ * g along x, touches it (f(t) = |D + v t + g t^2 e_x / 2|^2 - 1 falls through 0; 0 if
+ * overlapping and approaching; infinity if none). The very functions the engine uses. */
+int edmd_cubic_roots(double a, double b, double c, double r[3]);
+double edmd_quartic_first_root(double Dx, double Dy, double vx, double vy, double g, double T);
 
 #ifdef __cplusplus
 }
