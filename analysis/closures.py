@@ -75,6 +75,11 @@ def measure(path, t_start: float | None = None, blocks: int = 8) -> dict:
                 "steady state (pass --t-start to choose the window yourself)")
     first = int(np.searchsorted(times, t_start - 1e-9))
     idx_all = np.arange(first, len(times))
+    if len(idx_all) < 2 * blocks:  # each block needs two frames (an interval) for its rates
+        raise ValueError(
+            f"{path}: the averaging window from t = {t_start:g} holds {len(idx_all)} frames, "
+            f"too few for {blocks} blocks of at least 2 (need {2 * blocks}): run longer, sample "
+            "more often, or start the window earlier (--t-start)")
     edges = np.array_split(idx_all, blocks)
     per = {k: [] for k in ("n", "u", "T", "sxy_kin", "syy_kin", "sxy_col", "syy_col", "gam")}
     frames = list(traj.frames(start=first))

@@ -47,7 +47,7 @@ class Trajectory:
     def frames(self, start: int = 0, stop: int | None = None, step: int = 1):
         """Yield (time, positions (N, 2), velocities (N, 2)) as float64, y from the centre."""
         u = self._universe
-        for ts in u.trajectory[start:stop:step]:
+        for ts in _read(self.path, u.trajectory[start:stop:step]):
             pos = ts.positions[:, :2].astype(np.float64)
             vel = ts.velocities[:, :2].astype(np.float64)
             pos[:, 1] += self.y_offset
@@ -139,9 +139,13 @@ def open_trajectory(path, scene: dict | None = None) -> Trajectory:
                                   f"{n_vel} velocity frames")
         _check_times(path, times)
         u = mda.Universe.empty(N, trajectory=True)
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            u.load_new(str(path), format="H5MD", convert_units=False)
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                u.load_new(str(path), format="H5MD", convert_units=False)
+        except (OSError, KeyError, ValueError) as exc:  # the reader reads frame 0 at once
+            raise TrajectoryError(f"{path}: frame 0 cannot be read (damaged file?): {exc}"
+                                  ) from None
         return Trajectory(path, "edmd", N, L, H, scene["walls"], -0.5 * H, times, scene, u)
     meta_path = path.with_name(path.name + ".meta.json")
     if not meta_path.is_file():
@@ -168,6 +172,25 @@ def open_trajectory(path, scene: dict | None = None) -> Trajectory:
                              frame_index=keep)
 
 
+def _read(path, frames, trajectory=None):
+    """Yield the frames (timesteps of an MDAnalysis trajectory, or indices into
+    ``trajectory``); a frame that cannot be read (damaged data past a good header) becomes a
+    :class:`TrajectoryError` that names the file, not the reader's bare message."""
+    it = iter(frames)
+    k = 0
+    while True:
+        try:
+            item = next(it)
+            ts = trajectory[int(item)] if trajectory is not None else item
+        except StopIteration:
+            return
+        except (OSError, ValueError, EOFError, RuntimeError) as exc:
+            raise TrajectoryError(f"{path}: frame {k} cannot be read (damaged file?): {exc}"
+                                  ) from None
+        k += 1
+        yield ts
+
+
 class _LammpsTrajectory(Trajectory):
     def __init__(self, *args, indices, frame_index):
         super().__init__(*args)
@@ -176,7 +199,7 @@ class _LammpsTrajectory(Trajectory):
 
     def frames(self, start=0, stop=None, step=1):
         for j in range(len(self._frames))[start:stop:step]:
-            ts = self._universe.trajectory[int(self._frames[j])]
+            ts = next(_read(self.path, (self._frames[j],), self._universe.trajectory))
             pos = ts.positions[self._idx, :2].astype(np.float64)
             vel = ts.velocities[self._idx, :2].astype(np.float64)
             pos[:, 1] += self.y_offset

@@ -50,15 +50,23 @@ def load_scene(source) -> dict:
         path = Path(source)
         if not path.is_file():
             raise EDMDError(f"scene file {path} does not exist")
-        with open(path) as fh:
-            try:
-                scene = yaml.safe_load(fh)
-            except yaml.YAMLError as exc:
-                mark = getattr(exc, "problem_mark", None)
-                where = f" at line {mark.line + 1}" if mark else ""
-                raise EDMDError(f"scene file {path} is not valid YAML{where}") from None
-    else:
-        scene = dict(source)
+        try:
+            scene = yaml.safe_load(path.read_text(encoding="utf-8"))
+        except UnicodeDecodeError as exc:
+            raise EDMDError(f"scene file {path} is not a text file (byte {exc.start} is not "
+                            "UTF-8)") from None
+        except yaml.YAMLError as exc:
+            mark = getattr(exc, "problem_mark", None)
+            where = f" at line {mark.line + 1}" if mark else ""
+            raise EDMDError(f"scene file {path} is not valid YAML{where}") from None
+        try:
+            return _checked_scene(scene)
+        except EDMDError as exc:
+            raise EDMDError(f"scene file {path}: {exc}") from None
+    return _checked_scene(dict(source))
+
+
+def _checked_scene(scene) -> dict:
     if not isinstance(scene, dict):
         raise EDMDError("a scene must be a mapping of keys to values")
     missing = [k for k in REQUIRED if k not in scene]

@@ -107,7 +107,11 @@ def read_yaml(path: str | Path) -> dict:
     path = Path(path)
     if not path.is_file():
         raise ConfigError(f"configuration file {path} does not exist")
-    text = path.read_text()
+    try:
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as exc:
+        raise ConfigError(f"configuration file {path} is not a text file (byte {exc.start} is "
+                          "not UTF-8)") from None
     try:
         cfg = yaml.load(text, Loader=_UniqueKeyLoader)
     except ConfigError as exc:
@@ -238,7 +242,11 @@ def load(path: str | Path, base: str | Path | None = None) -> dict:
     cfg = read_yaml(path)
     if base is not None:
         cfg = merged(read_yaml(base), cfg)
-    return validate(cfg)
+    try:
+        return validate(cfg)
+    except ConfigError as exc:  # say which file (the sweep may be laid over config.yaml)
+        over = f" (laid over {base})" if base is not None else ""
+        raise ConfigError(f"{path}{over}: {exc}") from None
 
 
 def _grid(config: dict):
