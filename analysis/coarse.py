@@ -190,9 +190,55 @@ def coarse_grain(traj, grid: Grid, blocks: int = 8, t_start: float | None = None
     sq = math.sqrt(max(blocks - 1, 1) * blocks) if blocks > 1 else float("inf")
     err = (lambda a: a.std(axis=0, ddof=1) * math.sqrt(blocks) / sq) if blocks > 1 else \
         (lambda a: np.full(a.shape[1], np.nan))
+    if detail is not None:  # the window was found, not given: the shapes must hold too
+        shapes = profile_shapes_hold({"n": nb, "u": ub, "T": Tb})
+        detail = dict(detail, profile_shapes=shapes)
+        steady = steady and shapes["hold"]
     return Profiles(grid.y, n, u, T, err(nb), err(ub), err(Tb), grid.label,
                     (float(times[first]), float(times[-1])), bool(steady), len(idx),
                     {"blocks": blocks, "steady": detail})
+
+
+#: mean z^2 over the slabs above which a profile's two halves differ (profile_shapes_hold)
+SHAPE_LIMIT = 4.0
+
+
+def profile_shapes_hold(per_block: dict) -> dict:
+    """Do the profiles keep their shape over the averaging window?
+
+    For each profile (blocks x slabs), the mean A of the first half of the blocks against the
+    mean B of the second half, slab by slab: z = (A - B) / (s sqrt(2 / h)), s the scatter of
+    the block values within the halves (pooled; h blocks per half), so that a change between
+    the halves does not inflate its own error. In a steady state z is Student-t like (6 dof
+    for 8 blocks: E z^2 = 1.5; the mean over ~40 slabs scatters by ~0.5 for independent
+    blocks). The four runs of the default sweep (EDMD and LAMMPS, f = 0.3 and 0.6) give 0.5 to
+    2.5 for n, u and T: the blocks of a run are not quite independent (slow fluctuations of
+    the flow), so the limit is SHAPE_LIMIT = 4, about 5 standard deviations above a steady
+    state's expectation. A profile whose mean z^2 exceeds it has changed its shape: the run is
+    not steady even if its mean velocity and kinetic energy are. Returns {"hold", "limit",
+    name: {"mean_z2", "max_z"}}.
+    """
+    out = {"limit": SHAPE_LIMIT, "hold": True}
+    for name, a in per_block.items():
+        a = np.asarray(a, dtype=float)
+        nblk = a.shape[0]
+        if nblk < 4:  # no halves to compare
+            out[name] = {"mean_z2": None, "max_z": None}
+            continue
+        h = nblk // 2
+        A, B = a[:h], a[h: 2 * h]
+        # the scatter within each half (pooled), so that a change between the halves does not
+        # inflate its own error
+        s = np.sqrt(0.5 * (A.var(axis=0, ddof=1) + B.var(axis=0, ddof=1)))
+        ok = s > 0
+        if not ok.any():
+            out[name] = {"mean_z2": None, "max_z": None}
+            continue
+        z = (A.mean(axis=0) - B.mean(axis=0))[ok] / (s[ok] * math.sqrt(2.0 / h))
+        out[name] = {"mean_z2": float(np.mean(z * z)), "max_z": float(np.max(np.abs(z)))}
+        if out[name]["mean_z2"] > SHAPE_LIMIT:
+            out["hold"] = False
+    return out
 
 
 def plug_widths(p: Profiles, H_fill: float) -> dict:

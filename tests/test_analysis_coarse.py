@@ -174,3 +174,50 @@ def test_figures_cli(cli, tmp_path):
     assert p.returncode == 0, p.stderr
     assert (tmp_path / "pd.png").stat().st_size > 1000
     assert (tmp_path / "b_with_md.png").stat().st_size > 1000
+
+
+class ChangingShape(FakeTrajectory):
+    """A plug flow (u = 3 everywhere, T fixed) whose density profile turns from peaked at the
+    walls to peaked at the centre over the run: the mean velocity and the kinetic energy per
+    disk stay exactly constant, only the shape of n(y) changes."""
+
+    def frames(self, start=0):
+        rng = np.random.default_rng(5)
+        for t in self.times[start:]:
+            a = 0.5 * (2 * t / self.times[-1] - 1)  # -0.5 ... 0.5
+            y = []
+            while len(y) < self.N:
+                c = rng.uniform(-self.H / 2, self.H / 2, 2 * self.N)
+                keep = rng.uniform(0, 1.5, len(c)) < 1 + a * np.cos(np.pi * c / self.H)
+                y.extend(c[keep])
+            y = np.array(y[: self.N])
+            x = rng.uniform(0, self.L, self.N)
+            v = rng.standard_normal((self.N, 2)) * math.sqrt(self.T0)
+            v -= v.mean(axis=0)
+            v *= math.sqrt(2 * self.T0 * self.N / np.sum(v * v))  # the same energy every frame
+            v[:, 0] += self.u0
+            yield t, np.column_stack([x, y]), v
+
+
+def test_a_changing_profile_shape_is_not_steady():
+    # the mean velocity and kinetic energy are exactly constant, so only the shape test can
+    # tell; the density's halves differ by several sigma in most slabs (measured mean z^2
+    # 10.3, against 1.5 for a steady state and the limit 4)
+    tr = ChangingShape()
+    p = coarse_grain(tr, Grid(tr.H, bins=20))
+    detail = p.meta["steady"]
+    shapes = detail["profile_shapes"]
+    for series in ("mean_velocity", "kinetic_energy"):  # the old criterion alone: steady
+        assert detail[series]["reached"] and not detail[series]["drift"]["drifts"]
+    assert not p.steady and not shapes["hold"]
+    assert shapes["n"]["mean_z2"] > 2 * shapes["limit"]
+    assert shapes["u"]["mean_z2"] < shapes["limit"]  # u did not change
+
+
+def test_a_steady_fake_flow_keeps_its_shapes():
+    # the same statistics with a fixed shape: the test must not fire (the limit's premise)
+    tr = FakeTrajectory()
+    p = coarse_grain(tr, Grid(tr.H, bins=20))
+    shapes = p.meta["steady"]["profile_shapes"]
+    assert p.steady and shapes["hold"]
+    assert all(shapes[k]["mean_z2"] < 2.5 for k in ("n", "u", "T"))
