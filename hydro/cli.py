@@ -69,6 +69,9 @@ def cmd_solve(args) -> int:
         if not sols:
             print(f"no steady state found at R = {args.R:g}, f = {args.f:g}")
         for s in sols:
+            if not s.converged:
+                print(f"{s.phases}-phase  status = {s.status}: {s.message}")
+                continue
             print(f"{s.phases}-phase  w = {s.plug_width:.5f}  stable = {s.stable}  "
                   f"status = {s.status}  n(0) = {s.summary()['n_center']:.5f}")
     return 0 if sols and all(s.converged for s in sols) else 1

@@ -4,6 +4,7 @@ Layout of a file::
 
     /                     attrs: closure, gap, R, f, eps, plugflow version, units note
     /solutions/0000/      attrs: status, message, phases, plug_width, stable, Pi, residual, ...
+                          (a solve that failed: attrs only, its state numbers "none")
         y                 [H]        position across the channel, -1/2 ... 1/2
         n                 [n_max]    number density / close packing
         u                 [sqrt(gH)] mean velocity (only if eps was given)
@@ -62,6 +63,8 @@ def write_solutions(path, solutions, eps: float | None = None, branch=None, meta
             g = grp.create_group(f"{i:04d}")
             summary = {k: v for k, v in s.summary(eps).items() if not isinstance(v, dict)}
             _attrs(g, summary)
+            if not s.converged:  # attrs only: a failed solve's arrays are no state
+                continue
             for name, data, unit in (("y", s.y, "H"), ("n", s.n, "n_max"),
                                      ("v", s.v, "sqrt(eps g H)"), ("tau", s.tau, "eps g H")):
                 g.create_dataset(name, data=data).attrs["units"] = unit

@@ -68,6 +68,11 @@ class HydroError(RuntimeError):
     """Invalid input to the hydrodynamic solver."""
 
 
+#: summary keys that describe the state itself (null for a solve that did not converge)
+STATE_KEYS = ("plug_width", "n_center", "n_wall", "v0", "tau0", "Pi", "flow_rate_scaled",
+              "v_wall", "u0", "T0", "P", "T_wall", "u_wall", "flow_rate")
+
+
 @dataclass
 class HydroSolution:
     """One steady state, eps-free (tau = eps T, v = sqrt(eps) u, Pi = eps P).
@@ -177,6 +182,12 @@ class HydroSolution:
                        flow_rate=self.flow_rate / math.sqrt(eps))
         else:
             out.update(u0=None, T0=None, P=None)
+        if not self.converged:
+            # the numbers of a failed solve are the solver's last iterate, not a state (e.g.
+            # v0 = -1.7e141 at f = 0.001, R = 300): null, so that nothing reads them as one
+            for k in STATE_KEYS:
+                if k in out:
+                    out[k] = None
         return out
 
 

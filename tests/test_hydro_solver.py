@@ -144,3 +144,25 @@ def test_extremes_converge_or_say_why(R, f):
         assert np.all(np.isfinite(s.n)) and s.n.max() <= N_ETA * (1 + 1e-6)
     else:
         assert s.message
+
+
+def test_a_failed_state_carries_null_numbers(tmp_path):
+    # f = 0.001, R = 300: the border cannot be computed and the solve fails; its last iterate
+    # (v0 ~ -1.7e141 before) must not reach the JSON or the HDF5 file as if it were a state
+    import h5py
+
+    from hydro import solve
+    from hydro.io import write_solutions
+    from hydro.solver import STATE_KEYS
+
+    sols = solve(300.0, 0.001)
+    assert sols and not any(s.converged for s in sols)
+    summary = sols[0].summary(eps=0.01)
+    assert summary["status"] == "failed" and summary["message"]
+    assert all(summary[k] is None for k in STATE_KEYS if k in summary)
+    assert {"v0", "flow_rate", "u0", "plug_width"} <= set(summary)
+    write_solutions(tmp_path / "h.h5", sols, eps=0.01)
+    with h5py.File(tmp_path / "h.h5", "r") as h5:
+        g = h5["solutions/0000"]
+        assert g.attrs["status"] == "failed" and g.attrs["v0"] == "none"
+        assert "n" not in g and "u" not in g  # no arrays that look like a profile
