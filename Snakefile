@@ -57,6 +57,18 @@ include: "workflow/rules/lammps.smk"
 include: "workflow/rules/accuracy.smk"
 
 
+onstart:
+    # one line before the first job: what the sweep will cost (analysis/plan.py; the table:
+    # plugflow plan CONFIG). An estimate must never stop a run, so a failure is only said.
+    try:
+        from analysis.plan import plan, plan_line
+
+        _cores = workflow._cores or 1
+        print(f"plugflow plan: {plan_line(plan(config, cores=_cores))}", file=sys.stderr)
+    except Exception as _exc:
+        print(f"plugflow plan: no estimate ({_exc})", file=sys.stderr)
+
+
 # Targets that only collect: never submitted to a cluster.
 localrules:
     all,

@@ -276,7 +276,7 @@ def cmd_plan(args) -> int:
     """Predicted CPU time and memory of a sweep, before any job runs (analysis/plan.py)."""
     from plugflow.config import REPO, load
 
-    from .plan import plan
+    from .plan import plan, plan_line
 
     base = None
     if Path(args.config).resolve() != (REPO / "config.yaml").resolve():
@@ -292,8 +292,7 @@ def cmd_plan(args) -> int:
                      for e in ("edmd", "lammps") if e in r and r[e]["cpu_seconds"] is not None]
             print(f"r = {sc['r']:g}, f = {sc['f']:g}, N = {sc['N']}, L/H = {sc['L_over_H']:g}: "
                   + "; ".join(parts))
-        print(f"total {data['total_cpu_hours']:.3g} CPU hours, about {data['wall_hours']:.3g} "
-              f"hours on {data['cores']} cores")
+        print(f"total: {plan_line(data)}")
     if args.max_cpu_hours is not None and data["total_cpu_hours"] > args.max_cpu_hours:
         print(f"plugflow plan: the sweep needs about {data['total_cpu_hours']:.3g} CPU hours, "
               f"more than --max-cpu-hours {args.max_cpu_hours:g}", file=sys.stderr)

@@ -74,7 +74,13 @@ def collision_rate(hyd: dict, L: float) -> float:
     return 0.5 * L * float(np.trapezoid(n * omega, hyd["y"]))
 
 
-def _state(scene, closure: str, boundary: str, tol: float):
+#: solve_bvp tolerance of the plan's hydro states: the collision rate it needs moves by 0.05 %
+#: between 1e-5 and 1e-3 on the default scenes (13116 against 13113 and 27936 against 27951
+#: collisions per time), far below the cost model's own spread, at less than half the solve time
+PLAN_TOL = 1e-3
+
+
+def _state(scene, closure: str, boundary: str, tol: float = PLAN_TOL):
     """The compared hydro state of a scene, in MD units (None if none converged)."""
     from hydro.branch import solve
     from hydro.io import compared_state
@@ -105,8 +111,7 @@ def plan(config: dict, cores: int = 2) -> dict:
         row = {"scene": {"r": sc.r, "f": sc.f, "N": sc.N, "L_over_H": sc.L_over_H,
                          "walls": sc.walls}}
         if engines.get("edmd", True):
-            st = _state(sc, config.get("closure", "enskog"), hyd_cfg.get("boundary", "auto"),
-                        hyd_cfg.get("tol", 1e-5))
+            st = _state(sc, config.get("closure", "enskog"), hyd_cfg.get("boundary", "auto"))
             t_end = float(edmd.get("t_end", 600.0))
             if st is None:
                 row["edmd"] = {"cpu_seconds": None, "memory_mb": None,
@@ -135,3 +140,13 @@ def plan(config: dict, cores: int = 2) -> dict:
     wall = max(total / max(cores, 1), max(jobs) if jobs else 0.0)
     return {"scenes": rows, "total_cpu_hours": total / 3600.0, "wall_hours": wall / 3600.0,
             "cores": cores}
+
+
+def plan_line(data: dict) -> str:
+    """The plan in one line (``plugflow plan``'s last line; printed when the pipeline starts)."""
+    per = {e: sum(r[e]["cpu_seconds"] for r in data["scenes"]
+                  if e in r and r[e]["cpu_seconds"] is not None) for e in ("edmd", "lammps")}
+    parts = ", ".join(f"{e} {v / 60:.3g}" for e, v in per.items()
+                      if any(e in r for r in data["scenes"]))
+    return (f"{len(data['scenes'])} scene(s), about {data['total_cpu_hours']:.3g} CPU hours "
+            f"({parts} CPU min), {data['wall_hours']:.3g} hours on {data['cores']} cores")

@@ -55,6 +55,8 @@ def reference(tmp_path_factory):
     (d / "cfg.yaml").write_text(yaml.safe_dump(CONFIG))
     p = _run(d)
     assert p.returncode == 0, p.stderr[-3000:]
+    # the plan's line, printed when the run starts (Snakefile onstart; docs/plan.md)
+    assert "plugflow plan: 1 scene(s), about" in p.stderr, p.stderr[:2000]
     return d
 
 
