@@ -172,16 +172,15 @@ def open_trajectory(path, scene: dict | None = None) -> Trajectory:
                              frame_index=keep)
 
 
-def _read(path, frames, trajectory=None):
-    """Yield the frames (timesteps of an MDAnalysis trajectory, or indices into
-    ``trajectory``); a frame that cannot be read (damaged data past a good header) becomes a
-    :class:`TrajectoryError` that names the file, not the reader's bare message."""
-    it = iter(frames)
+def _read(path, steps):
+    """Yield the timesteps of ``steps`` (an iterator over an MDAnalysis trajectory); a frame
+    that cannot be read (damaged data past a good header) becomes a :class:`TrajectoryError`
+    that names the file, not the reader's bare message."""
+    it = iter(steps)
     k = 0
     while True:
         try:
-            item = next(it)
-            ts = trajectory[int(item)] if trajectory is not None else item
+            ts = next(it)
         except StopIteration:
             return
         except (OSError, ValueError, EOFError, RuntimeError) as exc:
@@ -198,8 +197,9 @@ class _LammpsTrajectory(Trajectory):
         self._frames = frame_index
 
     def frames(self, start=0, stop=None, step=1):
-        for j in range(len(self._frames))[start:stop:step]:
-            ts = next(_read(self.path, (self._frames[j],), self._universe.trajectory))
+        js = range(len(self._frames))[start:stop:step]
+        steps = (self._universe.trajectory[int(self._frames[j])] for j in js)
+        for j, ts in zip(js, _read(self.path, steps), strict=True):
             pos = ts.positions[self._idx, :2].astype(np.float64)
             vel = ts.velocities[self._idx, :2].astype(np.float64)
             pos[:, 1] += self.y_offset

@@ -70,6 +70,11 @@ class Simulation:
         self.N, self.L, self.H = len(pos), float(L), float(H)
         self.restitution, self.gravity, self.walls, self.tc = (float(restitution),
                                                               float(gravity), walls, float(tc))
+        if frame_interval is None:
+            frame_interval = FRAME_INTERVAL if walls != "periodic" and self.gravity > 0 else 0.0
+        self.frame_interval = float(frame_interval)
+        if not (self.frame_interval >= 0 and math.isfinite(self.frame_interval)):
+            raise EDMDError(f"frame_interval must be >= 0 and finite, not {frame_interval}")
         err = ctypes.c_int(0)
         self._h = lib.edmd_create(self.N, self.L, self.H, WALLS[walls], self.restitution,
                                   self.gravity, self.tc, pos.ravel(), vel.ravel(), float(time),
@@ -77,11 +82,6 @@ class Simulation:
         if not self._h:
             raise EDMDError(f"cannot create the simulation: {ERRORS.get(err.value, err.value)}")
         self._cpu_time = 0.0
-        if frame_interval is None:
-            frame_interval = FRAME_INTERVAL if walls != "periodic" and self.gravity > 0 else 0.0
-        self.frame_interval = float(frame_interval)
-        if not (self.frame_interval >= 0 and math.isfinite(self.frame_interval)):
-            raise EDMDError(f"frame_interval must be >= 0 and finite, not {frame_interval}")
         if self.frame_interval > 0 and lib.edmd_set_frame(self._h, self.frame_interval) != 0:
             raise EDMDError("cannot set the moving frame: out of memory")
 

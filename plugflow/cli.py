@@ -139,16 +139,16 @@ def _failure(command: str, exc: BaseException) -> int:
         sys.stdout.flush()
         sys.stderr.flush()
         os._exit(2)
-    if isinstance(exc, (SceneError, ConfigError, FileNotFoundError, ValueError, RuntimeError)):
+    # OSError: e.g. an HDF5 file that is truncated or not HDF5
+    if isinstance(exc, (SceneError, ConfigError, ValueError, RuntimeError, OSError)):
         msg = str(exc)
     elif isinstance(exc, KeyError):  # an input file without a key the command needs
         msg = f"an input file lacks the key {exc}"
-    elif isinstance(exc, OSError):  # e.g. an HDF5 file that is truncated or not HDF5
-        msg = str(exc)
     else:
         raise exc
     print(f"plugflow {command}: error: {msg}", file=sys.stderr)
     return 2
+
 
 if __name__ == "__main__":
     sys.exit(main())

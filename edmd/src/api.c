@@ -275,7 +275,7 @@ double edmd_min_gap(const edmd_t *s, double t) {
     double *p = malloc((size_t)s->n * 2 * sizeof(double));
     if (!p) return NAN;
     state_to(s, t, NULL, p, NULL, 0); /* in the frame of the cells */
-    double off = frame_shift(s, t);
+    double off = lab_offset(s, t); /* as the wall-disk search takes it */
     double best = INFINITY;
     for (int i = 0; i < s->n; i++) {
         int cells[9], nc = neighbour_cells(s, cell_of(s, p[2 * i], p[2 * i + 1]), cells);
@@ -290,7 +290,7 @@ double edmd_min_gap(const edmd_t *s, double t) {
         }
         if (s->walls == EDMD_WALL_ROUGH) {
             double yw = p[2 * i + 1] > 0 ? 0.5 * s->H : -0.5 * s->H;
-            double xl = off != 0.0 ? wrap_x(s, p[2 * i] + off) : p[2 * i]; /* the wall's frame */
+            double xl = lab_x(s, p[2 * i], off); /* the wall's frame */
             int k = (int)floor(xl / s->sw);
             for (int kk = k - 2; kk <= k + 2; kk++) {
                 int m = ((kk % s->nw) + s->nw) % s->nw;

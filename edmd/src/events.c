@@ -65,7 +65,7 @@ static void collide_walldisk(edmd_t *s, int i, int k) {
     advance(s, i, s->t);
     int side = k >= s->nw;
     double xk = ((k % s->nw) + 0.5) * s->sw, yk = side ? 0.5 * s->H : -0.5 * s->H;
-    double dx = wrap_dx(s, lab_x(s, s->d[i].x, wrap_x(s, frame_shift(s, s->t))) - xk), dy = s->d[i].y - yk;
+    double dx = wrap_dx(s, lab_x(s, s->d[i].x, lab_offset(s, s->t)) - xk), dy = s->d[i].y - yk;
     double d = sqrt(dx * dx + dy * dy), nx = dx / d, ny = dy / d;
     double vn = s->d[i].vx * nx + s->d[i].vy * ny;
     if (vn < 0.0) {

@@ -260,7 +260,10 @@ static inline double frame_shift(const edmd_t *s, double t) {
     return s->U != 0.0 ? s->U * (t - s->tf) : 0.0;
 }
 
-/* lab x of a frame position x, given the shift wrapped into [0, L) */
+/* that shift wrapped into [0, L): the offset lab_x takes */
+static inline double lab_offset(const edmd_t *s, double t) { return wrap_x(s, frame_shift(s, t)); }
+
+/* lab x of a frame position x, given the shift wrapped into [0, L) (lab_offset) */
 static inline double lab_x(const edmd_t *s, double x, double off) {
     return s->U == 0.0 ? x : wrap_x(s, x + off);
 }
@@ -270,7 +273,7 @@ static inline double lab_x(const edmd_t *s, double x, double off) {
  * the cell's range is widened by that (in the lab, by U T ahead). */
 static void scan_wall_disks(const edmd_t *s, int i, int cx, int cy, double T, event_t *e) {
     if (e->t - s->t < T) T = e->t - s->t;
-    double off = wrap_x(s, frame_shift(s, s->t));
+    double off = lab_offset(s, s->t);
     double xlo = (cx - 1) * s->cw + off, xhi = (cx + 2) * s->cw + off;
     double xl = lab_x(s, s->d[i].x, off);
     if (s->U > 0.0) xhi += s->U * T;
