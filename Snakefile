@@ -29,7 +29,11 @@ validate(config, pfconfig.SCHEMA_PATH)
 RESULTS = config["results"].rstrip("/")
 paramspace = Paramspace(pfconfig.grid_frame(config), filename_params=None, param_sep="~")
 SCENES = list(paramspace.instance_patterns)
-SCENE = paramspace.wildcard_pattern  # r~{r}/f~{f}/N~{N}/LH~{LH}
+SCENE = paramspace.wildcard_pattern  # r~{r}/f~{f}/N~{N}/LH~{LH}/walls~{walls}
+# LAMMPS has no bounce-back wall: it runs the scenes with rough walls only
+LAMMPS_SCENES = [
+    pat for pat, w in zip(SCENES, paramspace.dataframe["walls"]) if w != "bounce-back"
+]
 ENGINES = config["engines"]
 if config.get("preset"):
     _p = config["preset"]
@@ -47,6 +51,7 @@ wildcard_constraints:
     f="[0-9.e+-]+",
     N="[0-9]+",
     LH="[0-9.e+-]+",
+    walls="rough|bounce-back",
     engine="edmd|lammps",
 
 

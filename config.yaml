@@ -1,13 +1,20 @@
-# plugflow sweep. Every combination of the grid values is one scene; results go to
-# results/r~R/f~F/N~N/LH~L_over_H/. Check a file with `plugflow check config.yaml`;
-# the allowed keys, ranges and defaults are in workflow/schemas/config.schema.yaml.
+# plugflow sweep. Every combination of the grid values is one scene, and so is each entry of
+# `scenes`; results go to results/r~R/f~F/N~N/LH~L_over_H/walls~WALLS/. Check a file with
+# `plugflow check config.yaml`; the allowed keys, ranges and defaults are in
+# workflow/schemas/config.schema.yaml.
 grid:
   r: [0.9]                # normal restitution, (0, 1]
   f: [0.3, 0.6]           # mean density / close packing, (0, 1)
   N: [1155]               # disks; with f and L_over_H this fixes H and L
   L_over_H: [1.25]        # aspect ratio of the periodic channel
 
-walls: rough              # rough (fixed wall disks) | bounce-back (EDMD only)
+walls: rough              # the grid's walls: rough (fixed wall disks) | bounce-back (EDMD only)
+
+# Scenes beyond the grid, each with its own walls (default: the top-level walls). This one is
+# the plug channel between bounce-back walls, where the hydro's no-slip adiabatic conditions are
+# exact, so its comparison measures the closure alone (LAMMPS has no such wall and skips it).
+scenes:
+  - {r: 0.9, f: 0.6, N: 1155, L_over_H: 1.25, walls: bounce-back}
 closure: enskog           # enskog | gzb (MODEL.md section 3)
 
 engines:

@@ -183,7 +183,7 @@ def cmd_compare(args) -> int:
 def cmd_summary(args) -> int:
     from .summary import summary_table
 
-    rows = summary_table(args.compare, args.out)
+    rows = summary_table(args.compare, args.out, args.fitted)
     print(f"summary of {len(rows)} run(s) written to {args.out}")
     if args.markdown:
         from plugflow.io import atomic_path
@@ -191,7 +191,7 @@ def cmd_summary(args) -> int:
         from .summary import comparison_markdown
 
         with atomic_path(args.markdown) as tmp:
-            tmp.write_text(comparison_markdown(args.compare))
+            tmp.write_text(comparison_markdown(args.compare, args.fitted))
     return 0
 
 
@@ -396,6 +396,13 @@ def cmd_closure_fit(args) -> int:
           file=sys.stderr, flush=True)
     rows = cf.plug_widths(compares, args.out)
     data.update(deviations=dev, plug_widths=rows)
+    if args.profiles:
+        if len(args.profiles) != len(compares):
+            raise ValueError(f"closure-fit: {len(args.profiles)} --profiles for "
+                             f"{len(compares)} --compare files; give one per run, in order")
+        print(f"the fitted closure against {len(compares)} MD run(s) ...", file=sys.stderr,
+              flush=True)
+        data["comparisons"] = cf.fitted_comparisons(compares, args.profiles, args.out)
     if args.phase_plot:
         print("phase borders of enskog, gzb, fitted ...", file=sys.stderr, flush=True)
         data["borders"] = cf.borders(args.out)
@@ -493,6 +500,10 @@ def register_cli(sub) -> None:
                          "plugflow edmd box)")
     cf.add_argument("--compare", nargs="*",
                     help="compare.json of MD scenes: their plug widths against each closure")
+    cf.add_argument("--profiles", nargs="*",
+                    help="profiles.h5 of the --compare runs, in the same order: the fitted "
+                         "closure's comparison rows (JSON key comparisons; plugflow summary "
+                         "--fitted shows them)")
     cf.add_argument("--plot", help="PNG: the fitted points against enskog, gzb and the fit")
     cf.add_argument("--table", help="Markdown: deviations and plug widths")
     cf.add_argument("--html", help="the same tables as HTML (for the report)")
@@ -539,4 +550,6 @@ def register_cli(sub) -> None:
     s.add_argument("--out", required=True)
     s.add_argument("--markdown", help="also write the comparison with every closure and wall "
                                       "condition, one table per run (Markdown)")
+    s.add_argument("--fitted", help="fitted.json of plugflow closure-fit --profiles: add the "
+                                    "fitted closure's rows (in sample) to its runs' tables")
     s.set_defaults(func=cmd_summary)

@@ -183,6 +183,44 @@ def plug_widths(compares: list[dict], fitted_path: str, tol: float = 1e-5) -> li
     return rows
 
 
+def fitted_comparisons(compares: list[dict], profiles: list, fitted_path: str,
+                       tol: float = 1e-5) -> list[dict]:
+    """Per MD run: its profiles against the fitted closure's hydro state, with each wall
+    condition its wall admits (no-slip; and kinetic for rough walls), the numbers of
+    ``compare.json`` ``comparison.variants`` (:func:`analysis.compare._profiles_against`).
+
+    The runs are those the closure was fitted to (their local measurements are its data), so
+    these rows are in sample: a floor on the closure's error, not a test of it.
+    """
+    from hydro.branch import solve
+    from hydro.io import compared_state, md_state
+    from hydro.walls import for_scene
+
+    from .compare import _profiles_against
+    from .io import read_profiles
+
+    rows = []
+    for d, prof in zip(compares, profiles):
+        sc, hp = d["scene"], d["scene"]["hydro"]
+        p, _ = read_profiles(prof)
+        variants = {}
+        for kind in ["no-slip"] + (["kinetic"] if sc["walls"] == "rough" else []):
+            wall = for_scene(sc["walls"], kind, hp["eps"], sc.get("L"))
+            best = compared_state(solve(hp["R"], hp["f"], f"fitted:{fitted_path}", 0.0, tol,
+                                        wall=wall))
+            variants[f"fitted_{kind}"] = (None if best is None else _profiles_against(
+                p, md_state(best, hp["H"], hp["eps"]), hp["H"]))
+        rows.append({"engine": d["engine"], "scene": run_key(d), "in_sample": True,
+                     "variants": variants})
+    return rows
+
+
+def run_key(compare: dict) -> dict:
+    """What names a run across files: engine-independent scene numbers and walls."""
+    sc = compare["scene"]
+    return {k: sc[k] for k in ("r", "f", "N", "L_over_H", "walls")}
+
+
 BORDER_F = (0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7)  # densities of the phase borders drawn
 
 

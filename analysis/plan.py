@@ -121,7 +121,7 @@ def plan(config: dict, cores: int = 2) -> dict:
                 row["edmd"] = {"cpu_seconds": coll / edmd_rate(sc.N) + 1.0,
                                "collisions": coll,
                                "memory_mb": EDMD_MEMORY[0] + EDMD_MEMORY[1] * sc.N / 1e6}
-        if engines.get("lammps", True):
+        if engines.get("lammps", True) and sc.walls != "bounce-back":  # no such LAMMPS wall
             s = LammpsSettings(**{k: lmp[k] for k in ("overlap", "v_ref", "dt_factor", "t_end",
                                                       "dump_interval", "walls", "seed")
                                   if k in lmp})

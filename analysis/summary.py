@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import html
+import json
 
 from plugflow.io import atomic_path, read_json
 
@@ -32,7 +33,16 @@ def _wave(md: dict) -> str:
             if w["detected"] else f"{w['power_ratio']:.3g} (none)")
 
 
-def summary_table(paths, out) -> list:
+def _fitted_rows(fitted) -> dict:
+    """{(engine, scene key): variants} from ``plugflow closure-fit``'s ``comparisons``."""
+    if not fitted:
+        return {}
+    d = read_json(fitted, "fitted closure", needs=("params",))
+    return {(c["engine"], json.dumps(c["scene"], sort_keys=True)): c["variants"]
+            for c in d.get("comparisons", [])}
+
+
+def summary_table(paths, out, fitted=None) -> list:
     rows = []
     for p in paths:
         d = read_json(p, "comparison", needs=("scene", "md", "engine"))
@@ -55,12 +65,13 @@ def summary_table(paths, out) -> list:
     head = "".join(f"<th>{html.escape(c)}</th>" for c in COLUMNS)
     body = "".join("<tr>" + "".join(f"<td>{html.escape(_fmt(v))}</td>" for v in r) + "</tr>"
                    for r in rows)
-    detail = comparison_html(paths)
+    detail = comparison_html(paths, fitted)
     if detail:
         detail = ("<h2>MD against every closure and wall condition</h2><p>MD: statistical "
                   "errors (block errors); the scene's own hydro state: systematic errors "
                   "(half the spread over the hydro's wall positions); the other rows are "
-                  "solved at the primary width.</p>" + detail)
+                  "solved at the primary width; the fitted closure's rows are in sample (it "
+                  "was fitted to these runs).</p>" + detail)
     doc = (f"<html><head><meta charset='utf-8'><style>table{{border-collapse:collapse;"
            f"font:12px sans-serif}}td,th{{border:1px solid #999;padding:3px 6px}}</style>"
            f"</head><body><table><tr>{head}</tr>{body}</table>{detail}</body></html>\n")
@@ -75,16 +86,20 @@ def _pm(x, err=None, nd=3):
     return f"{x:.{nd}g}" + (f" ± {err:.2g}" if err is not None else "")
 
 
-def comparison_blocks(paths) -> list:
+def comparison_blocks(paths, fitted=None) -> list:
     """Per run: (title, header, rows) of MD against every hydro variant (closure x walls).
 
     Columns: u0, flow rate Q, T at the wall, P (wall normal stress), plug width (MD: the
     area-fraction criterion) and the relative rms deviations of u and T. MD numbers carry their
     statistical errors; the scene's own hydro state (first hydro row) its systematic error from
     the hydro's wall position (``comparison.systematic``); the variants are solved at the
-    primary width.
+    primary width. ``fitted``: ``plugflow closure-fit``'s JSON; its ``comparisons`` add the
+    fitted closure's rows (in sample) to the runs it was fitted to.
     """
+    from .closure_fit import run_key
+
     head = ["", "u0", "Q", "T wall", "P", "w / d", "u rms rel.", "T rms rel."]
+    extra = _fitted_rows(fitted)
     blocks = []
     for p in paths:
         d = read_json(p, "comparison", needs=("scene", "md", "engine"))
@@ -103,6 +118,9 @@ def comparison_blocks(paths) -> list:
         hydro = [(f"hydro ({c.get('closure', '?')}, {c['boundary']}) ± sys.", c, sy)]
         hydro += [(f"hydro ({k.replace('_', ', ')})", v, {}) for k, v in
                   sorted((c.get("variants") or {}).items()) if v is not None]
+        fit = extra.get((d["engine"], json.dumps(run_key(d), sort_keys=True)), {})
+        hydro += [(f"hydro ({k.replace('_', ', ')}; in sample)", v, {}) for k, v in
+                  sorted(fit.items()) if v is not None]
         for label, v, e in hydro:
             rows.append([label, _pm(v["u_center_hydro"], e.get("u_center_hydro")),
                          _pm(v["flow_rate_hydro"], e.get("flow_rate_hydro"), 4),
@@ -115,10 +133,10 @@ def comparison_blocks(paths) -> list:
     return blocks
 
 
-def comparison_markdown(paths) -> str:
+def comparison_markdown(paths, fitted=None) -> str:
     """:func:`comparison_blocks` as Markdown tables."""
     lines = []
-    for title, head, rows in comparison_blocks(paths):
+    for title, head, rows in comparison_blocks(paths, fitted):
         lines += [f"**{title}**", "", "| " + " | ".join(head) + " |",
                   "|" + "---|" * len(head)]
         lines += ["| " + " | ".join(r) + " |" for r in rows]
@@ -126,10 +144,10 @@ def comparison_markdown(paths) -> str:
     return "\n".join(lines)
 
 
-def comparison_html(paths) -> str:
+def comparison_html(paths, fitted=None) -> str:
     """:func:`comparison_blocks` as HTML tables (below the summary table of the report)."""
     out = []
-    for title, head, rows in comparison_blocks(paths):
+    for title, head, rows in comparison_blocks(paths, fitted):
         out.append(f"<h3>{html.escape(title)}</h3><table><tr>"
                    + "".join(f"<th>{html.escape(h)}</th>" for h in head) + "</tr>"
                    + "".join("<tr>" + "".join(f"<td>{html.escape(x)}</td>" for x in r)

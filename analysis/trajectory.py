@@ -7,7 +7,7 @@ round-off (1e-5 d in a 100 d box), far below any bin width used here.
 
 Example
 -------
->>> path = "results/r~0.9/f~0.6/N~1155/LH~1.25/edmd/trajectory.h5"
+>>> path = "results/r~0.9/f~0.6/N~1155/LH~1.25/walls~rough/edmd/trajectory.h5"
 >>> traj = open_trajectory(path)  # doctest: +SKIP
 >>> for t, pos, vel in traj.frames(): ...  # doctest: +SKIP
 """

@@ -15,7 +15,7 @@ from pathlib import Path
 from analysis.coarse import Grid, coarse_grain
 from analysis.trajectory import open_trajectory
 
-DEFAULT = Path("results/r~0.9/f~0.6/N~1155/LH~1.25/edmd")
+DEFAULT = Path("results/r~0.9/f~0.6/N~1155/LH~1.25/walls~rough/edmd")
 
 
 def main():

@@ -13,7 +13,7 @@ import numpy as np
 from hydro import stability as S
 from hydro.walls import kinetic
 
-# the default sweep's f = 0.3 scene (results/r~0.9/f~0.3/N~1155/LH~1.25/scene.json)
+# the default sweep's f = 0.3 scene (results/r~0.9/f~0.3/N~1155/LH~1.25/walls~rough/scene.json)
 R, F, EPS, SPACING = 1020.729, 0.3059234, 0.0048236578, 0.99320
 
 

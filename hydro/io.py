@@ -94,6 +94,17 @@ def write_solutions(path, solutions, eps: float | None = None, branch=None, meta
             _attrs(b, {"status": branch.status, "message": branch.message})
 
 
+def md_state(solution, H: float, eps: float, g: float = 1.0) -> dict:
+    """One converged solution in MD units, as :func:`load_hydro`'s ``conventions`` entries
+    (y from the centre in d, n in 1/d^2, u in sqrt(g d), T in g d, P), for the hydro width
+    ``H`` and Knudsen parameter ``eps``."""
+    n_max = 2 / math.sqrt(3)
+    s = solution
+    return {"H": H, "y": s.y * H, "n": s.n * n_max, "u": s.u(eps) * math.sqrt(g * H),
+            "T": s.T(eps) * g * H, "P": float(s.P(eps)) * n_max * g * H,
+            "plug_width": s.plug_width * H, "phases": int(s.phases)}
+
+
 def load_hydro(path, H_hydro: float, g: float = 1.0):
     """The stable state with the widest plug from ``path``, in MD units (d, 1/d^2, sqrt(g d),
     g d; y from the centre), scaled with the filled width ``H_hydro``; None if none converged.

@@ -48,6 +48,9 @@ def _scene(args):
                    or k not in sc]
         if missing:
             raise ValueError(f"{args.scene} is not a scene file (it lacks {', '.join(missing)})")
+    if sc.get("walls") == "bounce-back":
+        raise ValueError(f"{args.scene}: a bounce-back scene; LAMMPS has no bounce-back wall "
+                         "(its walls are rough frozen disks or a flat wall/gran)")
     walls = "flat" if getattr(args, "walls", None) == "flat" else "rough"
     return Scene(r=sc["r"], f=sc["f"], N=sc["N"], L_over_H=sc["L_over_H"], walls=walls)
 

@@ -33,8 +33,10 @@ from .scene import Scene, SceneError
 REPO = Path(__file__).resolve().parent.parent
 SCHEMA_PATH = REPO / "workflow" / "schemas" / "config.schema.yaml"
 
-#: Result paths use these names for the grid columns: results/r~0.95/f~0.5/N~6480/LH~1.25/
-GRID_COLUMNS = {"r": "r", "f": "f", "N": "N", "L_over_H": "LH"}
+#: Result paths use these names for the scene columns:
+#: results/r~0.95/f~0.5/N~6480/LH~1.25/walls~rough/ (the wall model is part of a scene, so a
+#: rough and a bounce-back channel of the same r, f, N, L/H never share a folder)
+GRID_COLUMNS = {"r": "r", "f": "f", "N": "N", "L_over_H": "LH", "walls": "walls"}
 
 
 class ConfigError(ValueError):
@@ -206,12 +208,12 @@ def validate(config: dict) -> dict:
         problems.append(f"config key results: {res!r} must be a relative folder inside the "
                         "workflow directory")
     if not problems:
-        walls = config.get("walls", "rough")
         for sc in _grid(config):
+            walls = sc["walls"]
             where = (f"config key grid (r={sc['r']}, f={sc['f']}, N={sc['N']}, "
-                     f"L_over_H={sc['L_over_H']})")
+                     f"L_over_H={sc['L_over_H']}, walls={walls})")
             try:
-                geo = Scene(**sc, walls=walls)
+                geo = Scene(**sc)
             except SceneError as exc:
                 problems.append(f"{where}: {exc}")
                 continue
@@ -250,13 +252,17 @@ def load(path: str | Path, base: str | Path | None = None) -> dict:
 
 
 def _grid(config: dict):
-    """Grid product, then the explicit ``scenes`` list; duplicates removed, order kept."""
+    """Grid product, then the explicit ``scenes`` list; duplicates removed, order kept. Grid
+    scenes have the top-level ``walls``; a listed scene its own ``walls`` if it names one."""
+    walls = config.get("walls", "rough")
     g = config.get("grid")
-    combos = list(itertools.product(g["r"], g["f"], g["N"], g["L_over_H"])) if g else []
-    combos += [(s["r"], s["f"], s["N"], s["L_over_H"]) for s in config.get("scenes", [])]
+    combos = [(*c, walls) for c in itertools.product(g["r"], g["f"], g["N"], g["L_over_H"])
+              ] if g else []
+    combos += [(s["r"], s["f"], s["N"], s["L_over_H"], s.get("walls", walls))
+               for s in config.get("scenes", [])]
     seen = set()
-    for r, f, N, lh in combos:
-        sc = {"r": float(r), "f": float(f), "N": int(N), "L_over_H": float(lh)}
+    for r, f, N, lh, w in combos:
+        sc = {"r": float(r), "f": float(f), "N": int(N), "L_over_H": float(lh), "walls": str(w)}
         key = tuple(sc.values())
         if key not in seen:
             seen.add(key)
@@ -264,7 +270,8 @@ def _grid(config: dict):
 
 
 def grid_frame(config: dict):
-    """The sweep as a pandas DataFrame with columns r, f, N, LH (for snakemake's Paramspace)."""
+    """The sweep as a pandas DataFrame with columns r, f, N, LH, walls (for snakemake's
+    Paramspace)."""
     import pandas as pd
 
     rows = [{GRID_COLUMNS[k]: v for k, v in sc.items()} for sc in _grid(config)]
@@ -272,5 +279,4 @@ def grid_frame(config: dict):
 
 
 def scenes(config: dict) -> list[Scene]:
-    walls = config.get("walls", "rough")
-    return [Scene(**sc, walls=walls) for sc in _grid(config)]
+    return [Scene(**sc) for sc in _grid(config)]

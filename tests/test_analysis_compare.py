@@ -100,3 +100,36 @@ def test_md_branches_command(compared, cli, tmp_path):
     b = data["branches"]
     assert b["enskog_kinetic"]["R_c"] < b["enskog_no-slip"]["R_c"]
     assert (tmp_path / "b.png").stat().st_size > 1000
+
+
+def test_fitted_closure_rows(compared, cli, tmp_path):
+    # A fitted closure with no correction (a = 0) is enskog: its comparison row must repeat
+    # the enskog kinetic numbers of compare.json (1e-3: the fitted form's central-difference
+    # dZ against enskog's analytic one moves the state by ~1e-5, the solver tolerance); the
+    # summary shows the row, labelled in sample, in that run's table only.
+    from analysis.closure_fit import fitted_comparisons
+
+    d, out = compared
+    fit = tmp_path / "fitted.json"
+    fit.write_text(json.dumps({"closure": "fitted", "params": {
+        k: {"a": 0.0, "k": 2.0} for k in ("Z", "G", "F_eta", "F_k")}}))
+    rows = fitted_comparisons([out], [d / "profiles.h5"], str(fit))
+    v = rows[0]["variants"]
+    assert set(v) == {"fitted_no-slip", "fitted_kinetic"}  # a rough wall admits both
+    c = out["comparison"]
+    for k in ("u_center_hydro", "flow_rate_hydro", "u_rms_relative", "T_rms_relative"):
+        assert v["fitted_kinetic"][k] == pytest.approx(c[k], rel=1e-3), k
+        assert v["fitted_no-slip"][k] == pytest.approx(c["variants"]["enskog_no-slip"][k],
+                                                       rel=1e-3), k
+    fit.write_text(json.dumps({**json.loads(fit.read_text()), "comparisons": rows}))
+    p = cli("summary", d / "cmp.json", "--out", tmp_path / "s.html", "--markdown",
+            tmp_path / "s.md", "--fitted", fit)
+    assert p.returncode == 0, p.stderr
+    text = (tmp_path / "s.md").read_text()
+    assert text.count("hydro (fitted, kinetic; in sample)") == 1
+    assert "in sample" in (tmp_path / "s.html").read_text()
+    other = dict(rows[0], scene=dict(rows[0]["scene"], f=0.123))  # another scene: no row
+    fit.write_text(json.dumps({**json.loads(fit.read_text()), "comparisons": [other]}))
+    assert cli("summary", d / "cmp.json", "--out", tmp_path / "s.html", "--markdown",
+               tmp_path / "s.md", "--fitted", fit).returncode == 0
+    assert "fitted" not in (tmp_path / "s.md").read_text()

@@ -39,12 +39,16 @@ def test_plan_json_keys_and_budget(cli, tmp_path):
     assert p.returncode == 0, p.stderr
     d = json.loads(p.stdout)
     assert set(d) >= {"scenes", "total_cpu_hours", "wall_hours"}
-    assert len(d["scenes"]) == 2
+    assert len(d["scenes"]) == 3
     for row in d["scenes"]:
-        for eng in ("edmd", "lammps"):
+        # LAMMPS has no bounce-back wall: the plan costs it on the rough scenes only
+        engines = ("edmd", "lammps") if row["scene"]["walls"] == "rough" else ("edmd",)
+        assert set(row) == {"scene", *engines}
+        for eng in engines:
             assert row[eng]["cpu_seconds"] > 0 and row[eng]["memory_mb"] > 0
     # the total is the sum of the jobs; 2 cores at most halve it
-    total = sum(r[e]["cpu_seconds"] for r in d["scenes"] for e in ("edmd", "lammps")) / 3600
+    total = sum(r[e]["cpu_seconds"] for r in d["scenes"] for e in ("edmd", "lammps")
+                if e in r) / 3600
     assert d["total_cpu_hours"] == pytest.approx(total)
     assert d["wall_hours"] >= d["total_cpu_hours"] / 2 - 1e-12
     q = cli("plan", REPO / "config.yaml", "--max-cpu-hours", "0.001")

@@ -125,7 +125,12 @@ def _damage(src, dst, how, good_dir):
     if how == "empty":
         dst.write_bytes(b"")
     elif how == "truncated":
-        dst.write_bytes(data[: len(data) // 3])
+        cut = len(data) // 3
+        if src.name == "config.yaml":
+            # a config cut at a line end, or inside a comment, is a shorter valid config
+            # (nothing can tell); cut inside the next flow list, as a write cut off would
+            cut = data.index(b"[", cut) + 1
+        dst.write_bytes(data[:cut])
     elif how == "corrupt":  # the middle third overwritten with bytes that are no format's
         a, b = len(data) // 3, 2 * len(data) // 3
         dst.write_bytes(data[:a] + bytes((x * 7 + 13) % 256 for x in range(b - a)) + data[b:])

@@ -36,6 +36,17 @@ def test_cli_restitution_json(cli):
     assert {"target", "measured_pair", "measured_wall", "max_overlap_over_d"} <= set(d)
 
 
+def test_a_bounce_back_scene_is_refused(cli, tmp_path):
+    # LAMMPS has no bounce-back wall: running it would make a rough channel and compare it with
+    # the hydro of the bounce-back scene
+    scene = tmp_path / "scene.json"
+    assert cli("scene", "--r", 0.9, "--f", 0.5, "--N", 300, "--L-over-H", 1.25, "--walls",
+               "bounce-back", "--out", scene).returncode == 0
+    p = cli("lammps", "input", scene, "-o", tmp_path / "w")
+    assert p.returncode == 2 and "bounce-back scene" in p.stderr and len(p.stderr) < 300
+    assert not (tmp_path / "w").exists()
+
+
 def test_input_lists_every_derived_number(tmp_path):
     sc = Scene(r=0.9, f=0.5, N=300, L_over_H=1.25)
     s = LammpsSettings(t_end=2.0, dump_interval=0.5)

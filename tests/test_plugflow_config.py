@@ -65,7 +65,31 @@ def test_shipped_configs_valid():
 
 def test_paths_are_readable():
     df = pc.grid_frame(pc.load(REPO / "config.yaml"))
-    assert list(df.columns) == ["r", "f", "N", "LH"]
+    assert list(df.columns) == ["r", "f", "N", "LH", "walls"]
+
+
+def test_a_listed_scene_keeps_its_own_walls():
+    # the grid takes the top-level walls, a listed scene its own; a rough and a bounce-back
+    # channel of the same r, f, N, L/H are two scenes (two result folders), not one
+    cfg = {"grid": {"r": [0.9], "f": [0.6], "N": [1155], "L_over_H": [1.25]}, "walls": "rough",
+           "scenes": [{"r": 0.9, "f": 0.6, "N": 1155, "L_over_H": 1.25, "walls": "bounce-back"},
+                      {"r": 0.9, "f": 0.3, "N": 1155, "L_over_H": 1.25}]}
+    got = [(s.f, s.walls) for s in pc.scenes(pc.validate(cfg))]
+    assert got == [(0.6, "rough"), (0.6, "bounce-back"), (0.3, "rough")]
+    assert list(pc.grid_frame(cfg)["walls"]) == ["rough", "bounce-back", "rough"]
+    bad = dict(cfg, scenes=[{"r": 0.9, "f": 0.6, "N": 1155, "L_over_H": 1.25, "walls": "sticky"}])
+    assert "scenes[0].walls" in str(pytest.raises(pc.ConfigError, pc.validate, bad).value)
+
+
+def test_default_sweep_has_a_bounce_back_scene_lammps_skips(tmp_path):
+    # the hydro's no-slip adiabatic conditions are exact for bounce-back walls; LAMMPS has no
+    # such wall, so it runs the rough scenes only
+    p = _snakemake(tmp_path, pc.read_yaml(REPO / "config.yaml"))
+    assert p.returncode == 0, p.stderr
+    bb = "r~0.9/f~0.6/N~1155/LH~1.25/walls~bounce-back"
+    assert f"{bb}/edmd/trajectory.h5" in p.stdout and f"{bb}/hydro.h5" in p.stdout
+    assert f"{bb}/lammps" not in p.stdout
+    assert p.stdout.count("rule edmd_run:") == 3 and p.stdout.count("rule lammps_run:") == 2
 
 
 def test_missing_file():
@@ -97,7 +121,7 @@ def test_snakemake_dry_run_lists_every_stage(tmp_path):
     assert p.returncode == 0, p.stderr
     for rule in ("scene", "hydro_scene", "hydro_border", "hydro_branch"):
         assert rule in p.stdout
-    assert "results/r~0.9/f~0.5/N~1155/LH~1.25/scene.json" in p.stdout
+    assert "results/r~0.9/f~0.5/N~1155/LH~1.25/walls~rough/scene.json" in p.stdout
 
 
 def test_cli_check(cli, tmp_path):
@@ -139,7 +163,7 @@ def test_a_preset_runs_its_own_scenes_only(tmp_path):
     p = _snakemake(tmp_path, cfg)
     assert p.returncode == 0, p.stderr
     assert p.stdout.count("rule edmd_run:") == 9
-    assert "results/fig3/r~0.994831/f~0.5/N~6480/LH~1.25/edmd/trajectory.h5" in p.stdout
+    assert "results/fig3/r~0.994831/f~0.5/N~6480/LH~1.25/walls~rough/edmd/trajectory.h5" in p.stdout
     assert "r~0.9/f~0.3" not in p.stdout  # nothing of the default sweep
     assert "rule md_branches:" in p.stdout
     assert "preset fig3: 9 scene(s) into results/fig3/" in p.stderr

@@ -24,7 +24,7 @@ CONFIG = {
     "edmd": {"t_end": 400.0, "sample_interval": 4.0, "checkpoint_interval": 20.0},
     "closures": {"fit": False},
 }
-SCENE = "results/r~0.9/f~0.5/N~600/LH~1.25"
+SCENE = "results/r~0.9/f~0.5/N~600/LH~1.25/walls~rough"
 
 
 def _snakemake(workdir, *extra, **kw):

@@ -98,9 +98,9 @@ def _benchmark_seconds(workdir: Path, comment: str) -> float | None:
     if not m:
         return None
     rule, wc = m.group(1), m.group(2).split("_")
-    if rule in ("edmd_run", "lammps_run") and len(wc) == 4:
+    if rule in ("edmd_run", "lammps_run") and len(wc) == 5:
         path = (workdir / "results" / f"r~{wc[0]}" / f"f~{wc[1]}" / f"N~{wc[2]}"
-                / f"LH~{wc[3]}" / "benchmarks" / f"{rule}.tsv")
+                / f"LH~{wc[3]}" / f"walls~{wc[4]}" / "benchmarks" / f"{rule}.tsv")
     elif rule == "hydro_border":
         path = workdir / "results" / "hydro" / "benchmarks" / f"border_{wc[0]}.tsv"
     else:

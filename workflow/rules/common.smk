@@ -21,7 +21,7 @@ def res(rule):
 
 def scene_args(wildcards):
     p = paramspace.instance(wildcards)
-    return f"--r {p['r']} --f {p['f']} --N {p['N']} --L-over-H {p['LH']} --walls {config['walls']}"
+    return f"--r {p['r']} --f {p['f']} --N {p['N']} --L-over-H {p['LH']} --walls {p['walls']}"
 
 
 rule scene:

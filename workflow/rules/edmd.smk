@@ -7,8 +7,16 @@ def md_engines():
     return [e for e in ("edmd", "lammps") if ENGINES[e]]
 
 
+def compare_files():
+    """Every MD run's compare.json: the EDMD on every scene, LAMMPS on its scenes."""
+    out = expand(RESULTS + "/{scene}/edmd/compare.json", scene=SCENES) if ENGINES["edmd"] else []
+    if ENGINES["lammps"]:
+        out += expand(RESULTS + "/{scene}/lammps/compare.json", scene=LAMMPS_SCENES)
+    return out
+
+
 def md_targets():
-    out = expand(RESULTS + "/{scene}/{engine}/compare.json", scene=SCENES, engine=md_engines())
+    out = compare_files()
     if ENGINES["edmd"]:
         out += expand(RESULTS + "/{scene}/edmd/closures.json", scene=SCENES)
         if config["closures"]["fit"]:
@@ -178,7 +186,9 @@ rule compare:
 
 rule summary:
     input:
-        expand(RESULTS + "/{scene}/{engine}/compare.json", scene=SCENES, engine=md_engines()),
+        cmp=compare_files(),
+        # the fitted closure's rows (in sample) beside the built-in closures'
+        fitted=RESULTS + "/closures/fitted.json" if ENGINES["edmd"] and config["closures"]["fit"] else [],
     output:
         html=report(
             RESULTS + "/summary.html",
@@ -186,17 +196,20 @@ rule summary:
             category="Summary",
         ),
         md=RESULTS + "/comparison.md",
+    params:
+        fitted=lambda w, input: f"--fitted {input.fitted}" if input.fitted else "",
     resources:
         **res("summary"),
     log:
         RESULTS + "/logs/summary.log",
     shell:
-        "{PLUGFLOW} summary {input} --out {output.html} --markdown {output.md} > {log} 2>&1"
+        "{PLUGFLOW} summary {input.cmp} --out {output.html} --markdown {output.md} "
+        "{params.fitted} > {log} 2>&1"
 
 
 rule md_figures:
     input:
-        cmp=expand(RESULTS + "/{scene}/{engine}/compare.json", scene=SCENES, engine=md_engines()),
+        cmp=compare_files(),
         border=f"{RESULTS}/hydro/border_{config['closure']}.json",
         branch=expand(
             RESULTS + "/hydro/branch_{closure}_f~{f}_gap~{gap}.json",
@@ -272,6 +285,7 @@ rule closure_fit:
     input:
         meas=expand(RESULTS + "/{scene}/edmd/closures.json", scene=SCENES),
         cmp=expand(RESULTS + "/{scene}/edmd/compare.json", scene=SCENES),
+        prof=expand(RESULTS + "/{scene}/edmd/profiles.h5", scene=SCENES),
         box=RESULTS + "/closures/box.json",
     output:
         json=RESULTS + "/closures/fitted.json",
@@ -296,7 +310,8 @@ rule closure_fit:
     log:
         RESULTS + "/closures/logs/fit.log",
     shell:
-        "{PLUGFLOW} closure-fit {input.meas} --compare {input.cmp} --box-file {input.box} "
+        "{PLUGFLOW} closure-fit {input.meas} --compare {input.cmp} --profiles {input.prof} "
+        "--box-file {input.box} "
         "--out {output.json} --table {output.md} --html {output.html} "
         "--plot {output.png} --phase-plot {output.phase} --json > {log} 2>&1"
 

@@ -25,6 +25,8 @@ properties:
         N: {type: integer, minimum: 2, description: "number of disks, an integer >= 2"}
         L_over_H: {type: number, exclusiveMinimum: 0,
                    description: "channel aspect ratio L/H, allowed range (0, inf)"}
+        walls: {type: string, enum: [rough, bounce-back],
+                description: "this scene's wall model (default: the top-level walls)"}
   results:
     type: string
     default: results
@@ -63,7 +65,7 @@ properties:
     type: string
     enum: [rough, bounce-back]
     default: rough
-    description: "wall model for the MD engines: rough (fixed wall disks) or bounce-back (EDMD only)"
+    description: "wall model of the grid's scenes: rough (fixed wall disks) or bounce-back (EDMD only; LAMMPS skips such scenes)"
   closure:
     type: string
     enum: [enskog, gzb]
