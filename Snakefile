@@ -32,7 +32,7 @@ SCENES = list(paramspace.instance_patterns)
 SCENE = paramspace.wildcard_pattern  # r~{r}/f~{f}/N~{N}/LH~{LH}/walls~{walls}
 # LAMMPS has no bounce-back wall: it runs the scenes with rough walls only
 LAMMPS_SCENES = [
-    pat for pat, w in zip(SCENES, paramspace.dataframe["walls"]) if w != "bounce-back"
+    pat for pat, w in zip(SCENES, paramspace.dataframe["walls"], strict=True) if w != "bounce-back"
 ]
 ENGINES = config["engines"]
 if config.get("preset"):

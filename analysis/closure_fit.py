@@ -200,7 +200,7 @@ def fitted_comparisons(compares: list[dict], profiles: list, fitted_path: str,
     from .io import read_profiles
 
     rows = []
-    for d, prof in zip(compares, profiles):
+    for d, prof in zip(compares, profiles, strict=True):
         sc, hp = d["scene"], d["scene"]["hydro"]
         p, _ = read_profiles(prof)
         variants = {}
