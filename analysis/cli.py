@@ -195,30 +195,57 @@ def cmd_summary(args) -> int:
     return 0
 
 
+def _geometry_of(d: dict) -> dict:
+    sc = d["scene"]
+    return {k: sc.get(k) for k in ("N", "L_over_H", "walls")}
+
+
+def same_geometry(a: dict | None, b: dict) -> bool:
+    """Whether a border or branch of geometry ``a`` ({N, L_over_H, walls}, from ``plugflow
+    hydro border --N --L-over-H --walls``) belongs to a scene of geometry ``b``; one without a
+    geometry (eps-free no-slip) holds for every channel."""
+    if a is None:
+        return True
+    return (a["N"] == b.get("N") and a["walls"] == b.get("walls")
+            and b.get("L_over_H") is not None and abs(a["L_over_H"] - b["L_over_H"]) < 1e-9)
+
+
 def cmd_figures(args) -> int:
     """MD scenes in the phase diagram, and MD plug widths on the hydro branch w(R)."""
-    from .plots import md_in_phase_diagram, md_on_branch
+    from .plots import borders_with_md, md_on_branch
 
     runs = [read_json(p, "comparison", needs=("scene", "md")) for p in args.compare]
-    border = read_json(args.border)
+    borders = [read_json(p, "border", needs=("f", "R_c")) for p in args.border]
+
+    def label(b):
+        g = b.get("geometry")
+        where = f", {g['walls']} walls, N = {g['N']}" if g else ""
+        return f"{b.get('closure', '')}{where} ({b.get('boundary', 'no-slip')})"
+
     scenes = []
     for d in runs:
         pw = d["md"]["plug_width"]
         Hh = d["scene"]["hydro"]["H"]
+        geo = _geometry_of(d)
         scenes.append({"engine": d["engine"], "f": d["scene"]["hydro"]["f"],
                        "R": d["scene"]["hydro"]["R"], "w_md": pw["area_fraction"],
                        "w_nu": pw["area_fraction"] / Hh, "w_nu_err": pw["area_fraction_err"] / Hh,
-                       "w_shear": pw["shear"] / Hh, "w_shear_err": pw["shear_err"] / Hh})
-    md_in_phase_diagram(border["f"], [x if x is not None else float("nan")
-                                      for x in border["R_c"]], scenes, args.phase_plot,
-                        closure=border.get("closure", ""))
+                       "w_shear": pw["shear"] / Hh, "w_shear_err": pw["shear_err"] / Hh,
+                       "walls": geo["walls"], "geometry": geo,
+                       # the border drawn for this scene's channel (its colour)
+                       "border": next((label(b) for b in borders
+                                       if same_geometry(b.get("geometry"), geo)), None)})
+    borders_with_md({label(b): (b["f"], b["R_c"]) for b in borders}, scenes, args.phase_plot)
     for bpath in args.branch or []:
         b = read_json(bpath)
-        near = [s for s in scenes if abs(s["f"] - b["f"]) <= args.f_tolerance]
+        near = [s for s in scenes if abs(s["f"] - b["f"]) <= args.f_tolerance
+                and same_geometry(b.get("geometry"), s["geometry"])]
         out = Path(args.branch_plot_dir) / f"{Path(bpath).stem}_with_md.png"
+        g = b.get("geometry")
+        where = f", {g['walls']} walls, N = {g['N']}, {b.get('boundary')}" if g else ""
         md_on_branch(b, b["R_c"] or 0.0, near, out,
-                     title=f"f = {b['f']:g} ({b['closure']}, gap {b['gap']:g}); MD scenes with "
-                           f"|f - {b['f']:g}| <= {args.f_tolerance:g}")
+                     title=f"f = {b['f']:g} ({b['closure']}{where}, gap {b['gap']:g}); MD "
+                           f"scenes with |f - {b['f']:g}| <= {args.f_tolerance:g}")
     return 0
 
 
@@ -453,7 +480,9 @@ def register_cli(sub) -> None:
 
     fg = sub.add_parser("figures", help="MD scenes in the phase diagram and on w(R)")
     fg.add_argument("compare", nargs="+", help="comparison JSON files")
-    fg.add_argument("--border", required=True, help="border JSON (plugflow hydro border)")
+    fg.add_argument("--border", nargs="+", required=True,
+                    help="border JSON files (plugflow hydro border), one per channel geometry; "
+                         "each MD scene is drawn in the colour of its channel's border")
     fg.add_argument("--branch", nargs="*", help="branch JSON files (plugflow hydro branch)")
     fg.add_argument("--phase-plot", required=True)
     fg.add_argument("--branch-plot-dir", default=".")

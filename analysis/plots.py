@@ -100,11 +100,6 @@ def density_map(dens, ux, L, H, path, title=""):
     plt.close(fig)
 
 
-def md_in_phase_diagram(border_f, border_R, scenes, path, closure=""):
-    """The hydro phase border with the MD scenes placed in it (filled: the MD shows a plug)."""
-    borders_with_md({closure: (border_f, border_R)}, scenes, path)
-
-
 def borders_with_md(borders: dict, scenes, path):
     """Phase borders R_c(f), one per closure ({name: (f, R_c)}; None or NaN where none), with
     the MD scenes (dicts with engine, f, R, w_md; filled marker: the MD shows a plug)."""
@@ -116,11 +111,16 @@ def borders_with_md(borders: dict, scenes, path):
         style = dict(color="k", lw=2) if len(borders) == 1 else dict(
             color=f"C{i}", lw=2.2 if name == "fitted" else 1.3)
         ax.semilogy(f[ok], R[ok], "-", label=f"$R_c(f)$ ({name})", **style)
+    names = list(borders)
     for sc in scenes:
         plug = sc["w_md"] > 0
         mk = {"edmd": "o", "lammps": "s"}.get(sc["engine"], "^")
-        ax.plot(sc["f"], sc["R"], mk, ms=7, mfc="C3" if plug else "white", mec="C3",
-                label=f"{sc['engine']} ({'plug' if plug else 'no plug'})")
+        # with several borders (channel geometries), a scene in the colour of its own border
+        own = sc.get("border")
+        col = f"C{names.index(own)}" if len(names) > 1 and own in names else "C3"
+        walls = f", {sc['walls']}" if len(names) > 1 and "walls" in sc else ""
+        ax.plot(sc["f"], sc["R"], mk, ms=7, mfc=col if plug else "white", mec=col,
+                label=f"{sc['engine']}{walls} ({'plug' if plug else 'no plug'})")
     h, lab = ax.get_legend_handles_labels()
     uniq = dict(zip(lab, h, strict=True))
     ax.legend(uniq.values(), uniq.keys(), fontsize=7, loc="lower left")

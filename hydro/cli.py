@@ -42,7 +42,7 @@ def _wall(args):
     """The boundary conditions a command was asked for (--boundary, --eps, --wall-spacing)."""
     from .walls import NO_SLIP, kinetic
 
-    if args.boundary == "no-slip":
+    if args.boundary in ("no-slip", None):
         return NO_SLIP
     if args.eps is None:
         raise ValueError("--boundary kinetic needs --eps (the wall's roughness d/H enters the "
@@ -77,21 +77,67 @@ def cmd_solve(args) -> int:
     return 0 if sols and all(s.converged for s in sols) else 1
 
 
-def cmd_border(args) -> int:
-    from .solver import border
+def _geometry_wall(args, f: float):
+    """(wall conditions, eps) of the channel of density ``f`` at the fixed --N, --L-over-H and
+    --walls (the sweep's geometry: eps = sqrt(3)/(4 sqrt(pi)) d/H changes with f at fixed N)."""
+    from plugflow.scene import Scene
 
-    wall = _wall(args)
-    sols = border(args.f, args.closure, args.tol, wall=wall)
+    from .walls import for_scene
+
+    # f is the hydro's density (of the filled width, the phase diagram's axis): find the
+    # channel whose filled-width density it is (fixed point; 1e-12 after a few steps)
+    f_md = f
+    for _ in range(30):
+        geo = Scene(r=1.0, f=f_md, N=args.N, L_over_H=args.L_over_H, walls=args.walls)
+        hp = geo.hydro()  # r is unused by the geometry
+        if abs(hp["f"] - f) < 1e-12 * f:
+            break
+        f_md *= f / hp["f"]
+    return for_scene(args.walls, args.boundary or "auto", hp["eps"], geo.L), hp["eps"]
+
+
+def _geometry(args) -> dict:
+    return {"N": args.N, "L_over_H": args.L_over_H, "walls": args.walls}
+
+
+def _check_geometry(args) -> None:
+    given = [o for o, v in (("--N", args.N), ("--L-over-H", args.L_over_H),
+                            ("--walls", args.walls)) if v is not None]
+    if given and len(given) < 3:
+        raise ValueError("--N, --L-over-H and --walls go together (the channel whose eps and "
+                         "wall conditions each f takes)")
+    if given and args.eps is not None:
+        raise ValueError("--eps and --N/--L-over-H/--walls both give eps; choose one")
+    if not given and args.boundary == "auto":
+        raise ValueError("--boundary auto needs --walls (with --N and --L-over-H)")
+
+
+def cmd_border(args) -> int:
+    from .solver import border, border_point
+
+    _check_geometry(args)
+    if args.walls is not None:  # each f in the channel of the sweep's N, L/H and walls
+        walls = [_geometry_wall(args, f) for f in args.f]
+        sols = [border_point(f, args.closure, args.tol, wall=w)
+                for f, (w, _) in zip(args.f, walls, strict=True)]
+        wall = walls[0][0]
+        extra = {"geometry": _geometry(args), "eps": [e for _, e in walls]}
+    else:
+        wall = _wall(args)
+        sols = border(args.f, args.closure, args.tol, wall=wall)
+        extra = {}
     data = _clean({"f": list(args.f), "R_c": [s.R if s.converged else float("nan") for s in sols],
                    "status": [s.status for s in sols], "closure": args.closure,
-                   **wall.describe()})
+                   **wall.describe(), **extra})
     if args.out:
         write_json(args.out, data)
     if args.plot:
         from .plots import phase_diagram
 
-        phase_diagram({args.closure: (args.f, [x if x is not None else float("nan")
-                                                for x in data["R_c"]])}, args.plot)
+        g = extra.get("geometry")
+        name = args.closure + (f", {g['walls']} walls, N = {g['N']}, {wall.kind}" if g else "")
+        phase_diagram({name: (args.f, [x if x is not None else float("nan")
+                                       for x in data["R_c"]])}, args.plot)
     if args.json or not args.out:
         _print(data)
     return 0 if all(s.status in ("converged", "no_solution") for s in sols) else 1
@@ -101,11 +147,18 @@ def cmd_branch(args) -> int:
     from .branch import bistable_window, plug_branch
     from .solver import border_point
 
-    wall = _wall(args)
+    _check_geometry(args)
+    extra = {}
+    if args.walls is not None:  # the channel of density f at the sweep's N, L/H and walls
+        wall, eps = _geometry_wall(args, args.f)
+        extra = {"geometry": _geometry(args), "eps": eps}
+    else:
+        wall = _wall(args)
     b = plug_branch(args.f, args.closure, args.gap, R_max=args.R_max, tol=args.tol, wall=wall)
     bp = border_point(args.f, args.closure, args.tol, wall=wall)
     data = b.as_dict()
     data.update(wall.describe())
+    data.update(extra)
     win = bistable_window(b, bp.R) if bp.converged else None
     data.update(f=args.f, closure=args.closure, gap=args.gap,
                 R_c=bp.R if bp.converged else None,
@@ -117,7 +170,10 @@ def cmd_branch(args) -> int:
     if args.plot and bp.converged:
         from .plots import bifurcation
 
-        bifurcation(b, bp.R, args.plot, title=f"{args.closure}, f = {args.f:g}, gap = {args.gap:g}")
+        g = extra.get("geometry")
+        where = f"; {g['walls']} walls, N = {g['N']}, L/H = {g['L_over_H']:g}" if g else ""
+        bifurcation(b, bp.R, args.plot, title=f"{args.closure}, f = {args.f:g}, gap = "
+                                              f"{args.gap:g} ({wall.kind}{where})")
     if args.json or not args.out:
         _print(data)
     return 0 if b.status == "converged" else 1
@@ -277,13 +333,27 @@ def register_cli(sub) -> None:
                        help="solve_bvp tolerance (see the tolerance study in hydro/README.md)")
         p.add_argument("--json", action="store_true", help="print JSON")
 
-    def walls(p):
-        p.add_argument("--boundary", choices=("no-slip", "kinetic"), default="no-slip",
-                       help="wall conditions: no-slip (u = 0, T' = 0; bounce-back walls) or "
-                            "kinetic (slip and slip heating of a wall of fixed disks; needs "
-                            "--eps), docs/MODEL.md section 2a")
+    def walls(p, auto=False):
+        if auto:  # the conditions may come from --walls (geometry below)
+            p.add_argument("--boundary", choices=("no-slip", "kinetic", "auto"), default=None,
+                           help="wall conditions: no-slip (default; u = 0, T' = 0), kinetic "
+                                "(slip and slip heating of a wall of fixed disks; needs --eps "
+                                "or the geometry) or auto (those of --walls: kinetic for "
+                                "rough, no-slip for bounce-back), docs/MODEL.md section 2a")
+        else:
+            p.add_argument("--boundary", choices=("no-slip", "kinetic"), default="no-slip",
+                           help="wall conditions: no-slip (u = 0, T' = 0; bounce-back walls) "
+                                "or kinetic (slip and slip heating of a wall of fixed disks; "
+                                "needs --eps), docs/MODEL.md section 2a")
         p.add_argument("--wall-spacing", dest="wall_spacing", type=A.positive, default=1.0,
                        help="centre spacing of the wall disks in d (kinetic walls)")
+
+    def geometry(p):
+        p.add_argument("--N", type=A.count, default=None,
+                       help="with --L-over-H and --walls: take each f's eps and wall spacing "
+                            "from the channel of N disks of that f (a sweep's geometry)")
+        p.add_argument("--L-over-H", dest="L_over_H", type=A.positive, default=None)
+        p.add_argument("--walls", choices=("rough", "bounce-back"), default=None)
 
     s = hs.add_parser("solve", help="every steady state at (R, f)")
     s.add_argument("--f", type=A.density, required=True, help="mean density / close packing")
@@ -303,7 +373,8 @@ def register_cli(sub) -> None:
     b.add_argument("--plot", help="write the phase diagram (PNG) here")
     b.add_argument("--eps", type=A.positive, default=None, help="Knudsen parameter (kinetic walls)")
     common(b)
-    walls(b)
+    walls(b, auto=True)
+    geometry(b)
     b.set_defaults(func=cmd_border)
 
     r = hs.add_parser("branch", help="plug branch w(R) through its folds")
@@ -314,7 +385,8 @@ def register_cli(sub) -> None:
     r.add_argument("--plot", help="write the bifurcation diagram (PNG) here")
     r.add_argument("--eps", type=A.positive, default=None, help="Knudsen parameter (kinetic walls)")
     common(r)
-    walls(r)
+    walls(r, auto=True)
+    geometry(r)
     r.set_defaults(func=cmd_branch)
 
     c = hs.add_parser("scene", help="hydro profiles for one scene JSON of the pipeline")

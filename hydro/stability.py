@@ -450,6 +450,42 @@ def spectrum(b: BaseState, k: float, gravity: float = 1.0, vectors: bool = False
     return out
 
 
+def _reduced(b: BaseState, k: float, gravity: float = 1.0) -> dict:
+    """The operator pair at k on each symmetry class's basis: {class: (A_r, B_r, Q)}."""
+    A, B = operator(b, k, gravity)
+    bases = ({"none": np.eye(4 * len(b.y))} if b.periodic
+             else _symmetric_bases(len(b.y)))
+    return {name: (Q.T @ A @ Q, Q.T @ B @ Q, Q) for name, Q in bases.items()}
+
+
+def _finite(Ar: np.ndarray, Br: np.ndarray) -> np.ndarray:
+    """The finite eigenvalues of A_r q = s B_r q (QZ, no vectors), as :func:`spectrum`."""
+    alpha, beta = sla.eig(Ar, Br, right=False, homogeneous_eigvals=True)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = alpha / beta
+    return s[np.isfinite(s) & (np.abs(s) < S_MAX)]
+
+
+def nearest_eigenpair(A: np.ndarray, B: np.ndarray, sigma: complex, vector: bool = True):
+    """The eigenvalue of A q = s B q nearest ``sigma`` and its eigenvector (None without
+    ``vector``): ARPACK (scipy.sparse.linalg.eigs) on the shift-inverted operator
+    (A - sigma B)^-1 B, whose largest eigenvalue 1 / (s - sigma) belongs to the s nearest
+    sigma; the infinite eigenvalues of a singular B map to 0 and never compete. The shift is
+    moved off sigma by 1e-9 of its size, so that an exact eigenvalue never makes the LU
+    singular; the start vector is fixed, so the result is reproducible."""
+    from scipy.sparse.linalg import LinearOperator, eigs
+
+    n = A.shape[0]
+    shift = sigma + 1e-9 * max(abs(sigma), 1.0) * (1 + 1j)
+    lu = sla.lu_factor(A - shift * B, check_finite=False)
+    op = LinearOperator((n, n), dtype=complex,
+                        matvec=lambda x: sla.lu_solve(lu, B @ x, check_finite=False))
+    res = eigs(op, k=1, which="LM", v0=np.ones(n, complex), return_eigenvectors=vector,
+               tol=1e-14)
+    nu, V = res if vector else (res, None)
+    return shift + 1.0 / nu[0], (V[:, 0] if vector else None)
+
+
 def _kind(b: BaseState, cf: _Coefficients, vec: np.ndarray) -> str:
     """A label for a mode from where its energy sits (heuristic; docs/stability.md).
 
@@ -499,28 +535,36 @@ def modes(b: BaseState, k: float, count: int = 6, gravity: float = 1.0,
     resolved modes come first) and, with ``shapes``, the eigenfunctions
     (``n``, ``u``, ``v``, ``T`` on ``y``, normalised to max |.| = 1 over the four fields).
     """
-    spec = spectrum(b, k, gravity, vectors=True)
-    fine = spectrum(check, k, gravity) if check is not None else None
+    # Every eigenvalue of the analysis grid by QZ (without vectors); the eigenvector of each
+    # candidate, and the check grid's eigenvalue nearest it, by shift-invert at that
+    # eigenvalue (one LU each): the same numbers as the full QZ of both grids with vectors
+    # (tests/test_hydro_stability.py), at a fraction of the cost (benchmarks/README.md).
+    red = _reduced(b, k, gravity)
+    spec = {name: _finite(Ar, Br) for name, (Ar, Br, _) in red.items()}
+    red_fine = _reduced(check, k, gravity) if check is not None else None
     cf = coefficients(b)
-    smax = max(float(np.max(np.abs(s))) for s, _ in spec.values() if len(s))
-    candidates = sorted(((float(s[i].real), name, i) for name, (s, _) in spec.items()
+    smax = max(float(np.max(np.abs(s))) for s in spec.values() if len(s))
+    candidates = sorted(((float(s[i].real), name, i) for name, s in spec.items()
                          for i in range(len(s))), reverse=True)
     rows, resolved = [], 0
     for _, name, i in candidates[: 6 * max(count, 1)]:
-        s, V = spec[name]
-        tl = tail(b, V[:, i])
+        s = spec[name]
+        Ar, Br, Q = red[name]
+        vec = Q @ nearest_eigenpair(Ar, Br, s[i])[1]
+        tl = tail(b, vec)
         mode = {"growth_rate": float(s[i].real), "frequency": float(s[i].imag),
                 "phase_speed": float(-s[i].imag / k) if k != 0 else None,
-                "symmetry": name, "kind": _kind(b, cf, V[:, i]), "tail": tl,
+                "symmetry": name, "kind": _kind(b, cf, vec), "tail": tl,
                 "resolved": bool(tl < TAIL)}
-        if fine is not None:
+        if red_fine is not None:
             scale = max(abs(s[i]), 1e-3 * smax)  # a neutral mode has |s| ~ 0
-            err = float(np.min(np.abs(fine[name][0] - s[i]))) / scale
+            Af, Bf, _ = red_fine[name]
+            err = float(abs(nearest_eigenpair(Af, Bf, s[i], vector=False)[0] - s[i])) / scale
             mode["resolved"] = bool(err < RESOLVED and tl < TAIL)
             mode["resolution_error"] = err
         if shapes:
             P = len(b.y)
-            vec = V[:, i] / V[np.argmax(abs(V[:, i])), i]
+            vec = vec / vec[np.argmax(abs(vec))]
             mode.update(y=b.y.tolist(), **{key: vec[j * P:(j + 1) * P]
                                            for j, key in enumerate("nuvT")})
         rows.append(mode)

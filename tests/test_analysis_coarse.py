@@ -174,6 +174,29 @@ def test_figures_cli(cli, tmp_path):
     assert p.returncode == 0, p.stderr
     assert (tmp_path / "pd.png").stat().st_size > 1000
     assert (tmp_path / "b_with_md.png").stat().st_size > 1000
+    # one border per channel geometry: each scene is drawn with its own
+    geo = {"N": 1155, "L_over_H": 1.25, "walls": "rough"}
+    for walls in ("rough", "bounce-back"):
+        (tmp_path / f"{walls}.json").write_text(json.dumps(
+            {"f": [0.3, 0.6], "R_c": [1700.0, 180.0], "closure": "enskog",
+             "geometry": dict(geo, walls=walls)}))
+    cmp_["scene"].update(geo)
+    (tmp_path / "c.json").write_text(json.dumps(cmp_))
+    p = cli("figures", tmp_path / "c.json", "--border", tmp_path / "rough.json",
+            tmp_path / "bounce-back.json", "--phase-plot", tmp_path / "pd2.png")
+    assert p.returncode == 0, p.stderr
+    assert (tmp_path / "pd2.png").stat().st_size > 1000
+
+
+def test_a_border_belongs_to_its_channel():
+    from analysis.cli import same_geometry
+
+    geo = {"N": 1155, "L_over_H": 1.25, "walls": "rough"}
+    assert same_geometry(None, geo)  # eps-free no-slip: every channel
+    assert same_geometry(dict(geo), geo)
+    for k, v in (("N", 6480), ("L_over_H", 2.5), ("walls", "bounce-back")):
+        assert not same_geometry(dict(geo, **{k: v}), geo), k
+    assert not same_geometry(geo, {"N": 1155})  # a scene that does not say
 
 
 class ChangingShape(FakeTrajectory):

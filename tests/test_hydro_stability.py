@@ -174,6 +174,33 @@ def test_leading_eigenvalues_converge(channel):
         assert abs(a - z) < 1e-6 * abs(z)
 
 
+def test_modes_are_those_of_the_full_spectra(channel):
+    """modes() takes eigenvectors and the check grid's eigenvalue by shift-invert; the full QZ
+    of both grids with every eigenvector (spectrum) must give the same modes: eigenvalues
+    bit for bit (both from the same QZ), the check grid's nearest eigenvalue to 1e-9 of |s|
+    (two algorithms on one matrix pair), eigenvectors to 1e-6 after fixing their phase (the
+    leading modes here are well separated; a cluster's vectors are only defined to its
+    conditioning)."""
+    R, f, wall, sol = channel
+    b, fine = S.base_state(sol, EPS, 48, wall), S.base_state(sol, EPS, 72, wall)
+    k = 5.0
+    got = S.modes(b, k, 4, check=fine, shapes=True)
+    full, full_fine = S.spectrum(b, k, vectors=True), S.spectrum(fine, k)
+    for m in got:
+        s = complex(m["growth_rate"], m["frequency"])
+        vals, vecs = full[m["symmetry"]]
+        i = int(np.argmin(np.abs(vals - s)))
+        assert vals[i] == s
+        near = full_fine[m["symmetry"]][0]
+        assert np.min(np.abs(near - s)) == pytest.approx(
+            m["resolution_error"] * max(abs(s), 1e-3 * max(
+                np.max(np.abs(v)) for v, _ in full.values())), abs=1e-9 * abs(s))
+        ref = vecs[:, i]
+        vec = np.concatenate([m[c] for c in "nuvT"])
+        c = np.vdot(ref, vec) / np.vdot(ref, ref)
+        assert np.max(np.abs(vec - c * ref)) < 1e-6 * np.max(np.abs(vec))
+
+
 def test_k_to_zero_is_continuous(channel):
     R, f, wall, sol = channel
     b = S.base_state(sol, EPS, 48, wall)

@@ -125,3 +125,42 @@ def test_cli_records_the_conditions(cli, tmp_path):
     assert data["solutions"][0]["u_wall"] > 0
     p = cli("hydro", "solve", "--f", 0.3, "--R", 100, "--boundary", "kinetic")
     assert p.returncode == 2 and "--eps" in p.stderr
+
+
+def test_border_and_branch_of_a_sweeps_geometry(cli, tmp_path):
+    # --N --L-over-H --walls: each f takes eps and the wall spacing of the channel of N disks
+    # whose filled-width density is f. Checked against the other path: the scene file's own
+    # eps and L, given by hand as --eps and --wall-spacing (the same solve, so to the
+    # solver's tolerance 1e-5); bounce-back walls give the eps-free no-slip border exactly.
+    import json
+
+    from hydro.walls import rough_wall_spacing
+
+    scene = tmp_path / "scene.json"
+    assert cli("scene", "--r", 0.9, "--f", 0.6, "--N", 1155, "--L-over-H", 1.25, "--walls",
+               "rough", "--out", scene).returncode == 0
+    sc = json.loads(scene.read_text())
+    hf, eps = sc["hydro"]["f"], sc["hydro"]["eps"]
+    p = cli("hydro", "border", "--f", hf, "--N", 1155, "--L-over-H", 1.25, "--walls", "rough",
+            "--boundary", "auto", "--json")
+    assert p.returncode == 0, p.stderr
+    geo = json.loads(p.stdout)
+    assert geo["boundary"] == "kinetic" and geo["eps"][0] == pytest.approx(eps, rel=1e-9)
+    q = cli("hydro", "border", "--f", hf, "--boundary", "kinetic", "--eps", eps,
+            "--wall-spacing", rough_wall_spacing(sc["L"]), "--json")
+    assert q.returncode == 0, q.stderr
+    assert geo["R_c"][0] == pytest.approx(json.loads(q.stdout)["R_c"][0], rel=1e-5)
+    bb = cli("hydro", "border", "--f", 0.5, "--N", 1155, "--L-over-H", 1.25, "--walls",
+             "bounce-back", "--boundary", "auto", "--json")
+    free = cli("hydro", "border", "--f", 0.5, "--json")
+    assert json.loads(bb.stdout)["boundary"] == "no-slip"
+    assert json.loads(bb.stdout)["R_c"] == json.loads(free.stdout)["R_c"]
+    br = cli("hydro", "branch", "--f", hf, "--N", 1155, "--L-over-H", 1.25, "--walls", "rough",
+             "--boundary", "auto", "--R-max", 400, "--json")
+    assert br.returncode == 0, br.stderr
+    # the branch starts at the same border
+    assert json.loads(br.stdout)["R_c"] == pytest.approx(geo["R_c"][0], rel=1e-5)
+    for bad in (("--N", 1155), ("--N", 1155, "--L-over-H", 1.25, "--walls", "rough", "--eps",
+                                0.01), ("--boundary", "auto")):
+        r = cli("hydro", "border", "--f", 0.5, *bad)
+        assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1, (bad, r.stderr)

@@ -210,13 +210,8 @@ rule summary:
 rule md_figures:
     input:
         cmp=compare_files(),
-        border=f"{RESULTS}/hydro/border_{config['closure']}.json",
-        branch=expand(
-            RESULTS + "/hydro/branch_{closure}_f~{f}_gap~{gap}.json",
-            closure=config["closure"],
-            f=config["hydro"]["branch_f"],
-            gap=config["hydro"]["gap"],
-        ),
+        border=border_files(),
+        branch=branch_files(),
     output:
         phase=report(
             RESULTS + "/md_phase_diagram.png",
@@ -224,12 +219,7 @@ rule md_figures:
             category="Summary",
         ),
         branch=report(
-            expand(
-                RESULTS + "/hydro/branch_{closure}_f~{f}_gap~{gap}_with_md.png",
-                closure=config["closure"],
-                f=config["hydro"]["branch_f"],
-                gap=config["hydro"]["gap"],
-            ),
+            [b.replace(".json", "_with_md.png") for b in branch_files()],
             caption="../report/md_on_branch.rst",
             category="Summary",
         ),

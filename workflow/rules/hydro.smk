@@ -1,6 +1,28 @@
 # Hydrodynamic stage: per-scene steady states, the phase border, the bifurcation diagrams.
 HYDRO = config["hydro"]
 BORDER_F = " ".join(str(x) for x in HYDRO["border_f"])
+# The phase border and the branches are drawn per channel geometry of the sweep (N, L/H, walls):
+# with the rough wall's kinetic conditions R_c depends on eps = sqrt(3)/(4 sqrt(pi)) d/H, which
+# each density takes from the channel of N disks (hydro.boundary applies as to the scenes).
+GEOMETRY = "N~{N}_LH~{LH}_walls~{walls}"
+GEOMETRIES = [
+    GEOMETRY.format(N=int(N), LH=LH, walls=w)
+    for N, LH, w in dict.fromkeys(
+        zip(paramspace.dataframe["N"], paramspace.dataframe["LH"],
+            paramspace.dataframe["walls"], strict=True)
+    )
+]
+
+
+def border_files():
+    return [f"{RESULTS}/hydro/border_{config['closure']}_{g}.json" for g in GEOMETRIES]
+
+
+def branch_files():
+    return expand(
+        RESULTS + "/hydro/branch_{closure}_f~{f}_gap~{gap}_{g}.json",
+        closure=config["closure"], f=HYDRO["branch_f"], gap=HYDRO["gap"], g=GEOMETRIES,
+    )
 
 
 def hydro_targets():
@@ -9,15 +31,8 @@ def hydro_targets():
     extra = []
     if config["figures"]["stability"]:
         extra = expand(RESULTS + "/{scene}/stability.json", scene=SCENES)
-    return extra + (
-        expand(RESULTS + "/{scene}/hydro.h5", scene=SCENES)
-        + [f"{RESULTS}/hydro/border_{config['closure']}.json"]
-        + expand(
-            RESULTS + "/hydro/branch_{closure}_f~{f}_gap~{gap}.json",
-            closure=config["closure"],
-            f=HYDRO["branch_f"],
-            gap=HYDRO["gap"],
-        )
+    return extra + expand(RESULTS + "/{scene}/hydro.h5", scene=SCENES) + border_files() + (
+        branch_files()
     )
 
 
@@ -77,9 +92,9 @@ rule hydro_stability:
 
 rule hydro_border:
     output:
-        json=RESULTS + "/hydro/border_{closure}.json",
+        json=RESULTS + "/hydro/border_{closure}_" + GEOMETRY + ".json",
         png=report(
-            RESULTS + "/hydro/phase_diagram_{closure}.png",
+            RESULTS + "/hydro/phase_diagram_{closure}_" + GEOMETRY + ".png",
             caption="../report/phase_diagram.rst",
             category="Hydrodynamics",
             subcategory="Phase diagram",
@@ -87,35 +102,40 @@ rule hydro_border:
     params:
         f=BORDER_F,
         tol=HYDRO["tol"],
+        boundary=HYDRO["boundary"],
     resources:
         **res("hydro_border"),
     log:
-        RESULTS + "/hydro/logs/border_{closure}.log",
+        RESULTS + "/hydro/logs/border_{closure}_" + GEOMETRY + ".log",
     benchmark:
-        RESULTS + "/hydro/benchmarks/border_{closure}.tsv"
+        RESULTS + "/hydro/benchmarks/border_{closure}_" + GEOMETRY + ".tsv"
     shell:
         "{PLUGFLOW} hydro border --f {params.f} --closure {wildcards.closure} "
-        "--tol {params.tol} --out {output.json} --plot {output.png} > {log} 2>&1"
+        "--N {wildcards.N} --L-over-H {wildcards.LH} --walls {wildcards.walls} "
+        "--boundary {params.boundary} --tol {params.tol} --out {output.json} "
+        "--plot {output.png} > {log} 2>&1"
 
 
 rule hydro_branch:
     output:
-        json=RESULTS + "/hydro/branch_{closure}_f~{f}_gap~{gap}.json",
+        json=RESULTS + "/hydro/branch_{closure}_f~{f}_gap~{gap}_" + GEOMETRY + ".json",
         png=report(
-            RESULTS + "/hydro/bifurcation_{closure}_f~{f}_gap~{gap}.png",
+            RESULTS + "/hydro/bifurcation_{closure}_f~{f}_gap~{gap}_" + GEOMETRY + ".png",
             caption="../report/bifurcation.rst",
             category="Hydrodynamics",
             subcategory="Bifurcation diagram",
         ),
     params:
         tol=HYDRO["tol"],
+        boundary=HYDRO["boundary"],
     resources:
         **res("hydro_branch"),
     log:
-        RESULTS + "/hydro/logs/branch_{closure}_f~{f}_gap~{gap}.log",
+        RESULTS + "/hydro/logs/branch_{closure}_f~{f}_gap~{gap}_" + GEOMETRY + ".log",
     benchmark:
-        RESULTS + "/hydro/benchmarks/branch_{closure}_f~{f}_gap~{gap}.tsv"
+        RESULTS + "/hydro/benchmarks/branch_{closure}_f~{f}_gap~{gap}_" + GEOMETRY + ".tsv"
     shell:
         "{PLUGFLOW} hydro branch --f {wildcards.f} --gap {wildcards.gap} "
-        "--closure {wildcards.closure} --tol {params.tol} --out {output.json} "
-        "--plot {output.png} > {log} 2>&1"
+        "--closure {wildcards.closure} --N {wildcards.N} --L-over-H {wildcards.LH} "
+        "--walls {wildcards.walls} --boundary {params.boundary} --tol {params.tol} "
+        "--out {output.json} --plot {output.png} > {log} 2>&1"
