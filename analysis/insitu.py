@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .coarse import Profiles
+from .coarse import Profiles, profile_shapes_hold
 from .compare import read_insitu
 
 
@@ -39,6 +39,7 @@ def insitu_profiles(path, t_start: float | None = None, blocks: int = 8) -> Prof
     t, y, blk = read_insitu(path, meta["derived"]["dt"])
     if len(t) == 0:
         raise ValueError(f"{path} holds no complete block of in-situ profiles")
+    given = t_start
     if t_start is None:
         t_start = summary["t_steady"]
     sel = np.flatnonzero(t >= t_start - 1e-9)
@@ -57,9 +58,19 @@ def insitu_profiles(path, t_start: float | None = None, blocks: int = 8) -> Prof
            else np.full_like(mean, np.nan))
     H = meta["H"]
     inside = np.abs(y) <= 0.5 * H + 1e-9
+    # steady: the run's own test (mean velocity and kinetic energy of its thermo output) and,
+    # as for trajectories, the profile shapes of the window's two halves (with the window
+    # the run found, not one given by hand)
+    steady = bool(summary["steady_state_reached"])
+    detail = {"run": "steady" if steady else "not steady (the run's thermo test)"}
+    if given is None:
+        shapes = profile_shapes_hold({name: arr[:, j, inside]
+                                      for j, name in enumerate(("n", "u", "T"))})
+        detail["profile_shapes"] = shapes
+        steady = steady and shapes["hold"]
     return Profiles(y[inside], mean[0][inside], mean[1][inside], mean[2][inside],
                     err[0][inside], err[1][inside], err[2][inside],
                     grid="in-situ slabs of 1 d (LAMMPS ave/chunk)",
                     t_window=(float(t[sel[0]]), float(t[sel[-1]])),
-                    steady=bool(summary["steady_state_reached"]), frames=int(len(sel)),
-                    meta={"engine": "lammps", "source": "in-situ"})
+                    steady=steady, frames=int(len(sel)),
+                    meta={"engine": "lammps", "source": "in-situ", "steady": detail})

@@ -2,6 +2,7 @@
 
 import json
 
+import numpy as np
 import pytest
 
 from lammps_inputs.generate import LammpsSettings, derived, write_inputs
@@ -198,3 +199,47 @@ def test_profiles_only_run_writes_no_dump_and_the_same_profiles(tmp_path, cli):
     with pytest.raises(ValueError, match="--extend needs the trajectory"):
         write_inputs(sc, LammpsSettings(t_end=8.0, dump_interval=0.5, dump=False), work,
                      extend_to=8.0)
+
+
+def _insitu_run(work, shape_change: float, seed=0):
+    """A finished LAMMPS run directory with synthetic in-situ blocks (the ave/chunk layout):
+    20 blocks of 40 slabs, t = 10-200, steady from t = 40; the density's shape turns by
+    ``shape_change`` (a fraction of its mean) from the walls to the centre at a constant
+    number of disks, the velocity and temperature stay constant; noise of 1 % per block."""
+    import json
+
+    rng = np.random.default_rng(seed)
+    work.mkdir()
+    y = np.arange(-19.5, 20.0)
+    (work / "trajectory.dump.meta.json").write_text(json.dumps(
+        {"H": 40.0, "derived": {"dt": 0.01}}))
+    (work / "run_summary.json").write_text(json.dumps(
+        {"t_steady": 40.0, "steady_state_reached": True}))
+    lines = ["# Chunk-averaged data", "# Timestep Number-of-chunks", "# Chunk Coord1 Ncount ..."]
+    shape = np.cos(np.pi * y / 40.0) - 2 / np.pi  # zero mean over the channel
+    for b in range(20):  # blocks at t = 10 ... 200, steady from t = 40
+        frac = max(0.0, (b - 4) / 15.0)
+        n = 0.8 * (1 + shape_change * (frac - 0.5) * shape) * (1 + 0.01 * rng.standard_normal(40))
+        lines.append(f"{(b + 1) * 1000} 40 {n.sum():.6g}")
+        vx = 3.0 * (1 + 0.01 * rng.standard_normal(40))
+        for i in range(40):
+            lines.append(f"{i + 1} {y[i]} 10 {n[i]:.8g} {vx[i]:.8g} 10.0 1.0")
+    (work / "profiles_insitu.txt").write_text("\n".join(lines) + "\n")
+    return work / "profiles_insitu.txt"
+
+
+def test_insitu_profiles_judge_their_shapes(tmp_path):
+    # the thermo test of the run sees only means; the in-situ blocks must keep their shape too
+    # (the limit of analysis.coarse.SHAPE_LIMIT; measured on the default sweep's in-situ
+    # profiles: mean z^2 3.3 / 2.4 / 3.1 (f = 0.3) and 0.8 / 0.4 / 1.1 (f = 0.6), all below 4)
+    from analysis.insitu import insitu_profiles
+
+    steady = insitu_profiles(_insitu_run(tmp_path / "a", 0.0))
+    assert steady.steady and steady.meta["steady"]["profile_shapes"]["hold"]
+    # 10 % of the mean density moved across the channel over the window: 10 times the noise
+    moving = insitu_profiles(_insitu_run(tmp_path / "b", 0.10))
+    shapes = moving.meta["steady"]["profile_shapes"]
+    assert not moving.steady and not shapes["hold"] and shapes["n"]["mean_z2"] > 4
+    assert shapes["u"]["mean_z2"] < 4  # the velocity did not change
+    # a window given by hand is the user's choice: the shapes are not judged
+    assert insitu_profiles(tmp_path / "b" / "profiles_insitu.txt", t_start=40.0).steady
