@@ -30,9 +30,10 @@ RESULTS = config["results"].rstrip("/")
 paramspace = Paramspace(pfconfig.grid_frame(config), filename_params=None, param_sep="~")
 SCENES = list(paramspace.instance_patterns)
 SCENE = paramspace.wildcard_pattern  # r~{r}/f~{f}/N~{N}/LH~{LH}/walls~{walls}
-# LAMMPS has no bounce-back wall: it runs the scenes with rough walls only
+# the scenes LAMMPS runs: not between bounce-back walls (it has no such wall), not where a
+# listed scene says engines: {lammps: false}
 LAMMPS_SCENES = [
-    pat for pat, w in zip(SCENES, paramspace.dataframe["walls"], strict=True) if w != "bounce-back"
+    pat for pat, on in zip(SCENES, pfconfig.lammps_runs(config), strict=True) if on
 ]
 ENGINES = config["engines"]
 if config.get("preset"):

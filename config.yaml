@@ -10,11 +10,15 @@ grid:
 
 walls: rough              # the grid's walls: rough (fixed wall disks) | bounce-back (EDMD only)
 
-# Scenes beyond the grid, each with its own walls (default: the top-level walls). This one is
-# the plug channel between bounce-back walls, where the hydro's no-slip adiabatic conditions are
-# exact, so its comparison measures the closure alone (LAMMPS has no such wall and skips it).
+# Scenes beyond the grid, each with its own walls (default: the top-level walls) and engines.
+# The first is the plug channel between bounce-back walls, where the hydro's no-slip adiabatic
+# conditions are exact, so its comparison measures the closure alone (LAMMPS has no such wall
+# and skips it). The second repeats a grid scene, which adds no scene: it only keeps LAMMPS to
+# the plug scene, so that the default sweep stays short (a LAMMPS run of a default scene costs
+# 8-12 CPU minutes, the EDMD of it 10-15 CPU seconds; docs/results.md has the f = 0.3 one).
 scenes:
   - {r: 0.9, f: 0.6, N: 1155, L_over_H: 1.25, walls: bounce-back}
+  - {r: 0.9, f: 0.3, N: 1155, L_over_H: 1.25, engines: {lammps: false}}
 closure: enskog           # enskog | gzb (MODEL.md section 3)
 
 engines:

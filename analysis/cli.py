@@ -317,7 +317,8 @@ def cmd_plan(args) -> int:
             sc = r["scene"]
             parts = [f"{e} {r[e]['cpu_seconds'] / 60:.3g} CPU min, {r[e]['memory_mb']:.0f} MB"
                      for e in ("edmd", "lammps") if e in r and r[e]["cpu_seconds"] is not None]
-            print(f"r = {sc['r']:g}, f = {sc['f']:g}, N = {sc['N']}, L/H = {sc['L_over_H']:g}: "
+            print(f"r = {sc['r']:g}, f = {sc['f']:g}, N = {sc['N']}, L/H = {sc['L_over_H']:g}, "
+                  f"{sc['walls']} walls: "
                   + "; ".join(parts))
         print(f"total: {plan_line(data)}")
     if args.max_cpu_hours is not None and data["total_cpu_hours"] > args.max_cpu_hours:

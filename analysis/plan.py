@@ -100,14 +100,14 @@ def plan(config: dict, cores: int = 2) -> dict:
     """Per scene and engine: predicted CPU seconds and peak memory; totals (the keys of
     ``plugflow plan --json``)."""
     from lammps_inputs.generate import LammpsSettings, derived, wall_disks
-    from plugflow.config import scenes
+    from plugflow.config import lammps_runs, scenes
 
     engines = config.get("engines", {})
     edmd = config.get("edmd", {})
     lmp = config.get("lammps", {})
     hyd_cfg = config.get("hydro", {})
     rows = []
-    for sc in scenes(config):
+    for sc, with_lammps in zip(scenes(config), lammps_runs(config), strict=True):
         row = {"scene": {"r": sc.r, "f": sc.f, "N": sc.N, "L_over_H": sc.L_over_H,
                          "walls": sc.walls}}
         if engines.get("edmd", True):
@@ -121,7 +121,7 @@ def plan(config: dict, cores: int = 2) -> dict:
                 row["edmd"] = {"cpu_seconds": coll / edmd_rate(sc.N) + 1.0,
                                "collisions": coll,
                                "memory_mb": EDMD_MEMORY[0] + EDMD_MEMORY[1] * sc.N / 1e6}
-        if engines.get("lammps", True) and sc.walls != "bounce-back":  # no such LAMMPS wall
+        if with_lammps:  # not between bounce-back walls, nor where a scene switches it off
             s = LammpsSettings(**{k: lmp[k] for k in ("overlap", "v_ref", "dt_factor", "t_end",
                                                       "dump_interval", "walls", "seed")
                                   if k in lmp})

@@ -269,6 +269,22 @@ def _grid(config: dict):
             yield sc
 
 
+def lammps_runs(config: dict) -> list[bool]:
+    """Per scene (the order of :func:`_grid`): does LAMMPS run it? Only with ``engines.lammps``
+    on, never between bounce-back walls (LAMMPS has no such wall), and not where a listed scene
+    says ``engines: {lammps: false}``."""
+    if not (config.get("engines") or {}).get("lammps", True):
+        return [False for _ in _grid(config)]
+    off = set()
+    walls = config.get("walls", "rough")
+    for s in config.get("scenes") or []:
+        if (s.get("engines") or {}).get("lammps", True) is False:
+            off.add((float(s["r"]), float(s["f"]), int(s["N"]), float(s["L_over_H"]),
+                     str(s.get("walls", walls))))
+    return [sc["walls"] != "bounce-back" and tuple(sc.values()) not in off
+            for sc in _grid(config)]
+
+
 def grid_frame(config: dict):
     """The sweep as a pandas DataFrame with columns r, f, N, LH, walls (for snakemake's
     Paramspace)."""

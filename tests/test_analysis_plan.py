@@ -41,8 +41,11 @@ def test_plan_json_keys_and_budget(cli, tmp_path):
     assert set(d) >= {"scenes", "total_cpu_hours", "wall_hours"}
     assert len(d["scenes"]) == 3
     for row in d["scenes"]:
-        # LAMMPS has no bounce-back wall: the plan costs it on the rough scenes only
-        engines = ("edmd", "lammps") if row["scene"]["walls"] == "rough" else ("edmd",)
+        # LAMMPS runs the rough plug scene only (no bounce-back wall; the f = 0.3 scene
+        # switched off in config.yaml): the plan costs it there only
+        sc = row["scene"]
+        engines = (("edmd", "lammps") if sc["walls"] == "rough" and sc["f"] == 0.6
+                   else ("edmd",))
         assert set(row) == {"scene", *engines}
         for eng in engines:
             assert row[eng]["cpu_seconds"] > 0 and row[eng]["memory_mb"] > 0

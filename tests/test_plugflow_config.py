@@ -89,7 +89,23 @@ def test_default_sweep_has_a_bounce_back_scene_lammps_skips(tmp_path):
     bb = "r~0.9/f~0.6/N~1155/LH~1.25/walls~bounce-back"
     assert f"{bb}/edmd/trajectory.h5" in p.stdout and f"{bb}/hydro.h5" in p.stdout
     assert f"{bb}/lammps" not in p.stdout
-    assert p.stdout.count("rule edmd_run:") == 3 and p.stdout.count("rule lammps_run:") == 2
+    assert p.stdout.count("rule edmd_run:") == 3 and p.stdout.count("rule lammps_run:") == 1
+    assert "r~0.9/f~0.6/N~1155/LH~1.25/walls~rough/lammps/compare.json" in p.stdout
+
+
+def test_a_listed_scene_can_switch_lammps_off():
+    # a listed scene that repeats a grid scene adds no scene, only its engines
+    grid = {"r": [0.9], "f": [0.3, 0.6], "N": [1155], "L_over_H": [1.25]}
+    off = {"r": 0.9, "f": 0.3, "N": 1155, "L_over_H": 1.25, "engines": {"lammps": False}}
+    cfg = pc.validate({"grid": grid, "scenes": [off]})
+    assert len(pc.scenes(cfg)) == 2 and pc.lammps_runs(cfg) == [False, True]
+    assert pc.lammps_runs({"grid": grid}) == [True, True]
+    assert pc.lammps_runs({"grid": grid, "engines": {"lammps": False}}) == [False, False]
+    bb = dict(off, walls="bounce-back", engines={})  # a new scene: never LAMMPS
+    assert pc.lammps_runs(pc.validate({"grid": grid, "scenes": [bb]})) == [True, True, False]
+    bad = {"grid": grid, "scenes": [dict(off, engines={"lammps": "no"})]}
+    assert "scenes[0].engines.lammps" in str(pytest.raises(pc.ConfigError, pc.validate,
+                                                           bad).value)
 
 
 def test_missing_file():

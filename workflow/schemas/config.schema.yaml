@@ -27,6 +27,13 @@ properties:
                    description: "channel aspect ratio L/H, allowed range (0, inf)"}
         walls: {type: string, enum: [rough, bounce-back],
                 description: "this scene's wall model (default: the top-level walls)"}
+        engines:
+          type: object
+          additionalProperties: false
+          description: "engines for this scene only, beside the top-level engines"
+          properties:
+            lammps: {type: boolean,
+                     description: "false: no LAMMPS run of this scene (true/false)"}
   results:
     type: string
     default: results

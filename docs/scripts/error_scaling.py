@@ -1,0 +1,97 @@
+"""Statistical error of the flow rate Q and the centre-line velocity u0 against the averaging
+time, from EDMD trajectories of steady channels (docs/errors.md).
+
+For each trajectory: per frame the flow rate Q(t) = sum(v_x) / L (the x-momentum per unit
+length of channel: exactly the integral of n u over the width) and u0(t), the mean v_x of the
+disks within 1 d of the centre line. Over the steady window (from t_start):
+
+- the mean, the standard deviation sd, and the integrated autocorrelation time
+  tau = dt (1/2 + sum_k rho_k), summed while rho_k > 0 (the initial positive sequence);
+- the error time K = 2 tau (sd / mean)^2, so that the relative error of a time average over T
+  is sqrt(K / T) for T >> tau;
+- the check of that law: the window cut into disjoint stretches of length T, the scatter of
+  their means against sqrt(K / T) (the ratio should be ~1; fewer than 4 stretches: not given).
+
+Usage (trajectories of `plugflow edmd run`, e.g. the pipeline's):
+    .venv/bin/python docs/scripts/error_scaling.py --t-start 120 TRAJ.h5 [TRAJ.h5 ...] [--json]
+"""
+
+import argparse
+import json
+import math
+
+import numpy as np
+
+from analysis.trajectory import open_trajectory
+
+
+def series(path):
+    tr = open_trajectory(path)
+    t = np.asarray(tr.times, float)
+    Q, u0 = [], []
+    for _, pos, vel in tr.frames():
+        Q.append(vel[:, 0].sum() / tr.L)
+        core = np.abs(pos[:, 1]) < 1.0  # frames give y from the centre line
+        u0.append(vel[core, 0].mean() if core.any() else np.nan)
+    return tr, t, {"Q": np.array(Q), "u0": np.array(u0)}
+
+
+def error_time(x: np.ndarray, dt: float) -> dict:
+    m, sd = float(np.mean(x)), float(np.std(x, ddof=1))
+    d = x - m
+    rho_sum = 0.0
+    for k in range(1, len(x) // 2):
+        rho = float(np.mean(d[:-k] * d[k:]) / np.mean(d * d))
+        if rho <= 0:
+            break
+        rho_sum += rho
+    tau = dt * (0.5 + rho_sum)
+    return {"mean": m, "sd": sd, "tau": tau, "K": 2 * tau * (sd / m) ** 2}
+
+
+def check(x: np.ndarray, dt: float, K: float, m: float) -> list:
+    out = []
+    for nwin in (4, 8, 16):
+        n = len(x) // nwin
+        if n < 2:
+            continue
+        means = x[: n * nwin].reshape(nwin, n).mean(axis=1)
+        T = n * dt
+        out.append({"T": T, "windows": nwin, "scatter_rel": float(np.std(means, ddof=1) / m),
+                    "predicted_rel": math.sqrt(K / T)})
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("trajectories", nargs="+")
+    ap.add_argument("--t-start", type=float, required=True)
+    ap.add_argument("--json", action="store_true")
+    args = ap.parse_args()
+    rows = []
+    for path in args.trajectories:
+        tr, t, s = series(path)
+        sel = t >= args.t_start - 1e-9
+        dt = float(np.median(np.diff(t)))
+        row = {"trajectory": path, "N": tr.N, "L": tr.L, "H": tr.H, "frames": int(sel.sum()),
+               "dt": dt, "window": float(t[sel][-1] - t[sel][0] + dt)}
+        for name, x in s.items():
+            e = error_time(x[sel], dt)
+            e["check"] = check(x[sel], dt, e["K"], e["mean"])
+            row[name] = e
+        rows.append(row)
+    if args.json:
+        print(json.dumps(rows, indent=2))
+        return
+    for r in rows:
+        print(f"{r['trajectory']}: N = {r['N']}, window {r['window']:g} ({r['frames']} frames)")
+        for name in ("Q", "u0"):
+            e = r[name]
+            chk = "; ".join(f"T = {c['T']:g}: {c['scatter_rel']:.2e} vs {c['predicted_rel']:.2e}"
+                            for c in e["check"])
+            print(f"  {name}: mean {e['mean']:.4g}, sd {e['sd']:.3g}, tau {e['tau']:.3g}, "
+                  f"K {e['K']:.3g} -> 1 % needs T = {e['K'] / 1e-4:.3g}; check {chk}")
+
+
+if __name__ == "__main__":
+    main()
