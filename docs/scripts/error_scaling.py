@@ -13,7 +13,7 @@ disks within 1 d of the centre line. Over the steady window (from t_start):
   their means against sqrt(K / T) (the ratio should be ~1; fewer than 4 stretches: not given).
 
 Usage (trajectories of `plugflow edmd run`, e.g. the pipeline's):
-    .venv/bin/python docs/scripts/error_scaling.py --t-start 120 TRAJ.h5 [TRAJ.h5 ...] [--json]
+    .venv/bin/python docs/scripts/error_scaling.py TRAJ.h5 [TRAJ.h5 ...] [--t-start T] [--json]
 """
 
 import argparse
@@ -28,12 +28,13 @@ from analysis.trajectory import open_trajectory
 def series(path):
     tr = open_trajectory(path)
     t = np.asarray(tr.times, float)
-    Q, u0 = [], []
+    Q, u0, ke = [], [], []
     for _, pos, vel in tr.frames():
         Q.append(vel[:, 0].sum() / tr.L)
+        ke.append(0.5 * np.mean(np.sum(vel * vel, axis=1)))
         core = np.abs(pos[:, 1]) < 1.0  # frames give y from the centre line
         u0.append(vel[core, 0].mean() if core.any() else np.nan)
-    return tr, t, {"Q": np.array(Q), "u0": np.array(u0)}
+    return tr, t, {"Q": np.array(Q), "u0": np.array(u0)}, np.array(ke)
 
 
 def error_time(x: np.ndarray, dt: float) -> dict:
@@ -65,15 +66,27 @@ def check(x: np.ndarray, dt: float, K: float, m: float) -> list:
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("trajectories", nargs="+")
-    ap.add_argument("--t-start", type=float, required=True)
+    ap.add_argument("--t-start", type=float, default=None,
+                    help="start of the window (default: where the run is steady, as "
+                         "plugflow profiles finds it: mean velocity and kinetic energy)")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args()
     rows = []
     for path in args.trajectories:
-        tr, t, s = series(path)
-        sel = t >= args.t_start - 1e-9
+        tr, t, s, ke = series(path)
+        t0 = args.t_start
+        if t0 is None:
+            from plugflow.steady import steady_state
+
+            mean_vx = s["Q"] * tr.L / tr.N
+            t0, steady, _ = steady_state(t, {"mean_velocity": mean_vx, "kinetic_energy": ke})
+            if not steady:
+                print(f"{path}: not steady (plugflow.steady); skipped")
+                continue
+        sel = t >= t0 - 1e-9
         dt = float(np.median(np.diff(t)))
-        row = {"trajectory": path, "N": tr.N, "L": tr.L, "H": tr.H, "frames": int(sel.sum()),
+        row = {"trajectory": path, "N": tr.N, "L": tr.L, "H": tr.H, "t_start": float(t0),
+               "frames": int(sel.sum()),
                "dt": dt, "window": float(t[sel][-1] - t[sel][0] + dt)}
         for name, x in s.items():
             e = error_time(x[sel], dt)
@@ -84,7 +97,8 @@ def main():
         print(json.dumps(rows, indent=2))
         return
     for r in rows:
-        print(f"{r['trajectory']}: N = {r['N']}, window {r['window']:g} ({r['frames']} frames)")
+        print(f"{r['trajectory']}: N = {r['N']}, window {r['window']:g} from t = "
+              f"{r['t_start']:g} ({r['frames']} frames)")
         for name in ("Q", "u0"):
             e = r[name]
             chk = "; ".join(f"T = {c['T']:g}: {c['scatter_rel']:.2e} vs {c['predicted_rel']:.2e}"
