@@ -40,6 +40,8 @@ def _profile_info(args, p, H_fill: float, frame_interval: float, engine: str, ch
     }
     if (p.meta or {}).get("steady") is not None:
         info["steady_state_detail"] = p.meta["steady"]
+    if (p.meta or {}).get("series") is not None:  # trajectories: errors from the time series
+        info["series"] = p.meta["series"]
     return p, info
 
 
@@ -168,7 +170,8 @@ def cmd_compare(args) -> int:
         out["note"] = ("the MD flow varies along x beyond noise: the x-independent hydro "
                        "does not apply; see the 2D maps")
     else:
-        out["comparison"] = compare(p, hyd, Hh, info["plug_width"], wall_normal_stress=P_md)
+        out["comparison"] = compare(p, hyd, Hh, info["plug_width"], wall_normal_stress=P_md,
+                                    series=info.get("series"))
     if P_md is not None:
         out["wall"] = wall_conditions(p, scene, P_md)
     write_json(args.out, out)

@@ -23,7 +23,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from plugflow.steady import steady_start, steady_state  # noqa: F401 (steady_start re-exported)
+from plugflow.steady import (  # noqa: F401 (steady_start re-exported)
+    mean_error,
+    steady_start,
+    steady_state,
+)
 
 NU_ETA = 0.71
 
@@ -167,12 +171,16 @@ def coarse_grain(traj, grid: Grid, blocks: int = 8, t_start: float | None = None
     pb = np.zeros_like(nb)
     cnt = np.zeros(blocks)
     block_of = np.minimum((np.arange(len(idx)) * blocks) // len(idx), blocks - 1)
+    flow, core = [], []  # per frame: flow rate and centre-line velocity (their error below)
     for k, (_, pos, vel) in enumerate(traj.frames(start=first)):
         fp = frame_profiles(grid, traj.L, pos, vel)
         b = block_of[k]
         nb[b] += fp["n"]
         pb[b] += fp["px"]
         cnt[b] += 1
+        flow.append(float(vel[:, 0].sum()) / traj.L)
+        c = np.abs(pos[:, 1]) < 1.0
+        core.append(float(vel[c, 0].mean()) if c.any() else np.nan)
     nb /= cnt[:, None]
     pb /= cnt[:, None]
     n = nb.mean(axis=0)
@@ -194,9 +202,16 @@ def coarse_grain(traj, grid: Grid, blocks: int = 8, t_start: float | None = None
         shapes = profile_shapes_hold({"n": nb, "u": ub, "T": Tb})
         detail = dict(detail, profile_shapes=shapes)
         steady = steady and shapes["hold"]
+    # the errors of the flow rate and of the centre-line velocity from their own time series
+    # (autocorrelation included): the slab blocks, added as independent, understate them by
+    # 1.6-2.1 and 1.25-1.45 on the default scenes (docs/errors.md)
+    dt = float(times[1] - times[0]) if len(times) > 1 else float("nan")
+    core_ok = [x for x in core if np.isfinite(x)]
+    series = {"flow_rate": mean_error(flow, dt), "u_center": mean_error(core_ok, dt),
+              "frame_interval": dt}
     return Profiles(grid.y, n, u, T, err(nb), err(ub), err(Tb), grid.label,
                     (float(times[first]), float(times[-1])), bool(steady), len(idx),
-                    {"blocks": blocks, "steady": detail})
+                    {"blocks": blocks, "steady": detail, "series": series})
 
 
 #: mean z^2 over the slabs above which a profile's two halves differ (profile_shapes_hold)

@@ -41,7 +41,7 @@ def _profiles_against(p: Profiles, hyd: dict, H_hydro: float) -> dict:
 
 
 def compare(p: Profiles, hyd: dict, H_hydro: float, plug: dict,
-            wall_normal_stress: float | None = None) -> dict:
+            wall_normal_stress: float | None = None, series: dict | None = None) -> dict:
     """MD against the hydro state ``hyd`` (:func:`hydro.io.load_hydro`).
 
     ``systematic``: for each of :data:`SYSTEMATIC_KEYS`, half the range of its values over the
@@ -67,6 +67,18 @@ def compare(p: Profiles, hyd: dict, H_hydro: float, plug: dict,
     out["flow_rate_md_err"] = float(dy * np.sqrt(np.sum((p.n * p.u_err) ** 2
                                                        + (p.u * p.n_err) ** 2, where=inside)))
     out["u_center_md_err"] = float(np.interp(0.0, p.y, p.u_err))
+    # with the per-frame series of a trajectory (plugflow profiles: "series"), the errors of Q
+    # and u0 come from them, autocorrelation included (plugflow.steady.mean_error): the slab
+    # blocks above understate them (docs/errors.md); the block estimates are kept beside
+    out["error_source"] = "slab blocks"
+    if series:
+        out["flow_rate_md_err_blocks"] = out["flow_rate_md_err"]
+        out["u_center_md_err_blocks"] = out["u_center_md_err"]
+        for key, name in (("flow_rate_md", "flow_rate"), ("u_center_md", "u_center")):
+            s = series.get(name) or {}
+            if s.get("err") is not None and np.isfinite(s["err"]) and s.get("mean"):
+                out[key + "_err"] = float(abs(out[key]) * s["err"] / abs(s["mean"]))
+        out["error_source"] = "time series"
     out["T_center_md_err"] = float(np.interp(0.0, p.y, p.T_err))
     # the MD's temperature in the slab next to each wall (its own width convention does not
     # matter here: the first slab holding disks)

@@ -80,3 +80,31 @@ def steady_state(t, series: dict) -> tuple[float, bool, dict]:
               for name, (s, ok) in starts.items()}
     steady = all(d["reached"] and not d["drift"]["drifts"] for d in detail.values())
     return t0, steady, detail
+
+
+def mean_error(x, dt: float) -> dict:
+    """The mean of a time series sampled every ``dt`` and its statistical error from the
+    series itself: sd sqrt(2 tau / T), tau the integrated autocorrelation time (dt (1/2 +
+    sum rho_k), summed while rho_k > 0) and T = len(x) dt. Measured on six steady channels
+    against the scatter of disjoint stretches (docs/errors.md): it does not understate.
+    Returns {"mean", "err", "tau", "sd", "samples"}; err, tau and sd are None for fewer than 4
+    samples (mean too for none); err is never below the naive sd / sqrt(samples).
+    """
+    x = np.asarray(x, dtype=float)
+    n = len(x)
+    m = float(np.mean(x)) if n else None
+    if n < 4:
+        return {"mean": m, "err": None, "tau": None, "sd": None, "samples": n}
+    d = x - m
+    var = float(np.mean(d * d))
+    rho_sum = 0.0
+    if var > 0:
+        for k in range(1, n // 2):
+            rho = float(np.mean(d[:-k] * d[k:]) / var)
+            if rho <= 0:
+                break
+            rho_sum += rho
+    tau = dt * (0.5 + rho_sum)
+    sd = float(np.std(x, ddof=1))
+    err = max(sd * math.sqrt(2.0 * tau / (n * dt)), sd / math.sqrt(n))
+    return {"mean": m, "err": float(err), "tau": float(tau), "sd": sd, "samples": n}

@@ -50,6 +50,20 @@ def test_comparison_keys(compared):
     assert set(c["variants"]) == {"enskog_no-slip", "gzb_kinetic", "gzb_no-slip"}
 
 
+def test_flow_rate_error_from_its_time_series(compared):
+    # a trajectory's Q and u0 errors come from their per-frame series (autocorrelation
+    # included, plugflow.steady.mean_error); the slab-block estimates are kept beside them
+    _, out = compared
+    c = out["comparison"]
+    assert c["error_source"] == "time series"
+    assert c["flow_rate_md_err"] > 0 and c["flow_rate_md_err_blocks"] > 0
+    assert c["u_center_md_err"] > 0 and c["u_center_md_err_blocks"] > 0
+    s = out["md"]["series"]
+    assert s["flow_rate"]["samples"] == out["md"]["frames"]
+    # Q of the series is the integral of n u of the profiles (all disks lie inside |y| < H/2)
+    assert s["flow_rate"]["mean"] == pytest.approx(c["flow_rate_md"], rel=0.02)
+
+
 def test_kinetic_walls_carry_the_flow_rate_no_slip_walls_miss(compared):
     # The rough wall lets the flow slip: the no-slip hydro misses the MD's flow rate by about
     # a factor of two on such channels, the kinetic conditions by a few per cent. The bound

@@ -1,6 +1,8 @@
 """Steady-state detection (plugflow/steady.py): a run whose temperature still climbs is not
 steady even if its mean velocity is; stationary noise is not called a drift."""
 
+import math
+
 import numpy as np
 import pytest
 import yaml
@@ -88,3 +90,24 @@ def test_a_heating_run_is_not_steady(heating_run, cli):
     q = cli("closure-fit", d / "c.json", "--out", d / "fit.json")
     assert q.returncode == 2 and "none of the 1 closure measurements" in q.stderr
     assert not (d / "fit.json").exists()
+
+
+def test_mean_error_of_a_correlated_series():
+    # AR(1), x_i = a x_(i-1) + noise: tau_int = 1/2 + a/(1 - a) = 4.5 and the error of the
+    # mean sqrt(var 2 tau / n) exactly; the estimate from 20 000 samples within 10 % (its own
+    # scatter is ~3 % at this length; the positive-sequence cut biases it by ~2 % low)
+    from plugflow.steady import mean_error
+
+    rng = np.random.default_rng(1)
+    a, n = 0.8, 20000
+    x = np.zeros(n)
+    for i in range(1, n):
+        x[i] = a * x[i - 1] + rng.standard_normal()
+    e = mean_error(x, 1.0)
+    true_err = math.sqrt(1 / (1 - a * a)) * math.sqrt(2 * (0.5 + a / (1 - a)) / n)
+    assert e["tau"] == pytest.approx(4.5, rel=0.1)
+    assert e["err"] == pytest.approx(true_err, rel=0.1)
+    # white noise: the naive error; and too short a series has none
+    w = mean_error(rng.standard_normal(4000), 2.0)
+    assert w["err"] == pytest.approx(1 / math.sqrt(4000), rel=0.1)
+    assert mean_error([1.0, 2.0, 3.0], 1.0)["err"] is None
