@@ -152,6 +152,7 @@ def cmd_compare(args) -> int:
         info["md_cpu_seconds"] = run.get("cpu_seconds")
         info["min_gap"] = run.get("min_gap")
         info["max_overlap_over_d"] = run.get("max_overlap_over_d")
+        info["warnings"] = run.get("warnings", [])  # the engine's (e.g. the TC guard's)
         if "steady_state_reached" in run:  # the engine's own criterion must agree too
             info["steady_state_reached"] = bool(info["steady_state_reached"]
                                                 and run["steady_state_reached"])

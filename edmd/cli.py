@@ -25,6 +25,8 @@ def cmd_run(args) -> int:
         profile = hydro_profile(args.profile, args.scene)
     summary = run_scene(args.scene, args.out, progress=not args.quiet, force=args.force,
                         profile=profile)
+    for w in summary.get("warnings", []):
+        print(f"plugflow edmd: warning: {w}", file=sys.stderr)
     if args.json:
         json.dump(summary, sys.stdout, indent=2, sort_keys=True)
         sys.stdout.write("\n")

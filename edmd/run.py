@@ -42,6 +42,13 @@ from .sim import EDMDError, Simulation, kinetic_temperature, load_checkpoint, sa
 REQUIRED = ("N", "f", "L_over_H", "r", "gravity", "walls", "t_end", "sample_interval", "seed",
             "tc")
 OPTIONAL = {"checkpoint_interval": None, "start": "random"}
+#: a run whose TC guard made more than this fraction of its pair collisions elastic says so
+#: (JSON "warnings" and stderr). Measured at tc = 1e-4: the default scenes 0.6-1.8 %, the
+#: Fig. 1 channel (N = 6480) 4.5 %, all with profiles within 1 % of tc = 1e-5 where the
+#: accuracy study resolves them (docs/speed_accuracy.md); a wider plug channel (N = 4620,
+#: f = 0.6) 15 %, r = 0.3 29 %. Most such collisions are slow ones inside the plug, so the
+#: fraction overstates the dissipation lost; the check is a smaller tc.
+TC_WARN_FRACTION = 0.10
 
 
 def load_scene(source) -> dict:
@@ -449,7 +456,14 @@ def _summary(h5, sim, scene, geo, base_stats) -> dict:
     st = sim.stats()
     total_pairs = base_stats["pair_collisions"] + st["pair_collisions"]
     total_events = base_stats["events"] + st["events"]
+    tc_frac = float((base_stats["tc_elastic"] + st["tc_elastic"]) / max(total_pairs, 1))
+    warnings = []
+    if tc_frac > TC_WARN_FRACTION:
+        warnings.append(f"{100 * tc_frac:.3g} % of the collisions were made elastic by the TC "
+                        f"guard (tc = {scene['tc']:g}): the flow may dissipate less than r = "
+                        f"{scene['r']:g} says; check with a smaller tc (docs/speed_accuracy.md)")
     return {
+        "warnings": warnings,
         "pressure": float(np.mean(obs["pressure/value"][()][half])),
         "temperature": float(np.mean(obs["temperature/value"][()][half])),
         "number_density": scene["N"] / sim.area,
@@ -457,8 +471,7 @@ def _summary(h5, sim, scene, geo, base_stats) -> dict:
         "collisions_per_second": float(total_pairs / max(sim.cpu_time, 1e-12)),
         "events_per_second": float(total_events / max(sim.cpu_time, 1e-12)),
         "tc": scene["tc"],
-        "tc_elastic_fraction": float((base_stats["tc_elastic"] + st["tc_elastic"])
-                                     / max(total_pairs, 1)),
+        "tc_elastic_fraction": tc_frac,
         "min_gap": float(sim.min_gap()),
         "t_end": scene["t_end"],
         "cpu_seconds": float(sim.cpu_time),

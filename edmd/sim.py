@@ -33,6 +33,8 @@ from plugflow.scene import filled_width
 
 from ._core import BIN_FIELDS, ERRORS, WALLS, Stats, lib
 
+ERR_STUCK = -7  # EDMD_ERR_STUCK of edmd.h: time stopped advancing
+
 #: Default time between choices of the cells' moving frame in channels (Simulation). A choice
 #: is a rebuild of every event, O(N): at N = 6480 it costs as much as ~3000 collisions, about
 #: 0.05 % of the 5e6 collisions the seed's Fig. 1 channel makes in this interval.
@@ -129,6 +131,12 @@ class Simulation:
         rc = lib.edmd_run(self._h, float(t_end), int(max_events))
         self._cpu_time += _time.process_time() - t0
         if rc < 0:
+            if rc == ERR_STUCK and self.tc == 0 and self.restitution < 1:
+                # without the TC model inelastic hard disks collapse: infinitely many
+                # collisions in a finite time (MODEL.md, the TC model); not an engine fault
+                raise EDMDError(f"the run stopped at t = {self.time:.6g}: inelastic collapse "
+                                f"(tc = 0 with r = {self.restitution:g}: a few disks collide "
+                                "ever faster and time stops); set tc > 0, e.g. 1e-4")
             raise EDMDError(f"the run stopped at t = {self.time:.6g}: {ERRORS.get(rc, rc)}")
         self._t_report = t_end if rc == 0 and math.isfinite(t_end) else self.time
         return int(self.stats()["events"] - before)

@@ -251,3 +251,25 @@ def test_a_full_disk_is_one_clean_error_and_the_rerun_finishes(tmp_path, limit_k
     pa, va, ta = full_disk_reference
     pb, vb, tb = frames(tmp_path / "run.h5")
     assert np.array_equal(ta, tb) and np.array_equal(pa, pb) and np.array_equal(va, vb)
+
+
+def test_inelastic_collapse_and_the_tc_guard_are_named(tmp_path, cli):
+    # without the TC model (tc = 0) strongly inelastic disks collapse: the error says so and
+    # how to avoid it (it used to call it an internal error); with the guard at work on most
+    # collisions the run finishes and warns (JSON "warnings" and stderr)
+    import json
+
+    import yaml
+
+    scene = {"N": 300, "f": 0.5, "L_over_H": 1.25, "r": 0.3, "gravity": 1.0, "walls": "rough",
+             "t_end": 20.0, "sample_interval": 2.0, "seed": 1, "tc": 0.0}
+    (tmp_path / "s.yaml").write_text(yaml.safe_dump(scene))
+    p = cli("edmd", "run", tmp_path / "s.yaml", "--out", tmp_path / "a.h5", "--quiet")
+    assert p.returncode == 2 and "inelastic collapse" in p.stderr and "tc > 0" in p.stderr
+    assert "internal error" not in p.stderr
+    (tmp_path / "s.yaml").write_text(yaml.safe_dump(dict(scene, tc=1e-4)))
+    q = cli("edmd", "run", tmp_path / "s.yaml", "--out", tmp_path / "b.h5", "--quiet", "--json")
+    assert q.returncode == 0, q.stderr
+    d = json.loads(q.stdout)
+    assert d["tc_elastic_fraction"] > 0.10 and len(d["warnings"]) == 1
+    assert "TC guard" in q.stderr
