@@ -28,6 +28,9 @@ rule lammps_run:
         nodump="--no-dump" if LMP_INSITU else "",
         profile=lambda w, input: f"--profile {input.hydro}" if LMP["start"] == "hydro" else "",
     threads: LMP["ranks"] * LMP["threads"]
+    # the longest job of a sweep (minutes, against seconds for most others): started first,
+    # so that the other jobs fill the remaining cores beside it rather than before it
+    priority: 10
     resources:
         **LMP_RESOURCES,
     log:
