@@ -60,7 +60,7 @@ def summary_table(paths, out, fitted=None) -> list:
             # what the pipeline picked: post-hoc coarse-graining of a trajectory, or the
             # engine's in-situ slab averages (lammps.output: profiles)
             "in-situ slabs" if md.get("source") == "in-situ" else "trajectory",
-            "; ".join([d.get("note", "")] * bool(d.get("note")) + md.get("warnings", [])),
+            "; ".join(x for x in (d.get("note", ""), *md.get("warnings", [])) if x),
         ])
     head = "".join(f"<th>{html.escape(c)}</th>" for c in COLUMNS)
     body = "".join("<tr>" + "".join(f"<td>{html.escape(_fmt(v))}</td>" for v in r) + "</tr>"

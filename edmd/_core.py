@@ -102,7 +102,9 @@ check_abi()
 #: wall model codes, asked from the core by name (the names are plugflow.scene's)
 WALLS = {name: _lib.edmd_wall_model(name.encode()) for name in ("rough", "bounce-back",
                                                                "periodic")}
+#: EDMD_ERR_STUCK of edmd.h, the last error code: time stopped advancing
+ERR_STUCK = -7
 #: error messages of the core's codes
-ERRORS = {code: _lib.edmd_error_message(code).decode() for code in range(-7, 0)}
+ERRORS = {code: _lib.edmd_error_message(code).decode() for code in range(ERR_STUCK, 0)}
 
 lib = _lib

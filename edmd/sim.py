@@ -31,9 +31,7 @@ from plugflow.placement import (  # noqa: F401 (re-exported: the engine's placem
 )
 from plugflow.scene import filled_width
 
-from ._core import BIN_FIELDS, ERRORS, WALLS, Stats, lib
-
-ERR_STUCK = -7  # EDMD_ERR_STUCK of edmd.h: time stopped advancing
+from ._core import BIN_FIELDS, ERR_STUCK, ERRORS, WALLS, Stats, lib
 
 #: Default time between choices of the cells' moving frame in channels (Simulation). A choice
 #: is a rebuild of every event, O(N): at N = 6480 it costs as much as ~3000 collisions, about

@@ -251,18 +251,27 @@ def load(path: str | Path, base: str | Path | None = None) -> dict:
         raise ConfigError(f"{path}{over}: {exc}") from None
 
 
+def _scene_key(r, f, N, L_over_H, walls) -> dict:
+    """A scene's numbers in the one form every list of scenes compares them in."""
+    return {"r": float(r), "f": float(f), "N": int(N), "L_over_H": float(L_over_H),
+            "walls": str(walls)}
+
+
+def _listed(config: dict, s: dict) -> dict:
+    return _scene_key(s["r"], s["f"], s["N"], s["L_over_H"],
+                      s.get("walls", config.get("walls", "rough")))
+
+
 def _grid(config: dict):
     """Grid product, then the explicit ``scenes`` list; duplicates removed, order kept. Grid
     scenes have the top-level ``walls``; a listed scene its own ``walls`` if it names one."""
     walls = config.get("walls", "rough")
     g = config.get("grid")
-    combos = [(*c, walls) for c in itertools.product(g["r"], g["f"], g["N"], g["L_over_H"])
-              ] if g else []
-    combos += [(s["r"], s["f"], s["N"], s["L_over_H"], s.get("walls", walls))
-               for s in config.get("scenes", [])]
+    combos = [_scene_key(*c, walls) for c in itertools.product(g["r"], g["f"], g["N"],
+                                                               g["L_over_H"])] if g else []
+    combos += [_listed(config, s) for s in config.get("scenes", [])]
     seen = set()
-    for r, f, N, lh, w in combos:
-        sc = {"r": float(r), "f": float(f), "N": int(N), "L_over_H": float(lh), "walls": str(w)}
+    for sc in combos:
         key = tuple(sc.values())
         if key not in seen:
             seen.add(key)
@@ -275,12 +284,8 @@ def lammps_runs(config: dict) -> list[bool]:
     says ``engines: {lammps: false}``."""
     if not (config.get("engines") or {}).get("lammps", True):
         return [False for _ in _grid(config)]
-    off = set()
-    walls = config.get("walls", "rough")
-    for s in config.get("scenes") or []:
-        if (s.get("engines") or {}).get("lammps", True) is False:
-            off.add((float(s["r"]), float(s["f"]), int(s["N"]), float(s["L_over_H"]),
-                     str(s.get("walls", walls))))
+    off = {tuple(_listed(config, s).values()) for s in config.get("scenes") or []
+           if (s.get("engines") or {}).get("lammps", True) is False}
     return [sc["walls"] != "bounce-back" and tuple(sc.values()) not in off
             for sc in _grid(config)]
 

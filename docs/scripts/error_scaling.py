@@ -23,6 +23,7 @@ import math
 import numpy as np
 
 from analysis.trajectory import open_trajectory
+from plugflow.steady import mean_error
 
 
 def series(path):
@@ -38,16 +39,10 @@ def series(path):
 
 
 def error_time(x: np.ndarray, dt: float) -> dict:
-    m, sd = float(np.mean(x)), float(np.std(x, ddof=1))
-    d = x - m
-    rho_sum = 0.0
-    for k in range(1, len(x) // 2):
-        rho = float(np.mean(d[:-k] * d[k:]) / np.mean(d * d))
-        if rho <= 0:
-            break
-        rho_sum += rho
-    tau = dt * (0.5 + rho_sum)
-    return {"mean": m, "sd": sd, "tau": tau, "K": 2 * tau * (sd / m) ** 2}
+    """mean, sd and tau of the series (plugflow.steady.mean_error), and K = 2 tau (sd/mean)^2."""
+    e = mean_error(x, dt)
+    return {"mean": e["mean"], "sd": e["sd"], "tau": e["tau"],
+            "K": 2 * e["tau"] * (e["sd"] / e["mean"]) ** 2}
 
 
 def check(x: np.ndarray, dt: float, K: float, m: float) -> list:
