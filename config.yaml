@@ -33,7 +33,9 @@ hydro:
   branch_f: [0.5]         # densities of the bifurcation diagrams w(R)
 
 edmd:
-  t_end: 600.0            # simulated time, units sqrt(d/g); steady flow after ~150 here
+  t_end: 600.0            # simulated time, units sqrt(d/g); steady flow after ~150 here.
+                          # Predicted errors on the default scenes (plugflow plan): Q 0.3-0.7 %,
+                          # n, u profiles 0.5-1.1 %, T profile 1.7-3.8 %; 7-15 CPU s each
   sample_interval: 10.0   # time between trajectory frames
   checkpoint_interval: 60.0
   tc: 1.0e-4              # TC-model time of the inelastic-collapse guard
@@ -49,7 +51,10 @@ lammps:
   overlap: 0.02           # peak overlap / d at v_ref: the hardness knob (sets k_n)
   v_ref: 40.0             # reference normal speed, sqrt(g d); 10 is too soft here (README)
   dt_factor: 50           # dt = t_c / dt_factor
-  t_end: 200.0            # simulated time (the stiff run is steady after ~90)
+  t_end: 200.0            # simulated time (the stiff run is steady after ~90). Shorter than
+                          # the error model's transient envelope (317 on the plug scene), so
+                          # the plan predicts no error for it; accuracy.target would choose 680
+                          # for 5 % (13 CPU min against 4: docs/errors.md)
   dump_interval: 10.0
   walls: rough            # rough (frozen wall disks, as in the EDMD) | flat (wall/gran)
   seed: 1
@@ -81,8 +86,15 @@ resources:
   lammps_run: {runtime: 240, mem_mb: 2000}
   profiles: {runtime: 60, mem_mb: 4000}
 
-# `snakemake accuracy --cores 2`: error against cost of each knob (about 8 minutes)
 accuracy:
+  # target: a relative statistical error (e.g. 0.01) every run must reach. Each scene's EDMD and
+  # LAMMPS run lengths and frame intervals are then chosen by the error model before the runs
+  # (docs/errors.md; `plugflow plan` shows them), and the report sets the errors predicted
+  # beside those reached. null: the edmd and lammps settings below are used as they stand
+  # (their predicted errors: `plugflow plan config.yaml`).
+  target: null
+  fixed: []               # with a target, keep these as configured, e.g. [lammps.t_end]
+  # `snakemake accuracy --cores 2`: error against cost of each knob (about 8 minutes)
   scene: {r: 0.9, f: 0.6, N: 400, L_over_H: 1.25}
   reference_t_end: 1000.0   # long EDMD reference of true hard disks
   reference_tc: 1.0e-5

@@ -159,6 +159,11 @@ def cmd_compare(args) -> int:
     if args.insitu:
         meta = json.loads(Path(args.insitu).with_name("trajectory.dump.meta.json").read_text())
         info["insitu"] = insitu_crosscheck(p, args.insitu, meta["derived"]["dt"])
+    from .errors import achieved
+
+    # the relative errors reached, in the error model's measures (docs/errors.md)
+    info["errors_reached"] = achieved(p, filled_width(scene["H"], scene["walls"]),
+                                      info.get("series"))
     out = {"engine": info["engine"], "md": info, "scene": scene}
     # the EDMD's wall normal stress (its wall impulses), for P and the wall's friction law
     P_md = (float(run["pressure"]) if args.run_summary and info["engine"] == "edmd"
@@ -187,7 +192,7 @@ def cmd_compare(args) -> int:
 def cmd_summary(args) -> int:
     from .summary import summary_table
 
-    rows = summary_table(args.compare, args.out, args.fitted)
+    rows = summary_table(args.compare, args.out, args.fitted, args.settings)
     print(f"summary of {len(rows)} run(s) written to {args.out}")
     if args.markdown:
         from plugflow.io import atomic_path
@@ -303,6 +308,19 @@ def cmd_order(args) -> int:
     return 0
 
 
+def _plan_errors(row: dict) -> str:
+    """', t_end 600 (chosen), errors Q 0.5 %, ...' of one engine's plan row."""
+    st = row.get("settings") or {}
+    err = row.get("error") or {}
+    if not st:
+        return ""
+    chosen = " (chosen)" if st.get("chosen") else ""
+    if all(v is None for v in err.values()):
+        return f", t_end {st['t_end']:g}{chosen}: errors not predicted ({st.get('why')})"
+    return (f", t_end {st['t_end']:g}{chosen}, errors "
+            + ", ".join(f"{k} {v:.2%}" for k, v in err.items() if v is not None))
+
+
 def cmd_plan(args) -> int:
     """Predicted CPU time and memory of a sweep, before any job runs (analysis/plan.py)."""
     from plugflow.config import REPO, load
@@ -320,6 +338,7 @@ def cmd_plan(args) -> int:
         for r in data["scenes"]:
             sc = r["scene"]
             parts = [f"{e} {r[e]['cpu_seconds'] / 60:.3g} CPU min, {r[e]['memory_mb']:.0f} MB"
+                     + _plan_errors(r[e])
                      for e in ("edmd", "lammps") if e in r and r[e]["cpu_seconds"] is not None]
             print(f"r = {sc['r']:g}, f = {sc['f']:g}, N = {sc['N']}, L/H = {sc['L_over_H']:g}, "
                   f"{sc['walls']} walls: "
@@ -329,6 +348,31 @@ def cmd_plan(args) -> int:
         print(f"plugflow plan: the sweep needs about {data['total_cpu_hours']:.3g} CPU hours, "
               f"more than --max-cpu-hours {args.max_cpu_hours:g}", file=sys.stderr)
         return 2
+    return 0
+
+
+def cmd_settings(args) -> int:
+    """One engine's run length and frame interval on one scene, and their predicted errors
+    (analysis.plan.run_settings); with --target, the cheapest the error model says meet it."""
+    from plugflow.scene import Scene
+
+    from .plan import run_settings
+
+    scene = Scene.from_dict(read_json(args.scene))
+    t_key, f_key = ("t_end", "sample_interval") if args.engine == "edmd" else ("t_end",
+                                                                               "dump_interval")
+    fixed = [f"{args.engine}.{k}" for k, on in ((t_key, args.fixed_t_end),
+                                                (f_key, args.fixed_frames)) if on]
+    config = {"closure": args.closure, "hydro": {"boundary": args.boundary},
+              args.engine: {t_key: args.t_end, f_key: args.frame_interval},
+              "accuracy": {"target": args.target, "fixed": fixed}}
+    out = run_settings(config, scene, args.engine)
+    out = {"engine": args.engine, "scene": {k: getattr(scene, k) for k in
+                                            ("r", "f", "N", "L_over_H", "walls")},
+           "model": "analysis/errors.py (docs/errors.md)", **out}
+    write_json(args.out, out)
+    print(f"plugflow settings: {args.engine} t_end {out['t_end']:g}, frames every "
+          f"{out['frame_interval']:g}: {out['why']}")
     return 0
 
 
@@ -579,6 +623,26 @@ def register_cli(sub) -> None:
     pl.add_argument("--json", action="store_true")
     pl.set_defaults(func=cmd_plan)
 
+    st = sub.add_parser("settings", help="an engine's run length and frame interval for a "
+                                         "scene, and their predicted errors (docs/errors.md)")
+    st.add_argument("scene", help="scene.json")
+    st.add_argument("--engine", choices=("edmd", "lammps"), required=True)
+    st.add_argument("--t-end", dest="t_end", type=float, required=True,
+                    help="the configured run length")
+    st.add_argument("--frame-interval", dest="frame_interval", type=float, required=True,
+                    help="the configured time between frames (edmd.sample_interval, "
+                         "lammps.dump_interval)")
+    st.add_argument("--target", type=float, help="relative error to meet (accuracy.target); "
+                                                 "absent: predict the configured run's errors")
+    st.add_argument("--fixed-t-end", dest="fixed_t_end", action="store_true",
+                    help="keep --t-end even with --target")
+    st.add_argument("--fixed-frames", dest="fixed_frames", action="store_true",
+                    help="keep --frame-interval even with --target")
+    st.add_argument("--closure", default="enskog")
+    st.add_argument("--boundary", default="auto")
+    st.add_argument("--out", required=True, help="settings JSON")
+    st.set_defaults(func=cmd_settings)
+
     s = sub.add_parser("summary", help="table of every compared run (HTML)")
     s.add_argument("compare", nargs="+", help="comparison JSON files")
     s.add_argument("--out", required=True)
@@ -586,4 +650,7 @@ def register_cli(sub) -> None:
                                       "condition, one table per run (Markdown)")
     s.add_argument("--fitted", help="fitted.json of plugflow closure-fit --profiles: add the "
                                     "fitted closure's rows (in sample) to its runs' tables")
+    s.add_argument("--settings", nargs="*", help="settings.json of plugflow settings (beside "
+                                                 "each compare.json): predicted errors against "
+                                                 "reached")
     s.set_defaults(func=cmd_summary)

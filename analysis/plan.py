@@ -21,8 +21,9 @@ particle-steps per CPU second (the default sweep's two runs: 4.0e7 and 2.8e7, on
 Memory: a base plus a cost per disk, from the runs' peak resident sizes.
 
 The predictions are checked against measured runs in docs/plan.md (ratio predicted/measured).
-Not modelled: the statistical error a run will reach (no error model yet), the hydro, profile
-and comparison jobs (seconds each), queue waits on a cluster.
+Errors: the statistical error each run will reach, from the same hydro state
+(analysis/errors.py); with ``accuracy.target`` set, the run lengths it needs (:func:`run_settings`).
+Not modelled: the hydro, profile and comparison jobs (seconds each), queue waits on a cluster.
 """
 
 from __future__ import annotations
@@ -80,8 +81,9 @@ def collision_rate(hyd: dict, L: float) -> float:
 PLAN_TOL = 1e-3
 
 
-def _state(scene, closure: str, boundary: str, tol: float = PLAN_TOL):
-    """The compared hydro state of a scene, in MD units (None if none converged)."""
+def hydro_state(scene, closure: str, boundary: str, tol: float = PLAN_TOL):
+    """The compared hydro state of a scene in MD units (d, sqrt(g d), g d): y, n, u, T
+    (None if none converged)."""
     from hydro.branch import solve
     from hydro.io import compared_state
     from hydro.walls import for_scene
@@ -93,45 +95,98 @@ def _state(scene, closure: str, boundary: str, tol: float = PLAN_TOL):
     if s is None:
         return None
     Hh = hp["H"]
-    return {"y": s.y * Hh, "n": s.n * N_MAX, "T": s.T(hp["eps"]) * Hh}
+    return {"y": s.y * Hh, "n": s.n * N_MAX, "u": s.u(hp["eps"]) * math.sqrt(Hh),
+            "T": s.T(hp["eps"]) * Hh}
+
+
+def run_settings(config: dict, scene, engine: str, state=None) -> dict:
+    """Run length and frame interval of one engine on one scene, and their predicted errors
+    (analysis/errors.py): the configured ones, or with ``accuracy.target`` set the cheapest the
+    error model says meet it (keys of ``accuracy.fixed`` keep their configured values).
+
+    Returns {"t_end", "frame_interval", "errors" {X: relative error or None}, "window",
+    "transient", "target", "chosen" (the keys the model set), "why"}; errors are None where no
+    hydro state converged to predict them from.
+    """
+    from .errors import QUANTITIES, choose, error_times
+
+    sec = config.get(engine, {})
+    t_key, f_key = ("t_end", "sample_interval") if engine == "edmd" else ("t_end",
+                                                                          "dump_interval")
+    defaults = {"edmd": (600.0, 10.0), "lammps": (200.0, 10.0)}[engine]
+    t_end = float(sec.get(t_key, defaults[0]))
+    frames = float(sec.get(f_key, defaults[1]))
+    acc = config.get("accuracy", {}) or {}
+    target = acc.get("target")
+    fixed = set(acc.get("fixed") or [])
+    if state is None:
+        state = hydro_state(scene, config.get("closure", "enskog"),
+                            config.get("hydro", {}).get("boundary", "auto"))
+    out = {"t_end": t_end, "frame_interval": frames, "target": target, "chosen": [],
+           "errors": {X: None for X in QUANTITIES}, "window": None, "transient": None}
+    if state is None:
+        out["why"] = "no hydro state converged to predict the errors from"
+        return out
+    times = error_times(state, scene.N, scene.L, scene.H)
+    keep_t = target is None or f"{engine}.{t_key}" in fixed
+    keep_f = target is None or f"{engine}.{f_key}" in fixed
+    ch = choose(times, target if target is not None else 1.0, frames,
+                t_end=t_end if keep_t else None, fixed_frames=keep_f)
+    out.update({"t_end": ch["t_end"], "frame_interval": ch["frame_interval"],
+                "errors": ch["errors"], "window": ch["window"], "transient": ch["transient"],
+                "chosen": [k for k, keep in ((f"{engine}.{t_key}", keep_t),
+                                             (f"{engine}.{f_key}", keep_f)) if not keep]})
+    if ch["window"] <= 0:
+        out["why"] = (f"{engine}.{t_key} = {t_end:g} leaves no steady window after the "
+                      f"predicted transient ({ch['transient']:.0f}, an upper envelope)")
+    elif target is None:
+        out["why"] = "configured settings (no accuracy.target)"
+    else:
+        worst = max(ch["errors"], key=ch["errors"].get)
+        out["why"] = (f"window {ch['window']:.0f} after a transient of {ch['transient']:.0f} "
+                      f"(limited by {ch['limited_by']}); largest predicted error "
+                      f"{ch['errors'][worst]:.2%} ({worst})")
+    return out
 
 
 def plan(config: dict, cores: int = 2) -> dict:
-    """Per scene and engine: predicted CPU seconds and peak memory; totals (the keys of
-    ``plugflow plan --json``)."""
+    """Per scene and engine: predicted CPU seconds, peak memory and relative errors
+    (analysis/errors.py); totals (the keys of ``plugflow plan --json``)."""
     from lammps_inputs.generate import LammpsSettings, derived, wall_disks
     from plugflow.config import lammps_runs, scenes
 
     engines = config.get("engines", {})
-    edmd = config.get("edmd", {})
     lmp = config.get("lammps", {})
     hyd_cfg = config.get("hydro", {})
     rows = []
     for sc, with_lammps in zip(scenes(config), lammps_runs(config), strict=True):
         row = {"scene": {"r": sc.r, "f": sc.f, "N": sc.N, "L_over_H": sc.L_over_H,
                          "walls": sc.walls}}
+        st = hydro_state(sc, config.get("closure", "enskog"), hyd_cfg.get("boundary", "auto"))
         if engines.get("edmd", True):
-            st = _state(sc, config.get("closure", "enskog"), hyd_cfg.get("boundary", "auto"))
-            t_end = float(edmd.get("t_end", 600.0))
+            rs = run_settings(config, sc, "edmd", state=st)
             if st is None:
                 row["edmd"] = {"cpu_seconds": None, "memory_mb": None,
                                "note": "no hydro state to predict the collisions from"}
             else:
-                coll = collision_rate(st, sc.L) * t_end
+                coll = collision_rate(st, sc.L) * rs["t_end"]
                 row["edmd"] = {"cpu_seconds": coll / edmd_rate(sc.N) + 1.0,
                                "collisions": coll,
                                "memory_mb": EDMD_MEMORY[0] + EDMD_MEMORY[1] * sc.N / 1e6}
+            row["edmd"].update({"error": rs["errors"], "settings": rs})
         if with_lammps:  # not between bounce-back walls, nor where a scene switches it off
-            s = LammpsSettings(**{k: lmp[k] for k in ("overlap", "v_ref", "dt_factor", "t_end",
-                                                      "dump_interval", "walls", "seed")
-                                  if k in lmp})
+            rs = run_settings(config, sc, "lammps", state=st)
+            s = LammpsSettings(**({k: lmp[k] for k in ("overlap", "v_ref", "dt_factor",
+                                                       "walls", "seed") if k in lmp}
+                                  | {"t_end": rs["t_end"], "dump_interval": rs["frame_interval"]}))
             d = derived(sc, s)
             atoms = sc.N + (len(wall_disks(sc.L, sc.H)) if s.walls == "rough" else 0)
             ranks = int(lmp.get("ranks", 1))
             row["lammps"] = {"cpu_seconds": d["steps"] * atoms / LAMMPS_RATE,
                              "steps": d["steps"], "atoms": atoms,
                              "memory_mb": ranks * (LAMMPS_MEMORY[0]
-                                                   + LAMMPS_MEMORY[1] * atoms / 1e6)}
+                                                   + LAMMPS_MEMORY[1] * atoms / 1e6),
+                             "error": rs["errors"], "settings": rs}
         rows.append(row)
     jobs = [r[e]["cpu_seconds"] for r in rows for e in ("edmd", "lammps")
             if e in r and r[e]["cpu_seconds"] is not None]
@@ -148,5 +203,10 @@ def plan_line(data: dict) -> str:
                   if e in r and r[e]["cpu_seconds"] is not None) for e in ("edmd", "lammps")}
     parts = ", ".join(f"{e} {v / 60:.3g}" for e, v in per.items()
                       if any(e in r for r in data["scenes"]))
+    errs = [(v, X) for r in data["scenes"] for e in ("edmd", "lammps") if e in r
+            for X, v in (r[e].get("error") or {}).items() if v is not None]
+    worst = (f"; largest predicted statistical error {max(errs)[0]:.2%} ({max(errs)[1]})"
+             if errs else "")
     return (f"{len(data['scenes'])} scene(s), about {data['total_cpu_hours']:.3g} CPU hours "
-            f"({parts} CPU min), {data['wall_hours']:.3g} hours on {data['cores']} cores")
+            f"({parts} CPU min), {data['wall_hours']:.3g} hours on {data['cores']} cores"
+            + worst)

@@ -42,7 +42,49 @@ def _fitted_rows(fitted) -> dict:
             for c in d.get("comparisons", [])}
 
 
-def summary_table(paths, out, fitted=None) -> list:
+def errors_table(paths, settings) -> str:
+    """HTML: per run, the errors the error model predicted before it (``plugflow settings``
+    files, beside each compare.json) and those the run reached (compare.json's
+    ``md.errors_reached``); empty without settings files."""
+    from pathlib import Path
+
+    from .errors import QUANTITIES
+
+    by_dir = {Path(s).resolve().parent: read_json(s, "run settings",
+                                                  needs=("engine", "t_end", "errors"))
+              for s in settings or []}
+    rows = []
+    for p in paths:
+        st = by_dir.get(Path(p).resolve().parent)
+        if st is None:
+            continue
+        d = read_json(p, "comparison", needs=("scene", "md", "engine"))
+        sc, got = d["scene"], d["md"].get("errors_reached") or {}
+        cells = [d["engine"], f"r = {sc['r']:g}, f = {sc['f']:g}, N = {sc['N']}, "
+                 f"L/H = {sc['L_over_H']:g}, {sc['walls']}",
+                 "-" if st.get("target") is None else f"{st['target']:.3g}",
+                 f"{st['t_end']:g} / {st['frame_interval']:g}"]
+        for X in QUANTITIES:
+            a, b = st["errors"].get(X), got.get(X)
+            mark = " (over)" if a is not None and b is not None and b > a else ""
+            cells.append(f"{_fmt(a, 2)} / {_fmt(b, 2)}{mark}")
+        cells.append(st.get("why", ""))
+        rows.append(cells)
+    if not rows:
+        return ""
+    head = ["engine", "scene", "target", "t_end / frames"] + [
+        f"{X} predicted / reached" for X in QUANTITIES] + ["chosen because"]
+    return ("<h2>Errors: predicted before the run against reached</h2><p>Relative errors "
+            "(docs/errors.md): Q and u0 from their per-frame series, the n, u, T profiles as "
+            "the rms of the slabs' block errors over the profile's maximum. The prediction "
+            "is an upper envelope (one run in ten may exceed it); it is statistical only "
+            "(no systematic error of an engine's settings).</p><table><tr>"
+            + "".join(f"<th>{html.escape(h)}</th>" for h in head) + "</tr>"
+            + "".join("<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in r) + "</tr>"
+                      for r in rows) + "</table>")
+
+
+def summary_table(paths, out, fitted=None, settings=None) -> list:
     rows = []
     for p in paths:
         d = read_json(p, "comparison", needs=("scene", "md", "engine"))
@@ -72,6 +114,7 @@ def summary_table(paths, out, fitted=None) -> list:
                   "(half the spread over the hydro's wall positions); the other rows are "
                   "solved at the primary width; the fitted closure's rows are in sample (it "
                   "was fitted to these runs).</p>" + detail)
+    detail = errors_table(paths, settings) + detail
     doc = (f"<html><head><meta charset='utf-8'><style>table{{border-collapse:collapse;"
            f"font:12px sans-serif}}td,th{{border:1px solid #999;padding:3px 6px}}</style>"
            f"</head><body><table><tr>{head}</tr>{body}</table>{detail}</body></html>\n")

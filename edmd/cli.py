@@ -41,6 +41,12 @@ def cmd_make_scene(args) -> int:
 
     from .run import load_scene
 
+    if args.run_settings:  # the run length and frames plugflow settings chose
+        from plugflow.io import read_run_settings
+
+        args.t_end, args.sample_interval = read_run_settings(args.run_settings, "edmd")
+        if args.checkpoint_interval is not None:
+            args.checkpoint_interval = min(args.checkpoint_interval, args.t_end)
     scene = {"N": args.N, "f": args.f, "L_over_H": args.L_over_H, "r": args.r,
              "gravity": args.gravity, "walls": args.walls, "t_end": args.t_end,
              "sample_interval": args.sample_interval, "seed": args.seed, "tc": args.tc,
@@ -109,6 +115,9 @@ def register_cli(sub) -> None:
     m.add_argument("--walls", default="rough")
     m.add_argument("--checkpoint-interval", type=float, default=None)
     m.add_argument("--start", default="random")
+    m.add_argument("--run-settings", dest="run_settings",
+                   help="JSON of plugflow settings: its t_end and frame_interval replace "
+                        "--t-end and --sample-interval")
     m.add_argument("--out", required=True)
     m.set_defaults(func=cmd_make_scene)
     b = es.add_parser("bench", help="collisions per second of the channel scene")

@@ -25,6 +25,10 @@ def _settings(args):
             kw = yaml.safe_load(fh) or {}
     if getattr(args, "no_dump", False):
         kw["dump"] = False
+    if getattr(args, "run_settings", None):  # the run length and frames plugflow settings chose
+        from plugflow.io import read_run_settings
+
+        args.t_end, args.dump_interval = read_run_settings(args.run_settings, "lammps")
     for k in ("overlap", "v_ref", "dt_factor", "t_end", "dump_interval", "walls", "seed",
               "wall_restitution"):
         v = getattr(args, k, None)
@@ -139,6 +143,9 @@ def register_cli(sub) -> None:
         p.add_argument("--wall-restitution", dest="wall_restitution", type=A.restitution)
         p.add_argument("--seed", type=int)
         p.add_argument("--profile", help="hydro.h5 of the scene: start near its steady state")
+        p.add_argument("--run-settings", dest="run_settings",
+                       help="JSON of plugflow settings: its t_end and frame_interval replace "
+                            "--t-end and --dump-interval")
 
     i = ls.add_parser("input", help="write a LAMMPS input for a scene")
     settings_args(i)

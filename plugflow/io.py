@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import errno
 import json
+import math
 import os
 import re
 import tempfile
@@ -82,6 +83,24 @@ def read_json(path, kind: str = "JSON", needs=()) -> dict:
     if not isinstance(data, dict):
         raise InputError(f"{path} is not a {kind} file (not a JSON object)")
     return require_keys(data, path, kind, needs)
+
+
+def read_run_settings(path, engine: str) -> tuple[float, float]:
+    """(t_end, frame_interval) of a ``plugflow settings`` JSON for ``engine``; one-sentence
+    errors naming the file (another engine's file, a value not a positive finite number)."""
+    data = read_json(path, "run settings", needs=("engine", "t_end", "frame_interval"))
+    if data["engine"] != engine:
+        raise InputError(f"{path} holds the run settings of {data['engine']!r}, not {engine!r}")
+    out = []
+    for k in ("t_end", "frame_interval"):
+        v = data[k]
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) \
+                or v <= 0:
+            raise InputError(f"{path}: {k} = {v!r} is not a positive finite number")
+        out.append(float(v))
+    if out[1] > out[0]:
+        raise InputError(f"{path}: frame_interval {out[1]:g} exceeds t_end {out[0]:g}")
+    return out[0], out[1]
 
 
 def require_keys(data: dict, path, kind: str, needs) -> dict:

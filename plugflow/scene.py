@@ -155,6 +155,12 @@ class Scene:
             "eps": knudsen_parameter(Hh),
         }
 
+    @classmethod
+    def from_dict(cls, d: dict) -> Scene:
+        """The scene of a ``plugflow scene`` JSON (or any mapping with its five parameters)."""
+        return cls(r=d["r"], f=d["f"], N=d["N"], L_over_H=d["L_over_H"],
+                   walls=d.get("walls", "rough"))
+
     def as_dict(self) -> dict:
         """All parameters and derived numbers, JSON-ready."""
         out = asdict(self)

@@ -147,3 +147,26 @@ def test_fitted_closure_rows(compared, cli, tmp_path):
     assert cli("summary", d / "cmp.json", "--out", tmp_path / "s.html", "--markdown",
                tmp_path / "s.md", "--fitted", fit).returncode == 0
     assert "fitted" not in (tmp_path / "s.md").read_text()
+
+
+def test_reached_errors_and_the_predicted_ones_in_the_summary(compared, cli, tmp_path):
+    # compare.json carries the errors the run reached in the error model's measures; with a
+    # settings.json beside it (accuracy.target) the summary sets them beside the prediction
+    d, out = compared
+    got = out["md"]["errors_reached"]
+    assert set(got) == {"Q", "u0", "n", "u", "T"}
+    c = out["comparison"]
+    assert got["Q"] == pytest.approx(c["flow_rate_md_err"] / c["flow_rate_md"], rel=0.02)
+    assert all(0 < v < 0.2 for v in got.values())
+    p = cli("settings", d / "scene.json", "--engine", "edmd", "--t-end", 300,
+            "--frame-interval", 2, "--target", 0.05, "--out", d / "settings.json")
+    assert p.returncode == 0, p.stderr
+    q = cli("summary", d / "cmp.json", "--out", tmp_path / "s.html",
+            "--settings", d / "settings.json")
+    assert q.returncode == 0, q.stderr
+    html = (tmp_path / "s.html").read_text()
+    assert "predicted before the run against reached" in html
+    assert "Q predicted / reached" in html
+    # without settings files, no such table
+    assert cli("summary", d / "cmp.json", "--out", tmp_path / "t.html").returncode == 0
+    assert "predicted before the run" not in (tmp_path / "t.html").read_text()

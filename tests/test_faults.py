@@ -52,6 +52,8 @@ BAD_CONFIG = [
     ("resources.edmd_run", {"runtime": -1, "mem_mb": 2000}),
     ("resources.edmd_run", {"runtime": 20, "mem_mb": NAN}),
     ("accuracy.reference_t_end", -1.0), ("accuracy.edmd_tc", [NAN]), ("accuracy.bins", [0]),
+    ("accuracy.target", 1.5), ("accuracy.target", 0.0), ("accuracy.target", NAN),
+    ("accuracy.target", "tight"), ("accuracy.fixed", ["edmd.tc"]), ("accuracy.fixed", "all"),
     ("bogus", 1),
 ]
 
@@ -101,6 +103,8 @@ def good(tmp_path_factory):
     ok(run_cli("compare", d / "profiles.h5", "--hydro", d / "hydro.h5", "--scene",
                d / "scene.json", "--out", d / "compare.json"))
     ok(run_cli("closures", d / "trajectory.h5", "--out", d / "closures.json", "--t-start", 0.0))
+    ok(run_cli("settings", d / "scene.json", "--engine", "edmd", "--t-end", 300,
+               "--frame-interval", 5, "--target", 0.05, "--out", d / "settings.json"))
     (d / "config.yaml").write_text((REPO / "config.yaml").read_text())
     return d
 
@@ -115,6 +119,8 @@ READERS = {
     "run.yaml": "edmd run {f} --out {d}/o.h5 --quiet",
     "closures.json": "closure-fit {f} --out {d}/o.json",
     "config.yaml": "check {f} --alone",
+    "settings.json": "edmd make-scene --r 0.9 --f 0.5 --N 200 --L-over-H 1.25 --t-end 10 "
+                     "--sample-interval 1 --seed 1 --tc 1e-4 --run-settings {f} --out {d}/o.yaml",
 }
 DAMAGE = ["missing", "empty", "truncated", "corrupt", "foreign"]
 FILE_CASES = [(k, dmg) for k in READERS for dmg in DAMAGE]
@@ -160,7 +166,7 @@ def test_damaged_file_is_one_line_error_naming_it(good, tmp_path, kind, how):
 def test_good_files_pass_the_same_commands(good, tmp_path):
     # the premise of the damage cases: with the good file each command succeeds (the run.yaml
     # and config.yaml readers aside: one would run the MD, the other checks the default sweep)
-    for kind in ("scene.json", "hydro.h5", "profiles.h5", "compare.json"):
+    for kind in ("scene.json", "hydro.h5", "profiles.h5", "compare.json", "settings.json"):
         for f in good.iterdir():
             if f.is_file():
                 shutil.copy(f, tmp_path / f.name)

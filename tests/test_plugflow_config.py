@@ -140,6 +140,24 @@ def test_snakemake_dry_run_lists_every_stage(tmp_path):
     assert "results/r~0.9/f~0.5/N~1155/LH~1.25/walls~rough/scene.json" in p.stdout
 
 
+def test_accuracy_target_puts_the_chosen_settings_before_each_run(tmp_path):
+    # accuracy.target: a settings job per scene and engine, read by the run (--run-settings)
+    # and by the summary; a fixed setting is passed as such; none of it without a target
+    cfg = dict(GOOD, accuracy={"target": 0.02, "fixed": ["lammps.t_end"]})
+    p = _snakemake(tmp_path, cfg, "-p")
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.count("rule run_settings:") == 2  # edmd and lammps on the one scene
+    assert re.search(r"settings \S+scene\.json --engine edmd .*--target 0\.02  --closure",
+                     p.stdout)  # nothing of the edmd's fixed
+    assert re.search(r"settings \S+scene\.json --engine lammps .*--target 0\.02 --fixed-t-end",
+                     p.stdout)
+    assert re.search(r"make-scene .*--run-settings \S+/edmd/settings\.json", p.stdout)
+    assert re.search(r"lammps run .*--run-settings \S+/lammps/settings\.json", p.stdout)
+    assert re.search(r"summary .*--settings \S+settings\.json", p.stdout)
+    q = _snakemake(tmp_path, GOOD, "-p")
+    assert "run_settings" not in q.stdout and "--run-settings" not in q.stdout
+
+
 def test_cli_check(cli, tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text(yaml.safe_dump(with_change(("grid", "f"), [1.5])))

@@ -35,3 +35,43 @@ rule scene:
         RESULTS + "/" + SCENE + "/logs/scene.log",
     shell:
         "{PLUGFLOW} scene {params.args} --out {output} > {log} 2>&1"
+
+
+# accuracy.target: each MD run's length and frame interval chosen per scene by the error model
+# (analysis/errors.py, docs/errors.md), with its predicted errors, before the run starts; the
+# runs read them (--run-settings) and the summary sets them beside the errors reached.
+TARGET = config["accuracy"]["target"]
+FIXED = set(config["accuracy"]["fixed"])
+_FRAME_KEY = {"edmd": "sample_interval", "lammps": "dump_interval"}
+
+
+def run_settings_file(engine):
+    """The settings.json an engine's run reads (none without accuracy.target)."""
+    if TARGET is None:
+        return lambda w: []
+    return lambda w: f"{RESULTS}/{paramspace.wildcard_pattern.format(**w)}/{engine}/settings.json"
+
+
+rule run_settings:
+    input:
+        RESULTS + "/" + SCENE + "/scene.json",
+    output:
+        RESULTS + "/" + SCENE + "/{engine}/settings.json",
+    params:
+        t_end=lambda w: config[w.engine]["t_end"],
+        frames=lambda w: config[w.engine][_FRAME_KEY[w.engine]],
+        fixed=lambda w: " ".join(
+            flag
+            for key, flag in (("t_end", "--fixed-t-end"), (_FRAME_KEY[w.engine], "--fixed-frames"))
+            if f"{w.engine}.{key}" in FIXED
+        ),
+        target=f"--target {TARGET}" if TARGET is not None else "",
+    resources:
+        **res("run_settings"),
+    log:
+        RESULTS + "/" + SCENE + "/logs/{engine}_settings.log",
+    shell:
+        "{PLUGFLOW} settings {input} --engine {wildcards.engine} --t-end {params.t_end} "
+        "--frame-interval {params.frames} {params.target} {params.fixed} "
+        "--closure {config[closure]} --boundary {config[hydro][boundary]} --out {output} "
+        "> {log} 2>&1"

@@ -41,11 +41,14 @@ def profile_args():
 
 
 rule edmd_scene:
+    input:
+        settings=run_settings_file("edmd"),
     output:
         RESULTS + "/" + SCENE + "/edmd/scene.yaml",
     params:
         args=scene_args,
         e=EDMD,
+        settings=lambda w, input: f"--run-settings {input.settings}" if input.settings else "",
     resources:
         **res("edmd_scene"),
     log:
@@ -54,7 +57,7 @@ rule edmd_scene:
         "{PLUGFLOW} edmd make-scene {params.args} --t-end {params.e[t_end]} "
         "--sample-interval {params.e[sample_interval]} --seed {params.e[seed]} "
         "--tc {params.e[tc]} --checkpoint-interval {params.e[checkpoint_interval]} "
-        "--start {params.e[start]} --out {output} > {log} 2>&1"
+        "--start {params.e[start]} {params.settings} --out {output} > {log} 2>&1"
 
 
 rule edmd_run:
@@ -189,6 +192,10 @@ rule summary:
         cmp=compare_files(),
         # the fitted closure's rows (in sample) beside the built-in closures'
         fitted=RESULTS + "/closures/fitted.json" if ENGINES["edmd"] and config["closures"]["fit"] else [],
+        # accuracy.target: the errors predicted before each run, beside those it reached
+        settings=[c.replace("compare.json", "settings.json") for c in compare_files()]
+        if TARGET is not None
+        else [],
     output:
         html=report(
             RESULTS + "/summary.html",
@@ -198,13 +205,14 @@ rule summary:
         md=RESULTS + "/comparison.md",
     params:
         fitted=lambda w, input: f"--fitted {input.fitted}" if input.fitted else "",
+        settings=lambda w, input: f"--settings {' '.join(input.settings)}" if input.settings else "",
     resources:
         **res("summary"),
     log:
         RESULTS + "/logs/summary.log",
     shell:
         "{PLUGFLOW} summary {input.cmp} --out {output.html} --markdown {output.md} "
-        "{params.fitted} > {log} 2>&1"
+        "{params.fitted} {params.settings} > {log} 2>&1"
 
 
 rule md_figures:

@@ -16,6 +16,7 @@ rule lammps_run:
             if LMP["start"] == "hydro"
             else []
         ),
+        settings=run_settings_file("lammps"),
     output:
         # lammps.output: trajectory (dump, for snapshots, maps, the x-dependence test) or
         # profiles (only LAMMPS' in-situ slab averages: no dump written at all)
@@ -27,6 +28,7 @@ rule lammps_run:
         s=LMP,
         nodump="--no-dump" if LMP_INSITU else "",
         profile=lambda w, input: f"--profile {input.hydro}" if LMP["start"] == "hydro" else "",
+        settings=lambda w, input: f"--run-settings {input.settings}" if input.settings else "",
     threads: LMP["ranks"] * LMP["threads"]
     # the longest job of a sweep (minutes, against seconds for most others): started first,
     # so that the other jobs fill the remaining cores beside it rather than before it
@@ -43,4 +45,4 @@ rule lammps_run:
         "--dt-factor {params.s[dt_factor]} --t-end {params.s[t_end]} "
         "--dump-interval {params.s[dump_interval]} --walls {params.s[walls]} "
         "--seed {params.s[seed]} --ranks {params.s[ranks]} --threads {params.s[threads]} "
-        "{params.nodump} --log {log}.lammps > {log} 2>&1"
+        "{params.nodump} {params.settings} --log {log}.lammps > {log} 2>&1"

@@ -238,8 +238,24 @@ properties:
     type: object
     additionalProperties: false
     default: {}
-    description: the speed-against-accuracy study (snakemake accuracy)
+    description: "the error target of the sweep's runs (target, fixed) and the
+      speed-against-accuracy study (snakemake accuracy: the other keys)"
     properties:
+      target:
+        type: ["number", "null"]
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+        default: null
+        description: "relative statistical error the runs must reach (0, 1): each scene's
+          run lengths and frame intervals are chosen by the error model (docs/errors.md);
+          null keeps the configured edmd and lammps settings"
+      fixed:
+        type: array
+        default: []
+        items:
+          enum: [edmd.t_end, edmd.sample_interval, lammps.t_end, lammps.dump_interval]
+        description: "settings that keep their configured values when target is set (one of
+          edmd.t_end, edmd.sample_interval, lammps.t_end, lammps.dump_interval)"
       scene:
         type: object
         additionalProperties: false
