@@ -12,11 +12,15 @@ fraction 0.70 the smaller of it and the hard-disk crystal's free-volume value
 (:func:`_chi_solid`), times ``edmd.t_end``. The rate, collisions per CPU
 second, is :data:`EDMD_RATE`: the engine's equal-state channel benchmark (benchmarks/README.md)
 at each N, times 0.9, the ratio of a steady channel's production rate to that benchmark
-(1.19-1.26 M/s against 1.38 M/s at N = 6480, measured on the Fig. 3 and Fig. 1 runs).
+(1.19-1.26 M/s against 1.38 M/s at N = 6480, measured on the Fig. 3 and Fig. 1 runs), plus
+the frames written (:data:`EDMD_FRAME_SECONDS` each).
 
 **LAMMPS.** Steps = t_end / dt (dt from the stiffness and ``dt_factor``, as the inputs are
 written), times the atoms (flowing disks and wall disks), over :data:`LAMMPS_RATE`
-particle-steps per CPU second (the default sweep's two runs: 4.0e7 and 2.8e7, one rank).
+particle-steps per CPU second (the median of eight default-scene runs; one rank).
+
+**Other jobs.** The hydro solve, linear stability, borders, branches, coarse-graining and the
+small jobs at their measured costs (:data:`JOB_SECONDS`).
 
 Memory: a base plus a cost per disk, from the runs' peak resident sizes.
 
@@ -37,8 +41,15 @@ from plugflow.scene import N_MAX, NU_MAX
 #: EDMD pair collisions per CPU second against N (log-linear between the points)
 EDMD_RATE = ((1_000, 1.23e6), (6_480, 1.24e6), (30_000, 0.81e6), (100_000, 0.81e6),
              (300_000, 0.72e6), (1_000_000, 0.65e6))
-#: LAMMPS particle-steps per CPU second on one rank (default sweep, gran/hooke, rough walls)
-LAMMPS_RATE = 3.4e7
+#: EDMD CPU seconds per trajectory frame (the observables, the HDF5 write: default plug scene,
+#: N = 1155, t = 200, frames every 2 against every 10, two A/B pairs on 2026-12-17: 0.023 and
+#: 0.036 s; taken as a cost per frame, since at N = 12960 a disk-proportional cost would
+#: overpredict the run with frames every time unit by 1.8)
+EDMD_FRAME_SECONDS = 0.03
+#: LAMMPS particle-steps per CPU second on one rank (default sweep, gran/hooke, rough walls):
+#: the median of the eight default-scene runs of benchmarks/plan_runs.json, 0.91e7-4.0e7 (the
+#: same run cost 279 CPU s alone on 2026-12-15 and 604-869 in the pipelines of 2026-12-16/17)
+LAMMPS_RATE = 1.5e7
 #: peak memory: MB base + bytes per disk (EDMD: 117 MB at 6480; LAMMPS: 161 MB at 1250 atoms)
 EDMD_MEMORY = (100.0, 2500.0)
 LAMMPS_MEMORY = (150.0, 9000.0)
@@ -75,6 +86,19 @@ def collision_rate(hyd: dict, L: float) -> float:
     return 0.5 * L * float(np.trapezoid(n * omega, hyd["y"]))
 
 
+#: CPU seconds of the pipeline's other jobs at the default settings: medians of four fresh-clone
+#: pipelines of the default sweep (2026-12-16, their Snakemake benchmark files): the scene's
+#: hydro solve (with the variants and wall positions), its linear stability (a plug state:
+#: 159-217 s; one-phase: 9-15), a phase border (per channel geometry, at the default 11
+#: densities of hydro.border_f), a branch (per geometry and density), coarse-graining one MD
+#: run (6-10 s at 61 frames of 1155 disks; scaled with frames x disks), the closures' periodic
+#: boxes, and about 3 s (Python start, imports) for each small job: scene, EDMD scene, compare,
+#: closures, summary, figures
+JOB_SECONDS = {"hydro_scene": 14.8, "stability_plug": 185.0, "stability_one_phase": 11.0,
+               "border": 12.0, "branch": 11.0, "profiles": 8.0, "box": 7.0, "small": 3.0}
+PROFILES_REF = 61 * 1155  # frames x disks of the profiles figure above
+BORDER_F_REF = 11
+
 #: solve_bvp tolerance of the plan's hydro states: the collision rate it needs moves by 0.05 %
 #: between 1e-5 and 1e-3 on the default scenes (13116 against 13113 and 27936 against 27951
 #: collisions per time), far below the cost model's own spread, at less than half the solve time
@@ -96,7 +120,7 @@ def hydro_state(scene, closure: str, boundary: str, tol: float = PLAN_TOL):
         return None
     Hh = hp["H"]
     return {"y": s.y * Hh, "n": s.n * N_MAX, "u": s.u(hp["eps"]) * math.sqrt(Hh),
-            "T": s.T(hp["eps"]) * Hh}
+            "T": s.T(hp["eps"]) * Hh, "plug": bool(s.plug_width > 0)}
 
 
 def run_settings(config: dict, scene, engine: str, state=None) -> dict:
@@ -170,7 +194,9 @@ def plan(config: dict, cores: int = 2) -> dict:
                                "note": "no hydro state to predict the collisions from"}
             else:
                 coll = collision_rate(st, sc.L) * rs["t_end"]
-                row["edmd"] = {"cpu_seconds": coll / edmd_rate(sc.N) + 1.0,
+                frames = rs["t_end"] / rs["frame_interval"]
+                row["edmd"] = {"cpu_seconds": coll / edmd_rate(sc.N) + 1.0
+                               + EDMD_FRAME_SECONDS * frames,
                                "collisions": coll,
                                "memory_mb": EDMD_MEMORY[0] + EDMD_MEMORY[1] * sc.N / 1e6}
             row["edmd"].update({"error": rs["errors"], "settings": rs})
@@ -187,14 +213,45 @@ def plan(config: dict, cores: int = 2) -> dict:
                              "memory_mb": ranks * (LAMMPS_MEMORY[0]
                                                    + LAMMPS_MEMORY[1] * atoms / 1e6),
                              "error": rs["errors"], "settings": rs}
+        row["other"] = {"cpu_seconds": _other_jobs(config, sc, st, row)}
         rows.append(row)
-    jobs = [r[e]["cpu_seconds"] for r in rows for e in ("edmd", "lammps")
-            if e in r and r[e]["cpu_seconds"] is not None]
+    geometries = len({(r["scene"]["N"], r["scene"]["L_over_H"], r["scene"]["walls"])
+                      for r in rows})
+    sweep = 0.0
+    if engines.get("hydro", True):
+        nf = len(hyd_cfg.get("border_f", [0] * BORDER_F_REF))
+        sweep += geometries * (JOB_SECONDS["border"] * nf / BORDER_F_REF
+                               + JOB_SECONDS["branch"] * len(hyd_cfg.get("branch_f", [0.5])))
+    if engines.get("edmd", True) and config.get("closures", {}).get("fit", True):
+        sweep += JOB_SECONDS["box"] + JOB_SECONDS["small"]
+    sweep += 2 * JOB_SECONDS["small"]  # summary and figures
+    jobs = [r[e]["cpu_seconds"] for r in rows for e in ("edmd", "lammps", "other")
+            if e in r and r[e]["cpu_seconds"] is not None] + [sweep]
     total = sum(jobs)
     # wall time on the given cores: the jobs are independent; the longest bounds it below
     wall = max(total / max(cores, 1), max(jobs) if jobs else 0.0)
-    return {"scenes": rows, "total_cpu_hours": total / 3600.0, "wall_hours": wall / 3600.0,
-            "cores": cores}
+    return {"scenes": rows, "sweep_jobs": {"cpu_seconds": sweep},
+            "total_cpu_hours": total / 3600.0, "wall_hours": wall / 3600.0, "cores": cores}
+
+
+def _other_jobs(config: dict, scene, state, row: dict) -> float:
+    """CPU seconds of a scene's jobs besides the MD runs (:data:`JOB_SECONDS`)."""
+    engines = config.get("engines", {})
+    md = [e for e in ("edmd", "lammps") if e in row]
+    t = JOB_SECONDS["small"]  # the scene file
+    if md or engines.get("hydro", True):
+        t += JOB_SECONDS["hydro_scene"]
+    if engines.get("hydro", True) and config.get("figures", {}).get("stability", True):
+        plug = state is not None and state["plug"]
+        t += JOB_SECONDS["stability_plug" if plug else "stability_one_phase"]
+    for e in md:
+        st = row[e].get("settings") or {}
+        frames = st.get("t_end", 0.0) / max(st.get("frame_interval", 10.0), 1e-9)
+        t += JOB_SECONDS["profiles"] * max(frames * scene.N / PROFILES_REF, 0.5)
+        t += 2 * JOB_SECONDS["small"]  # its scene file or settings, and the comparison
+    if "edmd" in row:
+        t += JOB_SECONDS["small"]  # the closures measured from the run
+    return t
 
 
 def plan_line(data: dict) -> str:
@@ -203,6 +260,9 @@ def plan_line(data: dict) -> str:
                   if e in r and r[e]["cpu_seconds"] is not None) for e in ("edmd", "lammps")}
     parts = ", ".join(f"{e} {v / 60:.3g}" for e, v in per.items()
                       if any(e in r for r in data["scenes"]))
+    other = (sum(r["other"]["cpu_seconds"] for r in data["scenes"])
+             + data["sweep_jobs"]["cpu_seconds"])
+    parts += f", other jobs {other / 60:.3g}"
     errs = [(v, X) for r in data["scenes"] for e in ("edmd", "lammps") if e in r
             for X, v in (r[e].get("error") or {}).items() if v is not None]
     worst = (f"; largest predicted statistical error {max(errs)[0]:.2%} ({max(errs)[1]})"

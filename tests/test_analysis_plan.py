@@ -46,12 +46,15 @@ def test_plan_json_keys_and_budget(cli, tmp_path):
         sc = row["scene"]
         engines = (("edmd", "lammps") if sc["walls"] == "rough" and sc["f"] == 0.6
                    else ("edmd",))
-        assert set(row) == {"scene", *engines}
+        assert set(row) == {"scene", "other", *engines}
         for eng in engines:
             assert row[eng]["cpu_seconds"] > 0 and row[eng]["memory_mb"] > 0
+        # the scene's other jobs: its hydro solve and linear stability at least (a plug
+        # state's stability costs about 12 times a one-phase one's)
+        assert row["other"]["cpu_seconds"] > (150 if sc["f"] == 0.6 else 20)
     # the total is the sum of the jobs; 2 cores at most halve it
-    total = sum(r[e]["cpu_seconds"] for r in d["scenes"] for e in ("edmd", "lammps")
-                if e in r) / 3600
+    total = (sum(r[e]["cpu_seconds"] for r in d["scenes"] for e in ("edmd", "lammps", "other")
+                 if e in r) + d["sweep_jobs"]["cpu_seconds"]) / 3600
     assert d["total_cpu_hours"] == pytest.approx(total)
     assert d["wall_hours"] >= d["total_cpu_hours"] / 2 - 1e-12
     q = cli("plan", REPO / "config.yaml", "--max-cpu-hours", "0.001")
