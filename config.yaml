@@ -48,13 +48,14 @@ profiles:
   symmetrize: true
 
 lammps:
-  overlap: 0.02           # peak overlap / d at v_ref: the hardness knob (sets k_n)
+  overlap: 0.02           # peak overlap / d at v_ref: the hardness knob (sets k_n); Q and u0
+                          # 4.4 % above the EDMD's hard disks on the plug scene (docs/errors.md)
   v_ref: 40.0             # reference normal speed, sqrt(g d); 10 is too soft here (README)
   dt_factor: 50           # dt = t_c / dt_factor
   t_end: 200.0            # simulated time (the stiff run is steady after ~90). Shorter than
                           # the error model's transient envelope (317 on the plug scene), so
                           # the plan predicts no error for it; accuracy.target would choose 680
-                          # for 5 % (13 CPU min against 4: docs/errors.md)
+                          # (15-60 CPU min with the stiffness it needs against 9: docs/errors.md)
   dump_interval: 10.0
   walls: rough            # rough (frozen wall disks, as in the EDMD) | flat (wall/gran)
   seed: 1

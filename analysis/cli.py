@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from plugflow.io import atomic_path, read_json, write_json
+from plugflow.io import InputError, atomic_path, read_json, write_json
 from plugflow.scene import filled_width
 
 #: chi^2 per cell of the density's variation along x, against its noise, above which a scene
@@ -362,17 +362,23 @@ def cmd_settings(args) -> int:
     t_key, f_key = ("t_end", "sample_interval") if args.engine == "edmd" else ("t_end",
                                                                                "dump_interval")
     fixed = [f"{args.engine}.{k}" for k, on in ((t_key, args.fixed_t_end),
-                                                (f_key, args.fixed_frames)) if on]
+                                                (f_key, args.fixed_frames),
+                                                ("overlap", args.fixed_overlap)) if on]
+    if args.engine == "edmd" and (args.overlap is not None or args.fixed_overlap):
+        raise InputError("--overlap and --fixed-overlap are LAMMPS settings (--engine lammps)")
+    sec = {t_key: args.t_end, f_key: args.frame_interval}
+    if args.overlap is not None:
+        sec["overlap"] = args.overlap
     config = {"closure": args.closure, "hydro": {"boundary": args.boundary},
-              args.engine: {t_key: args.t_end, f_key: args.frame_interval},
-              "accuracy": {"target": args.target, "fixed": fixed}}
+              args.engine: sec, "accuracy": {"target": args.target, "fixed": fixed}}
     out = run_settings(config, scene, args.engine)
     out = {"engine": args.engine, "scene": {k: getattr(scene, k) for k in
                                             ("r", "f", "N", "L_over_H", "walls")},
            "model": "analysis/errors.py (docs/errors.md)", **out}
     write_json(args.out, out)
     print(f"plugflow settings: {args.engine} t_end {out['t_end']:g}, frames every "
-          f"{out['frame_interval']:g}: {out['why']}")
+          f"{out['frame_interval']:g}" + (f", peak overlap {out['overlap']:g}"
+                                         if "overlap" in out else "") + f": {out['why']}")
     return 0
 
 
@@ -638,6 +644,10 @@ def register_cli(sub) -> None:
                     help="keep --t-end even with --target")
     st.add_argument("--fixed-frames", dest="fixed_frames", action="store_true",
                     help="keep --frame-interval even with --target")
+    st.add_argument("--overlap", type=float, help="the configured LAMMPS peak overlap "
+                                                  "(lammps.overlap; default 0.02)")
+    st.add_argument("--fixed-overlap", dest="fixed_overlap", action="store_true",
+                    help="keep --overlap even with --target")
     st.add_argument("--closure", default="enskog")
     st.add_argument("--boundary", default="auto")
     st.add_argument("--out", required=True, help="settings JSON")

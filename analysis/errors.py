@@ -193,3 +193,46 @@ def achieved(p, H_fill: float, series: dict | None) -> dict:
         out[X] = (float(np.sqrt(np.mean(err[ok] ** 2)) / scale)
                   if ok.any() and scale > 0 else None)
     return out
+
+
+#: LAMMPS' systematic error against true hard disks per unit peak overlap (at v_ref), taken as
+#: linear in the overlap (the soft disks' effective diameter shrinks by about it): on the default
+#: plug scene at overlap 0.02, Q 4.4 % and u0 4.2 % above the EDMD (the summary's LAMMPS - EDMD
+#: difference, fresh-clone pipeline of 2026-12-16, statistical errors 0.3 %); the accuracy
+#: study's N = 400 scene gave 1.25 per unit overlap at 0.04 and 0.08 (docs/speed_accuracy.md):
+#: the larger is taken
+LAMMPS_ERROR_PER_OVERLAP = 2.2
+#: the peak overlaps the accuracy study measured, softest (cheapest) first
+LAMMPS_OVERLAPS = (0.08, 0.04, 0.02, 0.01)
+
+
+def lammps_overlap(target: float) -> tuple[float, str]:
+    """The softest measured LAMMPS stiffness (the time step grows with the overlap, so the
+    cheapest) whose predicted systematic error is at most half the target, and why; the
+    stiffest measured one, said as short of the target, where none is."""
+    ok = [ov for ov in LAMMPS_OVERLAPS if LAMMPS_ERROR_PER_OVERLAP * ov <= 0.5 * target + 1e-12]
+    if ok:
+        ov = ok[0]
+        err = LAMMPS_ERROR_PER_OVERLAP * ov
+        return ov, f"peak overlap {ov:g}: systematic error {err:.1%}, at most half the target"
+    ov = LAMMPS_OVERLAPS[-1]
+    return ov, (f"peak overlap {ov:g}, the stiffest measured: its systematic error, "
+                f"{LAMMPS_ERROR_PER_OVERLAP * ov:.1%}, is more than half the target, which "
+                f"LAMMPS then does not meet")
+
+
+def difference(p, ref, H_fill: float, q: tuple, q_ref: tuple) -> dict:
+    """The relative differences of a run from a reference run of the same scene (LAMMPS
+    against the EDMD's true hard disks), in the measures of :func:`achieved`: Q and u0 as
+    |a - b| / |b| (``q``, ``q_ref``: (Q, u0) of each, None where unknown), the profiles as the
+    rms over the reference's slabs within the filled width of a - b, over the reference's
+    maximum. It holds both runs' statistical errors and the engine's systematic one."""
+    out = {}
+    for X, a, b in (("Q", q[0], q_ref[0]), ("u0", q[1], q_ref[1])):
+        out[X] = abs(a - b) / abs(b) if a is not None and b else None
+    inside = np.abs(ref.y) <= 0.5 * H_fill
+    for X in ("n", "u", "T"):
+        b = np.asarray(getattr(ref, X))[inside]
+        a = np.interp(ref.y[inside], p.y, getattr(p, X))
+        out[X] = float(np.sqrt(np.mean((a - b) ** 2)) / np.max(np.abs(b))) if b.size else None
+    return out

@@ -129,10 +129,12 @@ def run_settings(config: dict, scene, engine: str, state=None) -> dict:
     error model says meet it (keys of ``accuracy.fixed`` keep their configured values).
 
     Returns {"t_end", "frame_interval", "errors" {X: relative error or None}, "window",
-    "transient", "target", "chosen" (the keys the model set), "why"}; errors are None where no
-    hydro state converged to predict them from.
+    "transient", "target", "chosen" (the keys the model set), "why"} and for LAMMPS "overlap"
+    (the stiffness: with a target the softest whose measured systematic error is at most half
+    of it, :func:`analysis.errors.lammps_overlap`); errors are None where no hydro state
+    converged to predict them from.
     """
-    from .errors import QUANTITIES, choose, error_times
+    from .errors import QUANTITIES, choose, error_times, lammps_overlap
 
     sec = config.get(engine, {})
     t_key, f_key = ("t_end", "sample_interval") if engine == "edmd" else ("t_end",
@@ -148,6 +150,8 @@ def run_settings(config: dict, scene, engine: str, state=None) -> dict:
                             config.get("hydro", {}).get("boundary", "auto"))
     out = {"t_end": t_end, "frame_interval": frames, "target": target, "chosen": [],
            "errors": {X: None for X in QUANTITIES}, "window": None, "transient": None}
+    if engine == "lammps":
+        out["overlap"] = float(sec.get("overlap", 0.02))
     if state is None:
         out["why"] = "no hydro state converged to predict the errors from"
         return out
@@ -170,6 +174,10 @@ def run_settings(config: dict, scene, engine: str, state=None) -> dict:
         out["why"] = (f"window {ch['window']:.0f} after a transient of {ch['transient']:.0f} "
                       f"(limited by {ch['limited_by']}); largest predicted error "
                       f"{ch['errors'][worst]:.2%} ({worst})")
+    if engine == "lammps" and target is not None and "lammps.overlap" not in fixed:
+        out["overlap"], why = lammps_overlap(target)
+        out["chosen"].append("lammps.overlap")
+        out["why"] += "; " + why
     return out
 
 
@@ -202,9 +210,10 @@ def plan(config: dict, cores: int = 2) -> dict:
             row["edmd"].update({"error": rs["errors"], "settings": rs})
         if with_lammps:  # not between bounce-back walls, nor where a scene switches it off
             rs = run_settings(config, sc, "lammps", state=st)
-            s = LammpsSettings(**({k: lmp[k] for k in ("overlap", "v_ref", "dt_factor",
-                                                       "walls", "seed") if k in lmp}
-                                  | {"t_end": rs["t_end"], "dump_interval": rs["frame_interval"]}))
+            s = LammpsSettings(**({k: lmp[k] for k in ("v_ref", "dt_factor", "walls", "seed")
+                                   if k in lmp}
+                                  | {"t_end": rs["t_end"], "dump_interval": rs["frame_interval"],
+                                     "overlap": rs["overlap"]}))
             d = derived(sc, s)
             atoms = sc.N + (len(wall_disks(sc.L, sc.H)) if s.walls == "rough" else 0)
             ranks = int(lmp.get("ranks", 1))

@@ -64,24 +64,59 @@ def errors_table(paths, settings) -> str:
                  f"L/H = {sc['L_over_H']:g}, {sc['walls']}",
                  "-" if st.get("target") is None else f"{st['target']:.3g}",
                  f"{st['t_end']:g} / {st['frame_interval']:g}"]
+        diff = _against_edmd(p, d, paths)
         for X in QUANTITIES:
             a, b = st["errors"].get(X), got.get(X)
             mark = " (over)" if a is not None and b is not None and b > a else ""
-            cells.append(f"{_fmt(a, 2)} / {_fmt(b, 2)}{mark}")
+            cells.append(f"{_fmt(a, 2)} / {_fmt(b, 2)}{mark}"
+                         + (f" / {_fmt(diff[X], 2)}" if diff else ""))
         cells.append(st.get("why", ""))
         rows.append(cells)
     if not rows:
         return ""
     head = ["engine", "scene", "target", "t_end / frames"] + [
-        f"{X} predicted / reached" for X in QUANTITIES] + ["chosen because"]
+        f"{X} predicted / reached (/ from EDMD)" for X in QUANTITIES] + ["chosen because"]
     return ("<h2>Errors: predicted before the run against reached</h2><p>Relative errors "
             "(docs/errors.md): Q and u0 from their per-frame series, the n, u, T profiles as "
             "the rms of the slabs' block errors over the profile's maximum. The prediction "
             "is an upper envelope (one run in ten may exceed it); it is statistical only "
-            "(no systematic error of an engine's settings).</p><table><tr>"
+            "(no systematic error of an engine's settings). For a LAMMPS run beside an EDMD "
+            "run of the same scene, the third number is their difference in the same "
+            "measure: both runs' statistical errors and the soft disks' systematic one.</p>"
+            "<table><tr>"
             + "".join(f"<th>{html.escape(h)}</th>" for h in head) + "</tr>"
             + "".join("<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in r) + "</tr>"
                       for r in rows) + "</table>")
+
+
+def _against_edmd(path, d: dict, paths) -> dict | None:
+    """A LAMMPS run's differences from the EDMD run of the same scene (in ``paths``), from
+    the profiles beside each compare.json; None for an EDMD run or without one."""
+    from pathlib import Path
+
+    from plugflow.scene import filled_width
+
+    from .errors import difference
+    from .io import read_profiles
+
+    if d["engine"] != "lammps":
+        return None
+    scene_dir = Path(path).resolve().parent.parent
+    ref = next((q for q in paths if Path(q).resolve().parent == scene_dir / "edmd"), None)
+    if ref is None:
+        return None
+    e = read_json(ref, "comparison", needs=("scene", "md", "engine"))
+    prof = [Path(x).with_name("profiles.h5") for x in (path, ref)]
+    if not all(x.exists() for x in prof):
+        return None
+    (pa, _), (pb, _) = (read_profiles(x) for x in prof)
+
+    def q(c):
+        c = c.get("comparison") or {}
+        return c.get("flow_rate_md"), c.get("u_center_md")
+
+    sc = d["scene"]
+    return difference(pa, pb, filled_width(sc["H"], sc["walls"]), q(d), q(e))
 
 
 def summary_table(paths, out, fitted=None, settings=None) -> list:

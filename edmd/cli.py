@@ -44,7 +44,8 @@ def cmd_make_scene(args) -> int:
     if args.run_settings:  # the run length and frames plugflow settings chose
         from plugflow.io import read_run_settings
 
-        args.t_end, args.sample_interval = read_run_settings(args.run_settings, "edmd")
+        rs = read_run_settings(args.run_settings, "edmd")
+        args.t_end, args.sample_interval = rs["t_end"], rs["frame_interval"]
         if args.checkpoint_interval is not None:
             args.checkpoint_interval = min(args.checkpoint_interval, args.t_end)
     scene = {"N": args.N, "f": args.f, "L_over_H": args.L_over_H, "r": args.r,

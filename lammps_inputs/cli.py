@@ -28,7 +28,9 @@ def _settings(args):
     if getattr(args, "run_settings", None):  # the run length and frames plugflow settings chose
         from plugflow.io import read_run_settings
 
-        args.t_end, args.dump_interval = read_run_settings(args.run_settings, "lammps")
+        rs = read_run_settings(args.run_settings, "lammps")
+        args.t_end, args.dump_interval = rs["t_end"], rs["frame_interval"]
+        args.overlap = rs.get("overlap", args.overlap)
     for k in ("overlap", "v_ref", "dt_factor", "t_end", "dump_interval", "walls", "seed",
               "wall_restitution"):
         v = getattr(args, k, None)

@@ -85,22 +85,26 @@ def read_json(path, kind: str = "JSON", needs=()) -> dict:
     return require_keys(data, path, kind, needs)
 
 
-def read_run_settings(path, engine: str) -> tuple[float, float]:
-    """(t_end, frame_interval) of a ``plugflow settings`` JSON for ``engine``; one-sentence
-    errors naming the file (another engine's file, a value not a positive finite number)."""
+def read_run_settings(path, engine: str) -> dict:
+    """{"t_end", "frame_interval"} (and "overlap" where chosen, LAMMPS) of a ``plugflow
+    settings`` JSON for ``engine``; one-sentence errors naming the file (another engine's file,
+    a value not a positive finite number)."""
     data = read_json(path, "run settings", needs=("engine", "t_end", "frame_interval"))
     if data["engine"] != engine:
         raise InputError(f"{path} holds the run settings of {data['engine']!r}, not {engine!r}")
-    out = []
-    for k in ("t_end", "frame_interval"):
+    out = {}
+    for k in ("t_end", "frame_interval", "overlap"):
+        if k not in data or (k == "overlap" and data[k] is None):
+            continue
         v = data[k]
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) \
                 or v <= 0:
             raise InputError(f"{path}: {k} = {v!r} is not a positive finite number")
-        out.append(float(v))
-    if out[1] > out[0]:
-        raise InputError(f"{path}: frame_interval {out[1]:g} exceeds t_end {out[0]:g}")
-    return out[0], out[1]
+        out[k] = float(v)
+    if out["frame_interval"] > out["t_end"]:
+        raise InputError(f"{path}: frame_interval {out['frame_interval']:g} exceeds t_end "
+                         f"{out['t_end']:g}")
+    return out
 
 
 def require_keys(data: dict, path, kind: str, needs) -> dict:

@@ -186,3 +186,64 @@ def test_plan_predicts_errors_and_chooses_run_lengths(cli, tmp_path):
         if "lammps" in row:
             assert row["lammps"]["settings"]["t_end"] == 200.0
             assert row["lammps"]["settings"]["chosen"] == []
+
+
+@pytest.mark.parametrize("target, expect", [(0.4, 0.08), (0.2, 0.04), (0.1, 0.02),
+                                            (0.05, 0.01), (0.01, 0.01)])
+def test_lammps_stiffness_is_the_softest_within_half_the_target(target, expect):
+    # the systematic error is 2.2 x the peak overlap (4.4 % at 0.02 on the default plug
+    # scene); half the target is left to the statistical error; below 4.4 % nothing
+    # measured qualifies and the stiffest measured is taken, said as short of the target
+    from analysis.errors import lammps_overlap
+
+    ov, why = lammps_overlap(target)
+    assert ov == expect
+    assert ("does not meet" in why) == (target < 0.044)
+
+
+def test_lammps_run_settings_carry_the_stiffness(cli, tmp_path):
+    sc = tmp_path / "scene.json"
+    assert cli("scene", "--r", 0.9, "--f", 0.6, "--N", 400, "--L-over-H", 1.25,
+               "--out", sc).returncode == 0
+    out = tmp_path / "settings.json"
+    p = cli("settings", sc, "--engine", "lammps", "--t-end", 200, "--frame-interval", 10,
+            "--overlap", 0.02, "--target", 0.2, "--out", out)
+    assert p.returncode == 0, p.stderr
+    d = json.loads(out.read_text())
+    assert d["overlap"] == 0.04 and "lammps.overlap" in d["chosen"]
+    # the input written from them has the softer springs and the chosen run length: LAMMPS'
+    # k_n scales as 1 / overlap^2 at fixed v_ref
+    inputs = {}
+    for name, extra in (("soft", ["--run-settings", out]), ("stiff", [])):
+        q = cli("lammps", "input", sc, "--t-end", 200, "--overlap", 0.02, *extra,
+                "-o", tmp_path / f"{name}.lmp")
+        assert q.returncode == 0, q.stderr
+        inputs[name] = (tmp_path / f"{name}.lmp").read_text()
+    import re
+
+    kn = {k: float(re.search(r"pair_coeff\s+1 1 hooke (\S+)", v).group(1))
+          for k, v in inputs.items()}
+    assert kn["stiff"] / kn["soft"] == pytest.approx(4.0, rel=1e-6)
+    f = cli("settings", sc, "--engine", "edmd", "--t-end", 200, "--frame-interval", 10,
+            "--overlap", 0.02, "--out", tmp_path / "e.json")
+    assert f.returncode == 2 and "LAMMPS settings" in f.stderr
+
+
+def test_difference_from_a_reference_run():
+    # LAMMPS against the EDMD of the same scene, in the measures of the reached errors: a
+    # profile 3 % above everywhere differs by 3 % of the maximum; Q by its relative offset
+    from analysis.coarse import Profiles
+    from analysis.errors import difference
+
+    y = np.linspace(-9.5, 9.5, 20)
+    one = np.ones_like(y)
+    u = np.linspace(1, 4, 20)
+
+    def prof(scale):
+        return Profiles(y=y, n=2 * one, u=u * scale, T=one, n_err=0.02 * one, u_err=0.1 * one,
+                        T_err=0.05 * one, grid="bins", t_window=(0.0, 100.0), steady=True,
+                        frames=10)
+
+    d = difference(prof(1.03), prof(1.0), 20.0, (103.0, 4.12), (100.0, 4.0))
+    assert d == pytest.approx({"Q": 0.03, "u0": 0.03, "n": 0.0, "T": 0.0,
+                               "u": 0.03 * np.sqrt(np.mean(u ** 2)) / 4.0})

@@ -62,9 +62,14 @@ rule run_settings:
         frames=lambda w: config[w.engine][_FRAME_KEY[w.engine]],
         fixed=lambda w: " ".join(
             flag
-            for key, flag in (("t_end", "--fixed-t-end"), (_FRAME_KEY[w.engine], "--fixed-frames"))
+            for key, flag in (
+                ("t_end", "--fixed-t-end"),
+                (_FRAME_KEY[w.engine], "--fixed-frames"),
+                ("overlap", "--fixed-overlap"),
+            )
             if f"{w.engine}.{key}" in FIXED
         ),
+        overlap=lambda w: f"--overlap {config['lammps']['overlap']}" if w.engine == "lammps" else "",
         target=f"--target {TARGET}" if TARGET is not None else "",
     resources:
         **res("run_settings"),
@@ -72,6 +77,6 @@ rule run_settings:
         RESULTS + "/" + SCENE + "/logs/{engine}_settings.log",
     shell:
         "{PLUGFLOW} settings {input} --engine {wildcards.engine} --t-end {params.t_end} "
-        "--frame-interval {params.frames} {params.target} {params.fixed} "
+        "--frame-interval {params.frames} {params.overlap} {params.target} {params.fixed} "
         "--closure {config[closure]} --boundary {config[hydro][boundary]} --out {output} "
         "> {log} 2>&1"

@@ -247,15 +247,17 @@ properties:
         exclusiveMaximum: 1
         default: null
         description: "relative statistical error the runs must reach (0, 1): each scene's
-          run lengths and frame intervals are chosen by the error model (docs/errors.md);
-          null keeps the configured edmd and lammps settings"
+          run lengths and frame intervals (and the LAMMPS stiffness) are chosen by the error
+          model (docs/errors.md); null keeps the configured edmd and lammps settings"
       fixed:
         type: array
         default: []
         items:
-          enum: [edmd.t_end, edmd.sample_interval, lammps.t_end, lammps.dump_interval]
+          enum: [edmd.t_end, edmd.sample_interval, lammps.t_end, lammps.dump_interval,
+                 lammps.overlap]
         description: "settings that keep their configured values when target is set (one of
-          edmd.t_end, edmd.sample_interval, lammps.t_end, lammps.dump_interval)"
+          edmd.t_end, edmd.sample_interval, lammps.t_end, lammps.dump_interval,
+          lammps.overlap)"
       scene:
         type: object
         additionalProperties: false
