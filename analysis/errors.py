@@ -30,8 +30,8 @@ envelope of the measured window starts, so the window the steady-state test find
 shorter than planned).
 
 Measured range: steady channels at f = 0.3-0.7, N = 600-2310, r = 0.8-0.95, L/H = 1.25 and
-2.5, both wall models. At f <= 0.2 the density profile fluctuates 10 times more than this
-(clusters): the n error is then understated. What it is not: a model of systematic errors
+2.5, both wall models. At f <= 0.2 the density profile's error time is 16 times this
+(clusters): the n error is then understated by 4. What it is not: a model of systematic errors
 (TC time, LAMMPS stiffness and step, bins: docs/speed_accuracy.md), nor of channels near an
 instability, whose momentum wanders more (the f = 0.3-0.4 channels at N = 1155-2310, within
 reach of their sinuous mode, docs/stability.md: K_Q 3-10 times the prediction; the
