@@ -42,6 +42,10 @@ def _fitted_rows(fitted) -> dict:
             for c in d.get("comparisons", [])}
 
 
+def _pct(x) -> str:
+    return "-" if x is None else f"{100 * x:.2g} %"
+
+
 def errors_table(paths, settings) -> str:
     """HTML: per run, the errors the error model predicted before it (``plugflow settings``
     files, beside each compare.json) and those the run reached (compare.json's
@@ -68,8 +72,7 @@ def errors_table(paths, settings) -> str:
         for X in QUANTITIES:
             a, b = st["errors"].get(X), got.get(X)
             mark = " (over)" if a is not None and b is not None and b > a else ""
-            cells.append(f"{_fmt(a, 2)} / {_fmt(b, 2)}{mark}"
-                         + (f" / {_fmt(diff[X], 2)}" if diff else ""))
+            cells.append(f"{_pct(a)} / {_pct(b)}{mark}" + (f" / {_pct(diff[X])}" if diff else ""))
         cells.append(st.get("why", ""))
         rows.append(cells)
     if not rows:
