@@ -119,10 +119,16 @@ def test_reached_errors_of_known_profiles():
     assert got == pytest.approx({"Q": 0.02, "u0": None, "n": 0.01, "u": 0.025, "T": 0.05})
 
 
-def test_settings_command_and_run_settings_flag(cli, tmp_path):
+@pytest.fixture
+def scene_json(cli, tmp_path):
     sc = tmp_path / "scene.json"
     assert cli("scene", "--r", 0.9, "--f", 0.6, "--N", 400, "--L-over-H", 1.25,
                "--out", sc).returncode == 0
+    return sc
+
+
+def test_settings_command_and_run_settings_flag(cli, tmp_path, scene_json):
+    sc = scene_json
     out = tmp_path / "settings.json"
     p = cli("settings", sc, "--engine", "edmd", "--t-end", 600, "--frame-interval", 10,
             "--target", 0.02, "--out", out)
@@ -201,10 +207,8 @@ def test_lammps_stiffness_is_the_softest_within_half_the_target(target, expect):
     assert ("does not meet" in why) == (target < 0.044)
 
 
-def test_lammps_run_settings_carry_the_stiffness(cli, tmp_path):
-    sc = tmp_path / "scene.json"
-    assert cli("scene", "--r", 0.9, "--f", 0.6, "--N", 400, "--L-over-H", 1.25,
-               "--out", sc).returncode == 0
+def test_lammps_run_settings_carry_the_stiffness(cli, tmp_path, scene_json):
+    sc = scene_json
     out = tmp_path / "settings.json"
     p = cli("settings", sc, "--engine", "lammps", "--t-end", 200, "--frame-interval", 10,
             "--overlap", 0.02, "--target", 0.2, "--out", out)
