@@ -190,8 +190,11 @@ def test_plan_predicts_errors_and_chooses_run_lengths(cli, tmp_path):
         assert row["edmd"]["collisions"] / base["edmd"]["collisions"] == pytest.approx(
             st["t_end"] / 600.0)
         if "lammps" in row:
-            assert row["lammps"]["settings"]["t_end"] == 200.0
-            assert row["lammps"]["settings"]["chosen"] == []
+            # its run length and frames fixed; the stiffness still chosen, and said short of
+            # a 1 % target (the stiffest measured overlap is 2.2 % off the hard disks)
+            ls = row["lammps"]["settings"]
+            assert ls["t_end"] == 200.0 and ls["chosen"] == ["lammps.overlap"]
+            assert ls["overlap"] == 0.01 and "does not meet" in ls["why"]
 
 
 @pytest.mark.parametrize("target, expect", [(0.4, 0.08), (0.2, 0.04), (0.1, 0.02),
