@@ -318,7 +318,8 @@ def _plan_errors(row: dict) -> str:
     if all(v is None for v in err.values()):
         return f", t_end {st['t_end']:g}{chosen}: errors not predicted ({st.get('why')})"
     return (f", t_end {st['t_end']:g}{chosen}, errors "
-            + ", ".join(f"{k} {v:.2%}" for k, v in err.items() if v is not None))
+            + ", ".join(f"{k} {v:.2%}" for k, v in err.items() if v is not None)
+            + "".join(f" [{w}]" for w in st.get("outside_range") or []))
 
 
 def cmd_plan(args) -> int:

@@ -106,6 +106,22 @@ def error_times(state: dict, N: int, L: float, H: float) -> dict:
     return {X: (C_COLL[X] * u_bar / N, local[X]) for X in QUANTITIES} | {"u_bar": u_bar}
 
 
+#: the range the model was measured on (N = 600-2310) and checked on (N = 1800, 3000)
+MEASURED_RANGE = {"f": (0.3, 0.7), "N": (600, 3000), "r": (0.8, 0.95)}
+
+
+def outside_range(scene) -> list[str]:
+    """What of a scene lies outside the error model's measured range (empty: inside)."""
+    out = []
+    for k, (lo, hi) in MEASURED_RANGE.items():
+        v = getattr(scene, k)
+        if not lo <= v <= hi:
+            out.append(f"{k} = {v:g} outside the error model's measured {lo:g}-{hi:g}"
+                       + (" (dilute: the n error may be 4 times the prediction)"
+                          if k == "f" and v < lo else ""))
+    return out
+
+
 def relative_errors(times: dict, t_avg: float, frame_interval: float) -> dict:
     """Predicted relative error of each quantity for a window ``t_avg`` sampled every
     ``frame_interval``."""

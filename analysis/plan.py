@@ -134,7 +134,7 @@ def run_settings(config: dict, scene, engine: str, state=None) -> dict:
     of it, :func:`analysis.errors.lammps_overlap`); errors are None where no hydro state
     converged to predict them from.
     """
-    from .errors import QUANTITIES, choose, error_times, lammps_overlap
+    from .errors import QUANTITIES, choose, error_times, lammps_overlap, outside_range
 
     sec = config.get(engine, {})
     t_key, f_key = ("t_end", "sample_interval") if engine == "edmd" else ("t_end",
@@ -156,6 +156,7 @@ def run_settings(config: dict, scene, engine: str, state=None) -> dict:
         out["why"] = "no hydro state converged to predict the errors from"
         return out
     times = error_times(state, scene.N, scene.L, scene.H)
+    out["outside_range"] = outside_range(scene)
     keep_t = target is None or f"{engine}.{t_key}" in fixed
     keep_f = target is None or f"{engine}.{f_key}" in fixed
     ch = choose(times, target if target is not None else 1.0, frames,
@@ -174,6 +175,8 @@ def run_settings(config: dict, scene, engine: str, state=None) -> dict:
         out["why"] = (f"window {ch['window']:.0f} after a transient of {ch['transient']:.0f} "
                       f"(limited by {ch['limited_by']}); largest predicted error "
                       f"{ch['errors'][worst]:.2%} ({worst})")
+    if out["outside_range"]:
+        out["why"] += "; " + "; ".join(out["outside_range"])
     if engine == "lammps" and target is not None and "lammps.overlap" not in fixed:
         out["overlap"], why = lammps_overlap(target)
         out["chosen"].append("lammps.overlap")

@@ -126,7 +126,12 @@ def main(argv=None) -> int:
 
 def _failure(command: str, exc: BaseException) -> int:
     """Exit code 2 and one line on stderr for an error the user can act on; anything else is
-    a defect and keeps its traceback."""
+    a defect and keeps its traceback. A reader that closed the pipe (``plugflow plan ... |
+    head``) is no error: quiet, the shell's code for it (128 + SIGPIPE)."""
+    if isinstance(exc, BrokenPipeError):
+        # stdout is gone: point it at /dev/null so the interpreter's final flush is silent
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 141
     code = disk_full_errno(exc)
     if code:
         msg = str(exc) if isinstance(exc, DiskFullError) else (

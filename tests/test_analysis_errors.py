@@ -254,3 +254,30 @@ def test_difference_from_a_reference_run():
     d = difference(prof(1.03), prof(1.0), 20.0, (103.0, 4.12), (100.0, 4.0))
     assert d == pytest.approx({"Q": 0.03, "u0": 0.03, "n": 0.0, "T": 0.0,
                                "u": 0.03 * np.sqrt(np.mean(u ** 2)) / 4.0})
+
+
+def test_a_scene_outside_the_measured_range_is_said():
+    # the plan and settings say where the model was not measured (docs/errors.md: f 0.3-0.7,
+    # N 600-3000, r 0.8-0.95); a scene inside says nothing
+    from analysis.errors import outside_range
+    from plugflow.scene import Scene
+
+    assert outside_range(Scene(0.9, 0.6, 1155, 1.25)) == []
+    got = outside_range(Scene(0.9, 0.2, 400, 1.25))
+    assert len(got) == 2 and "dilute" in got[0] and "N = 400" in got[1]
+
+
+def test_a_closed_pipe_is_no_error(tmp_path):
+    # `plugflow plan ... | head`: the reader closes the pipe before the plan is written (here
+    # a reader that reads nothing, so that the pipe is closed for certain); quiet, exit 141
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    from conftest import REPO
+
+    exe = Path(sys.executable).with_name("plugflow")
+    p = subprocess.run(f"'{exe}' plan '{REPO / 'config.yaml'}' | true; "
+                       "echo ${PIPESTATUS[0]}", shell=True, executable="/bin/bash",
+                       capture_output=True, text=True, timeout=300)
+    assert p.stdout.strip() == "141" and "error" not in p.stderr, (p.stdout, p.stderr)
