@@ -357,11 +357,10 @@ def cmd_settings(args) -> int:
     (analysis.plan.run_settings); with --target, the cheapest the error model says meet it."""
     from plugflow.scene import Scene
 
-    from .plan import run_settings
+    from .plan import FRAME_KEY, run_settings
 
     scene = Scene.from_dict(read_json(args.scene))
-    t_key, f_key = ("t_end", "sample_interval") if args.engine == "edmd" else ("t_end",
-                                                                               "dump_interval")
+    t_key, f_key = "t_end", FRAME_KEY[args.engine]
     fixed = [f"{args.engine}.{k}" for k, on in ((t_key, args.fixed_t_end),
                                                 (f_key, args.fixed_frames),
                                                 ("overlap", args.fixed_overlap)) if on]

@@ -243,12 +243,10 @@ def difference(p, ref, H_fill: float, q: tuple, q_ref: tuple) -> dict:
     |a - b| / |b| (``q``, ``q_ref``: (Q, u0) of each, None where unknown), the profiles as the
     rms over the reference's slabs within the filled width of a - b, over the reference's
     maximum. It holds both runs' statistical errors and the engine's systematic one."""
+    from .accuracy import errors  # the same profile measure as the speed-accuracy study's
+
     out = {}
     for X, a, b in (("Q", q[0], q_ref[0]), ("u0", q[1], q_ref[1])):
         out[X] = abs(a - b) / abs(b) if a is not None and b else None
-    inside = np.abs(ref.y) <= 0.5 * H_fill
-    for X in ("n", "u", "T"):
-        b = np.asarray(getattr(ref, X))[inside]
-        a = np.interp(ref.y[inside], p.y, getattr(p, X))
-        out[X] = float(np.sqrt(np.mean((a - b) ** 2)) / np.max(np.abs(b))) if b.size else None
-    return out
+    prof = errors(p, ref, H_fill)
+    return out | {X: prof[f"{X}_rms_relative"] for X in ("n", "u", "T")}

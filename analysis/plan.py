@@ -27,7 +27,8 @@ Memory: a base plus a cost per disk, from the runs' peak resident sizes.
 The predictions are checked against measured runs in docs/plan.md (ratio predicted/measured).
 Errors: the statistical error each run will reach, from the same hydro state
 (analysis/errors.py); with ``accuracy.target`` set, the run lengths it needs (:func:`run_settings`).
-Not modelled: the hydro, profile and comparison jobs (seconds each), queue waits on a cluster.
+Not modelled: queue waits on a cluster; the other jobs' costs at settings other than the
+defaults they were measured at.
 """
 
 from __future__ import annotations
@@ -123,6 +124,10 @@ def hydro_state(scene, closure: str, boundary: str, tol: float = PLAN_TOL):
             "T": s.T(hp["eps"]) * Hh, "plug": bool(s.plug_width > 0)}
 
 
+#: each engine's config key of its time between frames
+FRAME_KEY = {"edmd": "sample_interval", "lammps": "dump_interval"}
+
+
 def run_settings(config: dict, scene, engine: str, state=None) -> dict:
     """Run length and frame interval of one engine on one scene, and their predicted errors
     (analysis/errors.py): the configured ones, or with ``accuracy.target`` set the cheapest the
@@ -137,8 +142,7 @@ def run_settings(config: dict, scene, engine: str, state=None) -> dict:
     from .errors import QUANTITIES, choose, error_times, lammps_overlap, outside_range
 
     sec = config.get(engine, {})
-    t_key, f_key = ("t_end", "sample_interval") if engine == "edmd" else ("t_end",
-                                                                          "dump_interval")
+    t_key, f_key = "t_end", FRAME_KEY[engine]
     defaults = {"edmd": (600.0, 10.0), "lammps": (200.0, 10.0)}[engine]
     t_end = float(sec.get(t_key, defaults[0]))
     frames = float(sec.get(f_key, defaults[1]))
