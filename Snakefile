@@ -6,6 +6,7 @@ from snakemake.exceptions import WorkflowError
 from snakemake.utils import Paramspace, min_version, validate
 
 from plugflow import config as pfconfig
+from plugflow.walls import names as wall_names
 
 min_version("9.0")
 
@@ -52,7 +53,7 @@ wildcard_constraints:
     f="[0-9.e+-]+",
     N="[0-9]+",
     LH="[0-9.e+-]+",
-    walls="rough|bounce-back",
+    walls="|".join(wall_names(sweep=True)),
     engine="edmd|lammps",
 
 

@@ -90,7 +90,8 @@ def cmd_profiles(args) -> int:
     scene = None
     if args.scene:
         scene = read_json(args.scene, "scene", needs=("N", "L", "H", "walls"))
-    traj = open_trajectory(args.trajectory, scene=scene)
+    # one read of the file, five passes over the frames in memory (unless --low-memory)
+    traj = open_trajectory(args.trajectory, scene=scene, in_memory=not args.low_memory)
     if args.kernel_width is not None:
         grid = Grid(traj.H, kernel_width=args.kernel_width)
     else:
@@ -168,7 +169,11 @@ def cmd_compare(args) -> int:
     # the EDMD's wall normal stress (its wall impulses), for P and the wall's friction law
     P_md = (float(run["pressure"]) if args.run_summary and info["engine"] == "edmd"
             and scene["walls"] != "periodic" and "pressure" in run else None)
-    if hyd is None:
+    if not args.hydro:
+        out["comparison"] = None
+        out["note"] = ("no hydro solution given (engines.hydro: false): the MD profiles, "
+                       "flow rate and plug width without a comparison")
+    elif hyd is None:
         out["comparison"] = None
         out["note"] = "no converged stable hydro state to compare with"
     elif info["x_dependent"]:
@@ -285,7 +290,7 @@ def cmd_order(args) -> int:
 
     chans = []
     for path in args.trajectory:
-        traj = open_trajectory(path)
+        traj = open_trajectory(path, in_memory=True)  # read once, used twice
         from plugflow.steady import steady_start
 
         mvx = np.array([v[:, 0].mean() for _, _, v in traj.frames()])
@@ -520,6 +525,10 @@ def register_cli(sub) -> None:
     p.add_argument("--snapshot", help="PNG of the last frame (area fraction, |psi_6|)")
     p.add_argument("--map", help="PNG of the 2D density and velocity maps")
     p.add_argument("--kymograph", help="PNG: centre line and central density against x and t")
+    p.add_argument("--low-memory", action="store_true",
+                   help="read the trajectory from disk at each of its passes instead of "
+                        "once into memory (16 bytes per disk and frame; one above a "
+                        "quarter of the machine's memory is never held)")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_profiles)
 

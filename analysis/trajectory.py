@@ -27,6 +27,22 @@ class TrajectoryError(ValueError):
     """A trajectory that cannot be used: missing, truncated, irregular, or of unknown kind."""
 
 
+#: the share of the machine's memory a trajectory may take when held (Trajectory.load)
+MEMORY_FRACTION = 0.25
+
+
+def memory_bytes(frames: int, N: int) -> int:
+    """Bytes :meth:`Trajectory.load` holds: x, y, v_x, v_y in float32 per disk and frame."""
+    return 16 * int(frames) * int(N)
+
+
+def _fits(frames: int, N: int, max_fraction: float = MEMORY_FRACTION) -> bool:
+    import os
+
+    return memory_bytes(frames, N) <= max_fraction * (os.sysconf("SC_PAGE_SIZE")
+                                                      * os.sysconf("SC_PHYS_PAGES"))
+
+
 @dataclass
 class Trajectory:
     path: Path
@@ -39,6 +55,7 @@ class Trajectory:
     times: np.ndarray
     scene: dict
     _universe: object = None
+    _memory: tuple | None = None  # (positions, velocities) of every frame, as read (float32)
 
     @property
     def frame_interval(self) -> float:
@@ -46,13 +63,46 @@ class Trajectory:
 
     def frames(self, start: int = 0, stop: int | None = None, step: int = 1):
         """Yield (time, positions (N, 2), velocities (N, 2)) as float64, y from the centre."""
-        u = self._universe
-        for ts in _read(self.path, u.trajectory[start:stop:step]):
-            pos = ts.positions[:, :2].astype(np.float64)
-            vel = ts.velocities[:, :2].astype(np.float64)
-            pos[:, 1] += self.y_offset
-            pos[:, 0] %= self.L
-            yield float(self.times[ts.frame]), pos, vel
+        if self._memory is not None:
+            for j in range(len(self.times))[start:stop:step]:
+                yield self._frame(j, self._memory[0][j], self._memory[1][j])
+            return
+        for j, (p, v) in self._stream(start, stop, step):
+            yield self._frame(j, p, v)
+
+    def _frame(self, j, p, v):
+        """Frame j from the reader's arrays, in the same arithmetic read or held."""
+        pos = p.astype(np.float64)
+        vel = v.astype(np.float64)
+        pos[:, 1] += self.y_offset
+        pos[:, 0] %= self.L
+        return float(self.times[j]), pos, vel
+
+    def _stream(self, start=0, stop=None, step=1):
+        """(frame index, (positions, velocities) in the reader's float32, x and y only)."""
+        for ts in _read(self.path, self._universe.trajectory[start:stop:step]):
+            yield ts.frame, (ts.positions[:, :2], ts.velocities[:, :2])
+
+    def load(self, max_fraction: float = MEMORY_FRACTION) -> bool:
+        """Read every frame once and keep it (float32, as read): later :meth:`frames` calls
+        do not touch the file, and give the same arrays bit for bit. A trajectory larger
+        than ``max_fraction`` of the machine's memory stays on disk (returns False)."""
+        if self._memory is not None:
+            return True
+        if not _fits(len(self.times), self.N, max_fraction):
+            return False
+        pos = vel = None
+        for j, (p, v) in self._stream():
+            if pos is None:  # the reader's own precision (float32 in MDAnalysis)
+                pos = np.empty((len(self.times),) + p.shape, dtype=p.dtype)
+                vel = np.empty((len(self.times),) + v.shape, dtype=v.dtype)
+            pos[j], vel[j] = p, v
+        self._memory = (pos, vel)
+        return True
+
+    @property
+    def in_memory(self) -> bool:
+        return self._memory is not None
 
     def __len__(self):
         return len(self.times)
@@ -69,7 +119,7 @@ def _check_times(path, times):
             f"frame {bad} at t = {times[bad]:g}); the file is damaged or was cut")
 
 
-def _open_with_scene(path: Path, scene: dict) -> Trajectory:
+def _open_with_scene(path: Path, scene: dict, in_memory: bool) -> Trajectory:
     """Any trajectory MDAnalysis reads with positions and velocities (H5MD from any writer,
     ...), the geometry taken from ``scene`` (a ``plugflow scene`` JSON: N, L, H, walls).
 
@@ -96,9 +146,10 @@ def _open_with_scene(path: Path, scene: dict) -> Trajectory:
     if not ts.has_velocities:
         raise TrajectoryError(f"{path} has no velocities: the profiles need them (write the "
                               "trajectory with velocities, e.g. H5MD)")
-    times = np.array([t.time for t in u.trajectory])
+    y = ts.positions[:, 1].copy()
+    in_memory = in_memory and _fits(u.trajectory.n_frames, N)
+    times, held = _times(path, u, None, in_memory)
     _check_times(path, times)
-    y = ts.positions[:, 1]
     if float(y.min()) < -1e-6:
         offset = 0.0
     elif float(y.max()) > 0.5 * H + 1e-6:
@@ -106,14 +157,31 @@ def _open_with_scene(path: Path, scene: dict) -> Trajectory:
     else:
         raise TrajectoryError(f"{path}: cannot tell whether y is measured from the centre or "
                               "from the lower wall (every disk in the upper half)")
-    return Trajectory(path, "md", N, L, H, walls, offset, times, dict(scene), u)
+    return Trajectory(path, "md", N, L, H, walls, offset, times, dict(scene), u, held)
 
 
-def open_trajectory(path, scene: dict | None = None) -> Trajectory:
+def _times(path, u, idx, in_memory: bool):
+    """The frame times of ``u`` in one pass over the file, and, if ``in_memory``, the frames'
+    x, y and v_x, v_y (of the atoms ``idx``, or all) read in the same pass."""
+    times, pos, vel = [], [], []
+    sel = slice(None) if idx is None else idx
+    for ts in _read(path, u.trajectory):
+        times.append(ts.time)
+        if in_memory:
+            pos.append(ts.positions[sel, :2].copy())
+            vel.append(ts.velocities[sel, :2].copy())
+    times = np.array(times)
+    return times, ((np.array(pos), np.array(vel)) if in_memory else None)
+
+
+def open_trajectory(path, scene: dict | None = None, in_memory: bool = False) -> Trajectory:
     """Open an EDMD H5MD file or a LAMMPS dump (with its ``.meta.json``) through MDAnalysis.
 
     With ``scene`` (a scene JSON dict) any trajectory MDAnalysis reads with velocities is
-    opened, its geometry taken from the scene (:func:`_open_with_scene`).
+    opened, its geometry taken from the scene (:func:`_open_with_scene`). With ``in_memory``
+    the frames are read once and held (:meth:`Trajectory.load`; the readers that must pass
+    over the file for its times read the frames in that same pass), unless they would take
+    more than ``MEMORY_FRACTION`` of the machine's memory.
     """
     import MDAnalysis as mda
 
@@ -121,7 +189,7 @@ def open_trajectory(path, scene: dict | None = None) -> Trajectory:
     if not path.is_file():
         raise TrajectoryError(f"trajectory {path} does not exist")
     if scene is not None:
-        return _open_with_scene(path, scene)
+        return _open_with_scene(path, scene, in_memory)
     if path.suffix in (".h5", ".h5md"):
         try:
             with h5py.File(path, "r") as h5:
@@ -146,7 +214,10 @@ def open_trajectory(path, scene: dict | None = None) -> Trajectory:
         except (OSError, KeyError, ValueError) as exc:  # the reader reads frame 0 at once
             raise TrajectoryError(f"{path}: frame 0 cannot be read (damaged file?): {exc}"
                                   ) from None
-        return Trajectory(path, "edmd", N, L, H, scene["walls"], -0.5 * H, times, scene, u)
+        traj = Trajectory(path, "edmd", N, L, H, scene["walls"], -0.5 * H, times, scene, u)
+        if in_memory:
+            traj.load()
+        return traj
     meta_path = path.with_name(path.name + ".meta.json")
     if not meta_path.is_file():
         raise TrajectoryError(f"{path}: unknown trajectory kind (no {meta_path.name} beside a "
@@ -157,19 +228,24 @@ def open_trajectory(path, scene: dict | None = None) -> Trajectory:
             warnings.simplefilter("ignore")
             # the reader computes time = step * dt, with dt the MD time step
             u = mda.Universe(str(path), format="LAMMPSDUMP", dt=meta["derived"]["dt"])
-            times = np.array([ts.time for ts in u.trajectory])
+            flowing = u.atoms[u.atoms.types == "1"]
+            if len(flowing) != meta["N"]:
+                raise TrajectoryError(f"{path}: {len(flowing)} flowing atoms, expected "
+                                      f"{meta['N']}")
+            in_memory = in_memory and _fits(u.trajectory.n_frames, meta["N"])
+            times, held = _times(path, u, flowing.indices, in_memory)
+    except TrajectoryError:
+        raise
     except Exception as exc:  # MDAnalysis raises several kinds on damaged dumps
         raise TrajectoryError(f"{path} cannot be read as a LAMMPS dump (truncated?): "
                               f"{exc}") from None
-    flowing = u.atoms[u.atoms.types == "1"]
-    if len(flowing) != meta["N"]:
-        raise TrajectoryError(f"{path}: {len(flowing)} flowing atoms, expected {meta['N']}")
     # a run extended from its restart writes the seam frame twice: keep the first
     keep = np.concatenate([[0], np.nonzero(np.diff(times) > 0)[0] + 1])
     _check_times(path, times[keep])
     return _LammpsTrajectory(path, "lammps", meta["N"], meta["L"], meta["H"], meta["walls"],
-                             meta["y_low"], times[keep], meta, u, indices=flowing.indices,
-                             frame_index=keep)
+                             meta["y_low"], times[keep], meta, u,
+                             None if held is None else (held[0][keep], held[1][keep]),
+                             indices=flowing.indices, frame_index=keep)
 
 
 def _read(path, steps):
@@ -196,12 +272,8 @@ class _LammpsTrajectory(Trajectory):
         self._idx = indices
         self._frames = frame_index
 
-    def frames(self, start=0, stop=None, step=1):
+    def _stream(self, start=0, stop=None, step=1):
         js = range(len(self._frames))[start:stop:step]
         steps = (self._universe.trajectory[int(self._frames[j])] for j in js)
         for j, ts in zip(js, _read(self.path, steps), strict=True):
-            pos = ts.positions[self._idx, :2].astype(np.float64)
-            vel = ts.velocities[self._idx, :2].astype(np.float64)
-            pos[:, 1] += self.y_offset
-            pos[:, 0] %= self.L
-            yield float(self.times[j]), pos, vel
+            yield j, (ts.positions[self._idx, :2], ts.velocities[self._idx, :2])

@@ -99,9 +99,22 @@ def check_abi(library=_lib) -> None:
 
 check_abi()
 
-#: wall model codes, asked from the core by name (the names are plugflow.scene's)
-WALLS = {name: _lib.edmd_wall_model(name.encode()) for name in ("rough", "bounce-back",
-                                                               "periodic")}
+def _wall_codes() -> dict:
+    """The core's code of every wall model the table gives the EDMD (plugflow/walls.py),
+    asked from the core by name; a name the core does not know is a mismatch."""
+    from plugflow.walls import WALLS as TABLE
+
+    codes = {w.name: _lib.edmd_wall_model(w.edmd.encode()) for w in TABLE.values() if w.edmd}
+    unknown = [n for n, c in codes.items() if c < 0]
+    if unknown:
+        raise ImportError(f"the compiled EDMD core {_find_library()} has no wall model "
+                          f"{', '.join(unknown)} of plugflow/walls.py; rebuild it with "
+                          "`pip install -e .`")
+    return codes
+
+
+#: wall model codes of the core, by the table's names
+WALLS = _wall_codes()
 #: EDMD_ERR_STUCK of edmd.h, the last error code: time stopped advancing
 ERR_STUCK = -7
 #: error messages of the core's codes

@@ -31,7 +31,7 @@ def _channel(N, f, L_over_H, r, walls, tc, seed, frame_interval=None):
 
     from .sim import Simulation
 
-    geo = Scene(r=r, f=f, N=N, L_over_H=L_over_H, walls="flat" if walls != "rough" else walls)
+    geo = Scene(r=r, f=f, N=N, L_over_H=L_over_H, walls=walls)
     return Simulation.random(N, geo.L, geo.H, r, 1.0, walls, tc, seed=seed,
                              frame_interval=frame_interval)
 

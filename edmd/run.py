@@ -36,6 +36,7 @@ import yaml
 from plugflow import __version__
 from plugflow.io import DiskFullError, disk_full_errno
 from plugflow.scene import Scene, SceneError
+from plugflow.walls import names as wall_names
 
 from .sim import EDMDError, Simulation, kinetic_temperature, load_checkpoint, save_checkpoint
 
@@ -102,8 +103,8 @@ def _checked_scene(scene) -> dict:
            if not math.isfinite(out[k])]
     if bad:
         raise EDMDError(f"scene value(s) not finite: {', '.join(f'{k} = {out[k]}' for k in bad)}")
-    if out["walls"] not in ("rough", "bounce-back", "periodic"):
-        raise EDMDError(f"walls = {out['walls']!r}: choose rough, bounce-back or periodic")
+    if out["walls"] not in wall_names("edmd"):
+        raise EDMDError(f"walls = {out['walls']!r}: choose {', '.join(wall_names('edmd'))}")
     for k, lo in (("t_end", 0.0), ("sample_interval", 0.0)):
         if not out[k] > lo:
             raise EDMDError(f"{k} = {out[k]} must be positive")
@@ -129,9 +130,8 @@ def _checked_scene(scene) -> dict:
 
 
 def geometry(scene: dict) -> Scene:
-    walls = "flat" if scene["walls"] == "bounce-back" else scene["walls"]
     return Scene(r=scene["r"], f=scene["f"], N=scene["N"], L_over_H=scene["L_over_H"],
-                 walls=walls)
+                 walls=scene["walls"])
 
 
 # --------------------------------------------------------------------------------------------

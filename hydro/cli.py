@@ -12,6 +12,7 @@ import sys
 
 from plugflow import args as A
 from plugflow.io import json_clean, read_json, write_json
+from plugflow.walls import names as wall_names
 
 from .closures import available
 from .solver import DEFAULT_TOL
@@ -353,7 +354,7 @@ def register_cli(sub) -> None:
                        help="with --L-over-H and --walls: take each f's eps and wall spacing "
                             "from the channel of N disks of that f (a sweep's geometry)")
         p.add_argument("--L-over-H", dest="L_over_H", type=A.positive, default=None)
-        p.add_argument("--walls", choices=("rough", "bounce-back"), default=None)
+        p.add_argument("--walls", choices=wall_names("hydro"), default=None)
 
     s = hs.add_parser("solve", help="every steady state at (R, f)")
     s.add_argument("--f", type=A.density, required=True, help="mean density / close packing")

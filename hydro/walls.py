@@ -60,10 +60,12 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.special import ndtr
 
+from plugflow.walls import WALLS
+
 #: How the hydro stage chooses the conditions (config ``hydro.boundary``)
 BOUNDARY_CHOICES = ("auto", "no-slip", "kinetic")
-#: Wall models whose conditions ``auto`` knows
-AUTO = {"bounce-back": "no-slip", "rough": "kinetic"}
+#: Wall models whose conditions ``auto`` knows (from the table of wall models)
+AUTO = {name: w.hydro for name, w in WALLS.items() if w.hydro}
 
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(32)
 

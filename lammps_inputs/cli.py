@@ -14,6 +14,7 @@ import yaml
 
 from plugflow import args as A
 from plugflow.io import read_json
+from plugflow.walls import names as wall_names
 
 
 def _settings(args):
@@ -54,9 +55,12 @@ def _scene(args):
                    or k not in sc]
         if missing:
             raise ValueError(f"{args.scene} is not a scene file (it lacks {', '.join(missing)})")
-    if sc.get("walls") == "bounce-back":
-        raise ValueError(f"{args.scene}: a bounce-back scene; LAMMPS has no bounce-back wall "
-                         "(its walls are rough frozen disks or a flat wall/gran)")
+    from plugflow.walls import WALLS
+
+    w = WALLS.get(sc.get("walls", "rough"))
+    if w is None or w.lammps is None:
+        raise ValueError(f"{args.scene}: a {sc.get('walls')} scene; LAMMPS has no such wall "
+                         f"(its walls: {', '.join(wall_names('lammps'))}; plugflow/walls.py)")
     walls = "flat" if getattr(args, "walls", None) == "flat" else "rough"
     return Scene(r=sc["r"], f=sc["f"], N=sc["N"], L_over_H=sc["L_over_H"], walls=walls)
 
@@ -141,7 +145,7 @@ def register_cli(sub) -> None:
                        help="time between trajectory frames (and in-situ profile blocks)")
         p.add_argument("--no-dump", dest="no_dump", action="store_true",
                        help="no trajectory: only the in-situ slab profiles (profiles_insitu.txt)")
-        p.add_argument("--walls", choices=["rough", "flat"])
+        p.add_argument("--walls", choices=wall_names("lammps"))
         p.add_argument("--wall-restitution", dest="wall_restitution", type=A.restitution)
         p.add_argument("--seed", type=int)
         p.add_argument("--profile", help="hydro.h5 of the scene: start near its steady state")
@@ -169,7 +173,7 @@ def register_cli(sub) -> None:
     t = ls.add_parser("restitution", help="measure restitution of a head-on collision")
     t.add_argument("--r", type=A.restitution, required=True)
     t.add_argument("--kn", type=A.positive, required=True)
-    t.add_argument("--wall", choices=["rough", "flat"], default="rough")
+    t.add_argument("--wall", choices=wall_names("lammps"), default="rough")
     t.add_argument("--speed", type=A.positive, default=1.0)
     t.add_argument("--wall-restitution", type=A.restitution, default=None,
                    help="restitution of the wall contact (default: r)")

@@ -31,6 +31,7 @@ from string import Template
 import numpy as np
 
 from plugflow.scene import Scene
+from plugflow.walls import names as wall_names
 
 from .soft import Contact
 
@@ -53,8 +54,9 @@ class LammpsSettings:
     dump: bool = True            # False: no trajectory, only the in-situ slab profiles
 
     def __post_init__(self):
-        if self.walls not in ("rough", "flat"):
-            raise ValueError(f"LAMMPS walls = {self.walls!r}: choose rough or flat")
+        if self.walls not in wall_names("lammps"):
+            raise ValueError(f"LAMMPS walls = {self.walls!r}: choose "
+                             f"{' or '.join(wall_names('lammps'))}")
         if not self.dt_factor >= 10:
             raise ValueError(f"dt_factor = {self.dt_factor} must be >= 10 (dt <= t_c/10)")
         for k in ("t_end", "dump_interval"):
@@ -126,7 +128,6 @@ def write_inputs(scene: Scene, s: LammpsSettings, workdir, extend_to: float | No
     L, H, N = scene.L, scene.H, scene.N
     d = derived(scene, s)
     rng = np.random.default_rng(s.seed)
-    walls_for_placement = "rough" if s.walls == "rough" else "bounce-back"
     if start is not None:
         if profile is not None:
             raise ValueError("give either a start state or a profile, not both")
@@ -140,7 +141,7 @@ def write_inputs(scene: Scene, s: LammpsSettings, workdir, extend_to: float | No
         if np.abs(pos[:, 1]).max() >= H / 2:
             raise ValueError("start state: a disk centre lies on or beyond a wall (|y| >= H/2)")
     else:
-        pos, vel = initial_state(N, L, H, walls_for_placement, rng, profile=profile)
+        pos, vel = initial_state(N, L, H, s.walls, rng, profile=profile)
     ylo, yhi = -H / 2 - 1.0, H / 2 + 1.0
     atoms = [(pos, vel, 1)]
     if s.walls == "rough":

@@ -14,7 +14,7 @@ from . import __version__
 from . import args as A
 from .config import ConfigError, load
 from .io import DiskFullError, disk_full_errno, write_json
-from .scene import Scene, SceneError
+from .scene import WALL_MODELS, Scene, SceneError
 
 
 def _print_json(data) -> None:
@@ -80,7 +80,8 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--N", type=A.count, required=True, help="number of disks")
     s.add_argument("--L-over-H", dest="L_over_H", type=A.positive, required=True,
                    help="aspect ratio")
-    s.add_argument("--walls", default="rough", help="rough | bounce-back | flat | periodic")
+    s.add_argument("--walls", default="rough", choices=WALL_MODELS,
+                   help="wall model (plugflow/walls.py)")
     s.add_argument("--json", action="store_true", help="print JSON")
     s.add_argument("--out", help="also write the JSON to this file")
     s.set_defaults(func=cmd_scene)

@@ -29,6 +29,7 @@ import jsonschema
 import yaml
 
 from .scene import Scene, SceneError
+from .walls import WALLS
 
 REPO = Path(__file__).resolve().parent.parent
 SCHEMA_PATH = REPO / "workflow" / "schemas" / "config.schema.yaml"
@@ -170,6 +171,11 @@ def _consistency(config: dict) -> list[str]:
         if isinstance(a, (int, float)) and isinstance(b, (int, float)) and a > b:
             out.append(f"config key {sec}.{step}: {a} is longer than {sec}.{end} = {b} "
                        "(the run would record nothing)")
+    if (config.get("engines") or {}).get("hydro", True) is False:
+        for sec in ("edmd", "lammps"):
+            if _default(config, sec, "start") == "hydro":
+                out.append(f"config key {sec}.start: hydro starts the run from the hydro "
+                           "solution, but engines.hydro is false (the hydro stage is off)")
     prof = config.get("profiles") or {}
     if prof.get("bins") is not None and prof.get("kernel_width") is not None:
         out.append("config keys profiles.bins and profiles.kernel_width are both set; choose "
@@ -233,9 +239,7 @@ def max_disks(L: float, H: float, walls: str) -> int:
     """How many disks the initial placement can put in the channel (lattice of spacing d)."""
     from .placement import _lattice
 
-    placement_walls = "rough" if walls == "rough" else (
-        "periodic" if walls == "periodic" else "bounce-back")
-    return len(_lattice(L, H, placement_walls, 1.0))
+    return len(_lattice(L, H, walls, 1.0))
 
 
 def load(path: str | Path, base: str | Path | None = None) -> dict:
@@ -286,7 +290,7 @@ def lammps_runs(config: dict) -> list[bool]:
         return [False for _ in _grid(config)]
     off = {tuple(_listed(config, s).values()) for s in config.get("scenes") or []
            if (s.get("engines") or {}).get("lammps", True) is False}
-    return [sc["walls"] != "bounce-back" and tuple(sc.values()) not in off
+    return [WALLS[sc["walls"]].lammps is not None and tuple(sc.values()) not in off
             for sc in _grid(config)]
 
 

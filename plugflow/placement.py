@@ -11,16 +11,20 @@ import math
 
 import numpy as np
 
+from .walls import wall
+
 
 class PlacementError(ValueError):
     """The disks cannot be placed as asked (e.g. they do not fit)."""
 
 
 def accessible_y(H: float, walls: str) -> tuple[float, float]:
-    """Range of disk centres: rough walls keep them 1 d from the wall line, flat walls d/2."""
-    if walls == "rough":
+    """Range of disk centres: rough walls keep them 1 d from the wall line, flat walls d/2.
+    ``walls``: a wall model (its placement in :data:`plugflow.walls.WALLS`)."""
+    kind = wall(walls).placement
+    if kind == "rough":
         return -0.5 * H + 1.0, 0.5 * H - 1.0
-    if walls == "bounce-back":
+    if kind == "bounce-back":
         return -0.5 * H + 0.5, 0.5 * H - 0.5
     return -0.5 * H, 0.5 * H
 
@@ -30,7 +34,7 @@ def _lattice(L, H, walls, a):
     y0, y1 = accessible_y(H, walls)
     nc = int(math.floor(L / a))
     dy = a * math.sqrt(3) / 2
-    if walls == "periodic":
+    if wall(walls).placement == "periodic":
         nr = int(math.floor(H / dy))
         nr -= nr % 2  # an even number of rows keeps the shifted pattern periodic
         sy = H / max(nr, 1)

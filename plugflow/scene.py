@@ -33,12 +33,14 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass
 
+from .walls import WALLS, wall
+
 N_MAX = 2.0 / math.sqrt(3.0)  # close-packed number density, d = 1
 NU_MAX = math.pi / (2.0 * math.sqrt(3.0))  # close-packed area fraction, 0.906900
 NU_ETA = 0.71  # area fraction where the shear viscosity diverges (seed, ref. [17])
 N_ETA = NU_ETA / NU_MAX  # the same, relative to close packing: 0.782887
 
-WALL_MODELS = ("rough", "bounce-back", "flat", "periodic")
+WALL_MODELS = tuple(WALLS)  # plugflow/walls.py: the one table of wall models
 
 #: The smallest channel a scene may have, in disk diameters. Below this the "channel" is a
 #: few disks wide, there is no room for a fluid layer and a plug, and no hydrodynamics applies.
@@ -52,20 +54,13 @@ class SceneError(ValueError):
 #: Other reasonable places for the hydrodynamics' walls, as the width each leaves between the
 #: wall lines (d subtracted from H), per wall model; their spread is the comparison's systematic
 #: error (docs/boundary_conditions.md). The first entry is the primary convention
-#: (:func:`filled_width`). Rough walls: the wall-disk tops (H - d), the closest approach of a
-#: flowing disk's centre, in a groove between two wall disks (H - sqrt(3) d), the centre of a
-#: disk resting on a wall disk's top (H - 2 d). Flat and bounce-back walls: the wall line (H),
-#: the closest approach of a centre (H - d).
-WIDTH_CONVENTIONS = {
-    "rough": {"H-d": 1.0, "H-sqrt3d": math.sqrt(3.0), "H-2d": 2.0},
-    "bounce-back": {"H": 0.0, "H-d": 1.0},
-    "flat": {"H": 0.0, "H-d": 1.0},
-}
+#: (:func:`filled_width`). From the table of wall models (:data:`plugflow.walls.WALLS`).
+WIDTH_CONVENTIONS = {n: dict(w.widths) for n, w in WALLS.items() if w.widths}
 
 
 def filled_width(H: float, walls: str) -> float:
     """Width the flowing disks fill between wall lines H apart (see the module docstring)."""
-    return H - 1.0 if walls == "rough" else H
+    return H - wall(walls).filled_offset
 
 
 def heat_loss_parameter(r: float, H: float, exact: bool = True) -> float:

@@ -62,3 +62,61 @@ def test_without_the_scene_or_without_velocities_it_says_why(runs, cli):
     q = cli("profiles", d / "pos.xyz", "--scene", d / "scene.json", "--out", d / "x.h5")
     assert q.returncode == 2 and "no velocities" in q.stderr
     assert not (d / "x.h5").exists()
+
+
+def _all_frames(traj):
+    return [(t, p, v) for t, p, v in traj.frames()]
+
+
+@pytest.mark.parametrize("name, scene", [("run.h5", False), ("mda.h5md", True)])
+def test_held_frames_equal_the_frames_read_from_disk(runs, name, scene):
+    from analysis.trajectory import open_trajectory
+
+    sc = json.loads((runs / "scene.json").read_text()) if scene else None
+    disk = open_trajectory(runs / name, scene=sc)
+    held = open_trajectory(runs / name, scene=sc, in_memory=True)
+    assert held.in_memory and not disk.in_memory
+    a, b = _all_frames(disk), _all_frames(held)
+    assert len(a) == len(b) == len(disk) == len(held)
+    np.testing.assert_array_equal(disk.times, held.times)
+    for (ta, pa, va), (tb, pb, vb) in zip(a, b, strict=True):
+        # the same float32 arrays through the same arithmetic: equal bit for bit
+        assert ta == tb
+        np.testing.assert_array_equal(pa, pb)
+        np.testing.assert_array_equal(va, vb)
+    # slices as frames(start, stop, step) gives them
+    sl = [t for t, _, _ in held.frames(start=3, stop=20, step=4)]
+    assert sl == [t for t, _, _ in disk.frames(start=3, stop=20, step=4)] and len(sl) == 5
+
+
+def test_a_trajectory_too_large_for_memory_stays_on_disk(runs):
+    from analysis.trajectory import open_trajectory
+
+    traj = open_trajectory(runs / "run.h5")
+    assert traj.load(max_fraction=1e-12) is False and not traj.in_memory
+    assert len(_all_frames(traj)) == len(traj)  # still read, from the file
+
+
+def test_profiles_read_each_frame_of_the_file_once(runs, monkeypatch):
+    """`plugflow profiles` makes five passes over the frames (steady start, density and
+    momentum, temperature, 2D maps, waves): from memory, one read of the file."""
+    import analysis.trajectory as tr
+    from plugflow.cli import main
+
+    reads = []
+    real = tr._read
+
+    def counting(path, steps):
+        for ts in real(path, steps):
+            reads.append(ts.frame)
+            yield ts
+
+    monkeypatch.setattr(tr, "_read", counting)
+    n = len(tr.open_trajectory(runs / "run.h5"))
+    args = ["profiles", str(runs / "run.h5"), "--out", str(runs / "once.h5"),
+            "--kymograph", str(runs / "k.png")]
+    assert main(args) == 0
+    assert sorted(reads) == list(range(n))
+    reads.clear()
+    assert main(args[:3] + [str(runs / "twice.h5"), "--low-memory"]) == 0
+    assert len(reads) > 3 * n  # the premise: the passes are real, each reads the file

@@ -149,6 +149,15 @@ def test_extend_continues_a_finished_run(tmp_path, cli):
 
     tr = open_trajectory(work / "trajectory.dump")
     assert tr.times[-1] == pytest.approx(2.0, abs=1e-3) and len(tr) == 5
+    # held in memory (read in the pass that finds the times), the seam frame dropped the same
+    import numpy as np
+
+    held = open_trajectory(work / "trajectory.dump", in_memory=True)
+    assert held.in_memory and list(held.times) == list(tr.times)
+    for (ta, pa, va), (tb, pb, vb) in zip(tr.frames(), held.frames(), strict=True):
+        assert ta == tb
+        np.testing.assert_array_equal(pa, pb)
+        np.testing.assert_array_equal(va, vb)
 
 
 def test_start_from_hydro_profile(tmp_path):

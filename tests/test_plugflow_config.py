@@ -176,6 +176,23 @@ def test_engines_can_be_switched_off(tmp_path):
     assert "lammps_run" not in p.stdout
 
 
+def test_the_hydro_stage_switched_off_solves_nothing(tmp_path):
+    # engines.hydro: false: no hydro job at all, the comparisons run without it (they say so)
+    cfg = dict(GOOD, engines={"hydro": False, "edmd": True, "lammps": False})
+    p = _snakemake(tmp_path, cfg, "-p")
+    assert p.returncode == 0, p.stderr
+    assert "rule edmd_run:" in p.stdout and "rule compare:" in p.stdout
+    for rule in ("hydro_scene", "hydro_border", "hydro_branch", "stability", "md_figures"):
+        assert f"rule {rule}:" not in p.stdout
+    assert "--hydro" not in p.stdout and "hydro.h5" not in p.stdout
+    on = _snakemake(tmp_path, dict(cfg, engines={"hydro": True, "edmd": True, "lammps": False}),
+                    "-p")
+    assert "rule hydro_scene:" in on.stdout and "--hydro" in on.stdout  # the premise
+    # a run started from the hydro solution needs the stage
+    with pytest.raises(pc.ConfigError, match="edmd.start: hydro .* engines.hydro is false"):
+        pc.validate(dict(cfg, edmd={"start": "hydro"}))
+
+
 @pytest.mark.parametrize("edmd, insitu", [(True, True), (False, False)])
 def test_lammps_output_auto_picks_per_sweep(tmp_path, edmd, insitu):
     # auto: with the EDMD on the same scenes (snapshots, maps, x-test from it) LAMMPS keeps

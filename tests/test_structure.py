@@ -85,3 +85,35 @@ def test_no_compiled_engine_needed(module):
     code = (f"import sys, {module}; "
             "sys.exit(1 if any(m.startswith('edmd') for m in sys.modules) else 0)")
     assert subprocess.run([sys.executable, "-c", code], cwd=REPO).returncode == 0
+
+
+def test_the_schema_and_the_engines_take_their_wall_models_from_the_one_table():
+    """plugflow/walls.py is the one table of wall models: the config schema's choices, the
+    compiled EDMD core's names, the LAMMPS settings and the hydro's ``auto`` all agree with
+    it (a model added to the table but not to the schema, or renamed in C, fails here)."""
+    import yaml
+
+    from edmd import _core
+    from hydro.walls import AUTO
+    from lammps_inputs.generate import LammpsSettings
+    from plugflow.walls import WALLS, names
+
+    schema = yaml.safe_load((REPO / "workflow/schemas/config.schema.yaml").read_text())
+    props = schema["properties"]
+    assert props["walls"]["enum"] == list(names(sweep=True))
+    listed = props["scenes"]["items"]["properties"]["walls"]["enum"]
+    assert listed == list(names(sweep=True))
+    assert props["lammps"]["properties"]["walls"]["enum"] == list(names("lammps"))
+    # every sweep wall is one some engine runs and the hydro has conditions for
+    for n in names(sweep=True):
+        assert WALLS[n].edmd or WALLS[n].lammps
+        assert AUTO[n] == WALLS[n].hydro
+    # the core's codes: one per EDMD wall, distinct, known to the C side by the table's names
+    assert set(_core.WALLS) == set(names("edmd"))
+    assert len(set(_core.WALLS.values())) == len(_core.WALLS)
+    assert all(c >= 0 for c in _core.WALLS.values())
+    assert _core.lib.edmd_wall_model(b"no-such-wall") < 0  # the premise: unknown is refused
+    for n in names("lammps"):
+        LammpsSettings(walls=n)
+    with pytest.raises(ValueError, match="bounce-back"):
+        LammpsSettings(walls="bounce-back")

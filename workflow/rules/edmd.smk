@@ -160,7 +160,8 @@ if LMP_INSITU:
 rule compare:
     input:
         prof=RESULTS + "/" + SCENE + "/{engine}/profiles.h5",
-        hydro=RESULTS + "/" + SCENE + "/hydro.h5",
+        # engines.hydro: false: no hydro stage, compare.json says what it cannot compare
+        hydro=RESULTS + "/" + SCENE + "/hydro.h5" if ENGINES["hydro"] else [],
         scene=RESULTS + "/" + SCENE + "/scene.json",
         run=RESULTS + "/" + SCENE + "/{engine}/run_summary.json",
     output:
@@ -172,6 +173,7 @@ rule compare:
             subcategory="MD vs hydro",
         ),
     params:
+        hydro=lambda w, input: f"--hydro {input.hydro}" if input.hydro else "",
         insitu=lambda w, input: (
             f"--insitu {os.path.dirname(input.prof)}/profiles_insitu.txt"
             if w.engine == "lammps" and not LMP_INSITU
@@ -182,7 +184,7 @@ rule compare:
     log:
         RESULTS + "/" + SCENE + "/logs/{engine}_compare.log",
     shell:
-        "{PLUGFLOW} compare {input.prof} --hydro {input.hydro} --scene {input.scene} "
+        "{PLUGFLOW} compare {input.prof} {params.hydro} --scene {input.scene} "
         "--run-summary {input.run} {params.insitu} --out {output.json} --plot {output.png} "
         "> {log} 2>&1"
 
