@@ -52,7 +52,9 @@ case "$cmd" in
     test)
         setup
         "$VENV/bin/ruff" check .
-        "$VENV/bin/python" -m pytest "$@"
+        # every test, slow ones included (-m ""), one worker per core; the tests that share
+        # a finished pipeline run on one worker (--dist loadgroup, tests/conftest.py)
+        "$VENV/bin/python" -m pytest -m "" -n "${PLUGFLOW_TEST_WORKERS:-auto}" --dist loadgroup "$@"
         ;;
     slurm-test)
         setup

@@ -7,6 +7,7 @@ import json
 import pytest
 import yaml
 
+pytestmark = pytest.mark.slow  # a 300-time-unit EDMD run and the hydro with every variant
 SCENE = {"N": 600, "f": 0.5, "L_over_H": 1.25, "r": 0.9, "gravity": 1.0, "walls": "rough",
          "t_end": 300.0, "sample_interval": 2.0, "seed": 3, "tc": 1e-4}
 
@@ -170,3 +171,17 @@ def test_reached_errors_and_the_predicted_ones_in_the_summary(compared, cli, tmp
     # without settings files, no such table
     assert cli("summary", d / "cmp.json", "--out", tmp_path / "t.html").returncode == 0
     assert "predicted before the run" not in (tmp_path / "t.html").read_text()
+
+
+def test_without_the_hydro_stage_the_md_stands_alone(compared, cli):
+    # engines.hydro: false: compare gets no --hydro and says what it cannot do; the MD's own
+    # numbers and the wall's friction law (from the EDMD alone) are still there
+    d, full = compared
+    p = cli("compare", d / "profiles.h5", "--scene", d / "scene.json", "--run-summary",
+            d / "run_summary.json", "--out", d / "alone.json", "--plot", d / "alone.png")
+    assert p.returncode == 0, p.stderr
+    out = json.loads((d / "alone.json").read_text())
+    assert out["comparison"] is None and "engines.hydro: false" in out["note"]
+    assert out["md"]["plug_width"] == full["md"]["plug_width"]
+    assert out["wall"] == full["wall"]
+    assert (d / "alone.png").stat().st_size > 0

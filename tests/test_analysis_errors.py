@@ -167,6 +167,7 @@ def test_settings_command_and_run_settings_flag(cli, tmp_path, scene_json):
     assert not (tmp_path / "b.yaml").exists()
 
 
+@pytest.mark.slow
 def test_plan_predicts_errors_and_chooses_run_lengths(cli, tmp_path):
     from conftest import REPO
 

@@ -32,6 +32,7 @@ def test_enskog_collision_frequency_against_the_engine():
     assert collision_rate(hyd, L) == pytest.approx(rate, rel=0.03)
 
 
+@pytest.mark.slow
 def test_plan_json_keys_and_budget(cli, tmp_path):
     from conftest import REPO
 

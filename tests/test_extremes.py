@@ -30,6 +30,7 @@ def test_hydro_restitution_extremes(r):
         assert states[-1].phases == 2
 
 
+@pytest.mark.slow
 def test_hydro_around_the_border_and_far_above():
     R_c = border_point(0.3).R
     below = solve(0.99 * R_c, 0.3)

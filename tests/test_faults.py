@@ -163,6 +163,7 @@ def test_damaged_file_is_one_line_error_naming_it(good, tmp_path, kind, how):
     assert not list(tmp_path.glob("o.*"))  # nothing written that looks like a result
 
 
+@pytest.mark.slow
 def test_good_files_pass_the_same_commands(good, tmp_path):
     # the premise of the damage cases: with the good file each command succeeds (the run.yaml
     # and config.yaml readers aside: one would run the MD, the other checks the default sweep)

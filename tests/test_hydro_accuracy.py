@@ -2,9 +2,12 @@
 
 import json
 
+import pytest
+
 from hydro.accuracy import study
 
 
+@pytest.mark.slow
 def test_error_falls_with_the_tolerance():
     rows = study(100.0, 0.3, tols=(1e-2, 1e-4, 1e-6), max_nodes=(), ref_tol=1e-9)
     err = [r["error"] for r in rows]
@@ -16,6 +19,7 @@ def test_error_falls_with_the_tolerance():
     assert all(r["cost"] > 0 and r["noise"] == 0.0 for r in rows)
 
 
+@pytest.mark.slow
 def test_too_small_mesh_is_reported_not_hidden():
     rows = study(300.0, 0.5, tols=(), max_nodes=(12,), ref_tol=1e-8)
     (r,) = rows
@@ -24,6 +28,7 @@ def test_too_small_mesh_is_reported_not_hidden():
     assert r["error"] != r["error"]  # NaN: no error figure for a failed solve
 
 
+@pytest.mark.slow
 def test_cli_writes_rows(cli, tmp_path):
     scene = tmp_path / "scene.json"
     assert cli("scene", "--r", "0.9", "--f", "0.3", "--N", "400", "--L-over-H", "1.25",

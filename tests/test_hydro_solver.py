@@ -146,6 +146,7 @@ def test_extremes_converge_or_say_why(R, f):
         assert s.message
 
 
+@pytest.mark.slow
 def test_a_failed_state_carries_null_numbers(tmp_path):
     # f = 0.001, R = 300: the border cannot be computed and the solve fails; its last iterate
     # (v0 ~ -1.7e141 before) must not reach the JSON or the HDF5 file as if it were a state

@@ -319,6 +319,7 @@ def test_regularised_plug_tends_to_the_sharp_plug():
     assert np.interp(y_i, b.y, b.n) == pytest.approx(N_ETA, abs=1e-6)
 
 
+@pytest.mark.slow
 def test_regularised_plug_neutral_mode_is_the_neighbouring_state():
     """The k = 0 neutral mode of a plug state of finite viscosity is d(n, u, T)/df of the
     regularised steady states: the three-domain operator is consistent with the steady
@@ -360,6 +361,7 @@ def test_regularised_plug_neutral_mode_is_the_neighbouring_state():
     assert np.max(np.abs(vec - cc * ref)) < 1e-2 * np.max(np.abs(vec))
 
 
+@pytest.mark.slow
 def test_cli_stability_of_a_pipeline_scene(cli, tmp_path):
     """--scene takes R, f, eps and the wall conditions (auto: kinetic for rough walls) from a
     scene.json; a refused state is recorded with --record-refusal (the pipeline's way)."""

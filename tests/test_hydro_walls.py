@@ -111,6 +111,7 @@ def test_wall_choice_follows_the_scene():
         for_scene("rough", "sticky", 0.005)
 
 
+@pytest.mark.slow
 def test_cli_records_the_conditions(cli, tmp_path):
     import json
 
@@ -127,6 +128,7 @@ def test_cli_records_the_conditions(cli, tmp_path):
     assert p.returncode == 2 and "--eps" in p.stderr
 
 
+@pytest.mark.slow
 def test_border_and_branch_of_a_sweeps_geometry(cli, tmp_path):
     # --N --L-over-H --walls: each f takes eps and the wall spacing of the channel of N disks
     # whose filled-width density is f. Checked against the other path: the scene file's own

@@ -14,28 +14,16 @@ import h5py
 import numpy as np
 import pytest
 import yaml
+from conftest import PIPELINE_CONFIG as CONFIG
+from conftest import snakemake_cmd as _snakemake
+from conftest import snakemake_run as _run
 
 REPO = Path(__file__).resolve().parent.parent
 BIN = Path(sys.executable).parent
-CONFIG = {
-    "grid": {"r": [0.9], "f": [0.5], "N": [600], "L_over_H": [1.25]},
-    "engines": {"hydro": True, "edmd": True, "lammps": False},
-    "hydro": {"border_f": [0.3, 0.5], "branch_f": [0.5]},
-    "edmd": {"t_end": 400.0, "sample_interval": 4.0, "checkpoint_interval": 20.0},
-    "closures": {"fit": False},
-}
 SCENE = "results/r~0.9/f~0.5/N~600/LH~1.25/walls~rough"
-
-
-def _snakemake(workdir, *extra, **kw):
-    env = dict(os.environ, PATH=f"{BIN}{os.pathsep}{os.environ['PATH']}")
-    return [str(BIN / "snakemake"), "--cores", "1", "--configfile", str(workdir / "cfg.yaml"),
-            "--directory", str(workdir), "-s", str(REPO / "Snakefile"), *extra], env
-
-
-def _run(workdir, *extra):
-    cmd, env = _snakemake(workdir, *extra)
-    return subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=600)
+#: whole pipeline runs (minutes); one worker runs them and the report test, which share the
+#: finished pipeline of tests/conftest.py (pytest-xdist --dist loadgroup)
+pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("pipeline")]
 
 
 def _datasets(path):
@@ -50,15 +38,11 @@ def _datasets(path):
 
 
 @pytest.fixture(scope="module")
-def reference(tmp_path_factory):
-    d = tmp_path_factory.mktemp("ref")
-    (d / "cfg.yaml").write_text(yaml.safe_dump(CONFIG))
-    t0 = time.time()
-    p = _run(d)
-    (d / "wall_seconds").write_text(repr(time.time() - t0))
-    assert p.returncode == 0, p.stderr[-3000:]
+def reference(finished_pipeline):
+    """The uninterrupted run (tests/conftest.py; the report test uses it too)."""
+    d = finished_pipeline
     # the plan's line, printed when the run starts (Snakefile onstart; docs/plan.md)
-    assert "plugflow plan: 1 scene(s), about" in p.stderr, p.stderr[:2000]
+    assert "plugflow plan: 1 scene(s), about" in (d / "stderr").read_text()
     return d
 
 
