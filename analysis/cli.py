@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from plugflow import args as A
 from plugflow.io import InputError, atomic_path, read_json, write_json
 from plugflow.scene import filled_width
 
@@ -88,10 +89,14 @@ def cmd_profiles(args) -> int:
         return _profiles_insitu(args)
     t0 = time.process_time()
     scene = None
+    if args.dt is not None and not args.scene:
+        raise ValueError("--dt goes with --scene (a LAMMPS dump without its .meta.json); a "
+                         "plugflow trajectory carries its own times")
     if args.scene:
         scene = read_json(args.scene, "scene", needs=("N", "L", "H", "walls"))
     # one read of the file, five passes over the frames in memory (unless --low-memory)
-    traj = open_trajectory(args.trajectory, scene=scene, in_memory=not args.low_memory)
+    traj = open_trajectory(args.trajectory, scene=scene, in_memory=not args.low_memory,
+                           dt=args.dt)
     if args.kernel_width is not None:
         grid = Grid(traj.H, kernel_width=args.kernel_width)
     else:
@@ -525,6 +530,9 @@ def register_cli(sub) -> None:
     p.add_argument("--snapshot", help="PNG of the last frame (area fraction, |psi_6|)")
     p.add_argument("--map", help="PNG of the 2D density and velocity maps")
     p.add_argument("--kymograph", help="PNG: centre line and central density against x and t")
+    p.add_argument("--dt", type=A.positive,
+                   help="with --scene, a LAMMPS dump without its .meta.json: the run's time "
+                        "step (the dump holds step numbers; time = step * dt)")
     p.add_argument("--low-memory", action="store_true",
                    help="read the trajectory from disk at each of its passes instead of "
                         "once into memory (16 bytes per disk and frame; one above a "

@@ -119,7 +119,12 @@ def _check_times(path, times):
             f"frame {bad} at t = {times[bad]:g}); the file is damaged or was cut")
 
 
-def _open_with_scene(path: Path, scene: dict, in_memory: bool) -> Trajectory:
+#: file names MDAnalysis' LAMMPS dump reader is given by suffix (it guesses only .lammpsdump)
+LAMMPS_DUMP_SUFFIXES = (".dump", ".lammpsdump", ".lammpstrj")
+
+
+def _open_with_scene(path: Path, scene: dict, in_memory: bool, dt: float | None = None
+                     ) -> Trajectory:
     """Any trajectory MDAnalysis reads with positions and velocities (H5MD from any writer,
     ...), the geometry taken from ``scene`` (a ``plugflow scene`` JSON: N, L, H, walls).
 
@@ -134,6 +139,12 @@ def _open_with_scene(path: Path, scene: dict, in_memory: bool) -> Trajectory:
         raise TrajectoryError(f"the scene for {path} lacks {exc} (write it with plugflow "
                               "scene --out)") from None
     kw = {"format": "H5MD", "convert_units": False} if path.suffix in (".h5", ".h5md") else {}
+    if path.suffix in LAMMPS_DUMP_SUFFIXES:
+        # a dump's frames carry step numbers, not times: time = step * dt needs the time step
+        if dt is None:
+            raise TrajectoryError(f"{path}: a LAMMPS dump read without its .meta.json needs "
+                                  "the run's time step (--dt) to turn steps into times")
+        kw = {"format": "LAMMPSDUMP", "dt": float(dt)}
     u = mda.Universe.empty(N, trajectory=True)
     try:
         with warnings.catch_warnings():
@@ -150,7 +161,12 @@ def _open_with_scene(path: Path, scene: dict, in_memory: bool) -> Trajectory:
     in_memory = in_memory and _fits(u.trajectory.n_frames, N)
     times, held = _times(path, u, None, in_memory)
     _check_times(path, times)
-    if float(y.min()) < -1e-6:
+    if kw.get("format") == "LAMMPSDUMP":
+        # the reader puts the box's lower y bound at 0; the channel is taken to lie in the
+        # middle of the dump's box (as plugflow's own, whose box reaches 1 d past each wall)
+        ylo, yhi = _dump_y_bounds(path)
+        offset = -0.5 * (yhi - ylo)
+    elif float(y.min()) < -1e-6:
         offset = 0.0
     elif float(y.max()) > 0.5 * H + 1e-6:
         offset = -0.5 * H
@@ -158,6 +174,17 @@ def _open_with_scene(path: Path, scene: dict, in_memory: bool) -> Trajectory:
         raise TrajectoryError(f"{path}: cannot tell whether y is measured from the centre or "
                               "from the lower wall (every disk in the upper half)")
     return Trajectory(path, "md", N, L, H, walls, offset, times, dict(scene), u, held)
+
+
+def _dump_y_bounds(path) -> tuple[float, float]:
+    """The y bounds of a LAMMPS dump's first frame (its ``ITEM: BOX BOUNDS`` block)."""
+    with open(path) as fh:
+        for line in fh:
+            if line.startswith("ITEM: BOX BOUNDS"):
+                next(fh)
+                lo, hi = (float(v) for v in next(fh).split()[:2])
+                return lo, hi
+    raise TrajectoryError(f"{path}: no ITEM: BOX BOUNDS in the dump")
 
 
 def _times(path, u, idx, in_memory: bool):
@@ -174,14 +201,16 @@ def _times(path, u, idx, in_memory: bool):
     return times, ((np.array(pos), np.array(vel)) if in_memory else None)
 
 
-def open_trajectory(path, scene: dict | None = None, in_memory: bool = False) -> Trajectory:
+def open_trajectory(path, scene: dict | None = None, in_memory: bool = False,
+                    dt: float | None = None) -> Trajectory:
     """Open an EDMD H5MD file or a LAMMPS dump (with its ``.meta.json``) through MDAnalysis.
 
     With ``scene`` (a scene JSON dict) any trajectory MDAnalysis reads with velocities is
     opened, its geometry taken from the scene (:func:`_open_with_scene`). With ``in_memory``
     the frames are read once and held (:meth:`Trajectory.load`; the readers that must pass
     over the file for its times read the frames in that same pass), unless they would take
-    more than ``MEMORY_FRACTION`` of the machine's memory.
+    more than ``MEMORY_FRACTION`` of the machine's memory. ``dt``: the MD time step of a
+    LAMMPS dump opened with ``scene`` (no meta file): its frames hold step numbers only.
     """
     import MDAnalysis as mda
 
@@ -189,7 +218,7 @@ def open_trajectory(path, scene: dict | None = None, in_memory: bool = False) ->
     if not path.is_file():
         raise TrajectoryError(f"trajectory {path} does not exist")
     if scene is not None:
-        return _open_with_scene(path, scene, in_memory)
+        return _open_with_scene(path, scene, in_memory, dt)
     if path.suffix in (".h5", ".h5md"):
         try:
             with h5py.File(path, "r") as h5:

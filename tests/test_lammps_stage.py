@@ -86,6 +86,28 @@ def test_short_run_end_to_end_and_profiles(tmp_path, cli):
     p = cli("profiles", tmp_path / "trajectory.dump", "--out", tmp_path / "p.h5", "--json")
     assert p.returncode == 0, p.stderr
     assert json.loads(p.stdout)["frames"] >= 2
+    # the same dump as a foreign file: no meta file, the geometry from the scene JSON and the
+    # time step given; y placed from the dump's own box (the channel in its middle)
+    import shutil
+
+    import numpy as np
+
+    from analysis.io import read_profiles
+
+    (tmp_path / "scene.json").write_text(json.dumps(sc.as_dict()))
+    shutil.copy(tmp_path / "trajectory.dump", tmp_path / "other.dump")
+    dt = json.loads((tmp_path / "trajectory.dump.meta.json").read_text())["derived"]["dt"]
+    q = cli("profiles", tmp_path / "other.dump", "--scene", tmp_path / "scene.json", "--dt", dt,
+            "--out", tmp_path / "q.h5", "--json")
+    assert q.returncode == 0, q.stderr
+    assert json.loads(q.stdout)["averaging_window"] == json.loads(p.stdout)["averaging_window"]
+    a, _ = read_profiles(tmp_path / "p.h5")
+    b, _ = read_profiles(tmp_path / "q.h5")
+    for k in ("n", "u", "T"):  # the same float32 frames, the same y: equal profiles
+        np.testing.assert_array_equal(getattr(a, k), getattr(b, k))
+    r = cli("profiles", tmp_path / "other.dump", "--scene", tmp_path / "scene.json", "--out",
+            tmp_path / "r.h5")
+    assert r.returncode == 2 and "--dt" in r.stderr and not (tmp_path / "r.h5").exists()
 
 
 @pytest.mark.parametrize("walls", ["rough", "flat"])
