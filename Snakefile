@@ -59,6 +59,7 @@ wildcard_constraints:
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/hydro.smk"
+include: "workflow/rules/closures.smk"
 include: "workflow/rules/edmd.smk"
 include: "workflow/rules/lammps.smk"
 include: "workflow/rules/accuracy.smk"

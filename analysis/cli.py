@@ -468,7 +468,7 @@ def cmd_closures(args) -> int:
 
 
 def cmd_closure_fit(args) -> int:
-    """Fit the closure to closure measurements, and test it on the MD scenes' plug widths."""
+    """Fit the closure to closure measurements (fitted.json: the fit and its deviations)."""
     from . import closure_fit as cf
 
     try:
@@ -482,36 +482,54 @@ def cmd_closure_fit(args) -> int:
         print("plugflow closure-fit: too few usable points to fit anything", file=sys.stderr)
         return 1
     cf.write(data, args.out)
-    dev = cf.deviations(data, channel, box, args.out)
-    compares = [read_json(p) for p in args.compare or []]
-    print(f"plug widths of {len(compares)} MD scene(s) with enskog, gzb, fitted ...",
-          file=sys.stderr, flush=True)
-    rows = cf.plug_widths(compares, args.out)
-    data.update(deviations=dev, plug_widths=rows)
-    if args.profiles:
-        if len(args.profiles) != len(compares):
-            raise ValueError(f"closure-fit: {len(args.profiles)} --profiles for "
-                             f"{len(compares)} --compare files; give one per run, in order")
-        print(f"the fitted closure against {len(compares)} MD run(s) ...", file=sys.stderr,
-              flush=True)
-        data["comparisons"] = cf.fitted_comparisons(compares, args.profiles, args.out)
-    if args.phase_plot:
-        print("phase borders of enskog, gzb, fitted ...", file=sys.stderr, flush=True)
-        data["borders"] = cf.borders(args.out)
-        cf.phase_plot(data["borders"], rows, args.phase_plot)
+    # the deviations read the fitted closure back from its file, as every user of it does
+    data["deviations"] = cf.deviations(data, channel, box, args.out)
     cf.write(data, args.out)
     if args.plot:
         cf.plot(data, channel, args.plot, args.out)
+    if args.json:
+        json.dump({"params": data["params"], "deviations": data["deviations"]}, sys.stdout,
+                  indent=2, default=float)
+        sys.stdout.write("\n")
+    return 0
+
+
+def cmd_closure_table(args) -> int:
+    """The fitted closure against the MD scenes: plug widths and R_c per closure, the fitted
+    closure's comparison rows, the phase borders; from the hydro stage's files."""
+    from . import closure_fit as cf
+
+    fitted = read_json(args.fitted, "fitted closure", needs=("params", "deviations"))
+    compares = [read_json(p, "comparison", needs=("scene", "md", "engine"))
+                for p in args.compare]
+    for opt, files in (("--states", args.states), ("--profiles", args.profiles)):
+        if (files or opt == "--states") and len(files) != len(compares):
+            raise ValueError(f"closure-table: {len(files)} {opt} files for {len(compares)} "
+                             "--compare files; give one per run, in order")
+    states = [cf.read_states(p) for p in args.states]
+    rows = cf.plug_widths(compares, states, args.states)
+    out = {"params": fitted["params"], "deviations": fitted["deviations"],
+           "fitted": str(args.fitted), "plug_widths": rows}
+    if args.profiles:
+        out["comparisons"] = cf.fitted_comparisons(compares, args.profiles, states, args.states)
+    if args.borders:
+        out["borders"] = cf.borders(args.borders)
+    cf.write(out, args.out)
+    if args.phase_plot:
+        if not args.borders:
+            raise ValueError("closure-table: --phase-plot draws the --borders files; give them")
+        cf.phase_plot(out["borders"], rows, args.phase_plot)
+    md = cf.table(rows, fitted["deviations"])
     if args.table:
         with atomic_path(args.table) as tmp:
-            tmp.write_text(cf.table(rows, dev))
+            tmp.write_text(md)
     if args.html:
         with atomic_path(args.html) as tmp:
-            tmp.write_text(cf.table_html(cf.table(rows, dev), "Closures against the EDMD: "
-                                         "deviations, and plug widths per scene"))
+            tmp.write_text(cf.table_html(md, "Closures against the EDMD: deviations, and plug "
+                                             "widths per scene"))
     if args.json:
-        json.dump({"params": data["params"], "deviations": dev, "plug_widths": rows},
-                  sys.stdout, indent=2, default=float)
+        json.dump({"deviations": fitted["deviations"], "plug_widths": rows}, sys.stdout,
+                  indent=2, default=float)
         sys.stdout.write("\n")
     return 0
 
@@ -592,26 +610,38 @@ def register_cli(sub) -> None:
     cl.set_defaults(func=cmd_closures)
 
     cf = sub.add_parser("closure-fit",
-                        help="fit a closure to `plugflow closures` measurements; test it")
+                        help="fit a closure to `plugflow closures` measurements")
     cf.add_argument("measurements", nargs="+", help="closures.json files of steady EDMD runs")
     cf.add_argument("--out", required=True,
                     help="fitted-closure JSON (load with --closure fitted:PATH)")
     cf.add_argument("--box-file", dest="box_file",
                     help="add the periodic-box measurements of this file (JSON from "
                          "plugflow edmd box)")
-    cf.add_argument("--compare", nargs="*",
-                    help="compare.json of MD scenes: their plug widths against each closure")
-    cf.add_argument("--profiles", nargs="*",
-                    help="profiles.h5 of the --compare runs, in the same order: the fitted "
-                         "closure's comparison rows (JSON key comparisons; plugflow summary "
-                         "--fitted shows them)")
     cf.add_argument("--plot", help="PNG: the fitted points against enskog, gzb and the fit")
-    cf.add_argument("--table", help="Markdown: deviations and plug widths")
-    cf.add_argument("--html", help="the same tables as HTML (for the report)")
-    cf.add_argument("--phase-plot", dest="phase_plot",
-                    help="PNG: the phase border of each closure with the MD scenes")
     cf.add_argument("--json", action="store_true")
     cf.set_defaults(func=cmd_closure_fit)
+
+    ct = sub.add_parser("closure-table",
+                        help="the fitted closure against the MD scenes (plug widths, R_c, "
+                             "comparison rows, phase borders)")
+    ct.add_argument("fitted", help="fitted-closure JSON (plugflow closure-fit --out)")
+    ct.add_argument("--compare", nargs="*", default=[], help="compare.json of MD runs")
+    ct.add_argument("--states", nargs="*", default=[],
+                    help="per --compare run, in order: its scene's plugflow hydro "
+                         "closure-states file (enskog gzb fitted:FITTED)")
+    ct.add_argument("--profiles", nargs="*",
+                    help="profiles.h5 of the --compare runs, in order: the fitted closure's "
+                         "comparison rows (JSON key comparisons; plugflow summary --fitted)")
+    ct.add_argument("--borders", nargs="*",
+                    help="plugflow hydro border JSON files (one per closure) for --phase-plot")
+    ct.add_argument("--out", required=True, help="JSON: deviations, plug_widths, comparisons, "
+                                                 "borders")
+    ct.add_argument("--table", help="Markdown: deviations and plug widths")
+    ct.add_argument("--html", help="the same tables as HTML (for the report)")
+    ct.add_argument("--phase-plot", dest="phase_plot",
+                    help="PNG: the phase border of each closure with the MD scenes")
+    ct.add_argument("--json", action="store_true")
+    ct.set_defaults(func=cmd_closure_table)
 
     mb = sub.add_parser("md-branches", help="MD plug widths on the hydro's w(R) of every "
                                             "closure and wall condition (seed Fig. 3)")
@@ -675,7 +705,7 @@ def register_cli(sub) -> None:
     s.add_argument("--out", required=True)
     s.add_argument("--markdown", help="also write the comparison with every closure and wall "
                                       "condition, one table per run (Markdown)")
-    s.add_argument("--fitted", help="fitted.json of plugflow closure-fit --profiles: add the "
+    s.add_argument("--fitted", help="the JSON of plugflow closure-table --profiles: add the "
                                     "fitted closure's rows (in sample) to its runs' tables")
     s.add_argument("--settings", nargs="*", help="settings.json of plugflow settings (beside "
                                                  "each compare.json): predicted errors against "

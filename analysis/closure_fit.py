@@ -18,8 +18,9 @@ the shear rate is resolved and n < ``F_ETA_N_MAX`` (below n_eta, see there). Box
 ``BOX_Z_ERROR``) and G (its own error).
 
 The verdict compares enskog, gzb and the fit on the same points (the fit on the data it was
-fitted to: its deviation is a floor, not an independent test); the plug-width table solves the
-hydrodynamics of each MD scene with each closure and sets the widths beside the MD's.
+fitted to: its deviation is a floor, not an independent test); the plug-width table sets the
+widths of each MD scene's hydro states under each closure (solved by the hydro stage,
+``plugflow hydro closure-states``) beside the MD's. Nothing here solves the hydrodynamics.
 """
 
 from __future__ import annotations
@@ -155,61 +156,81 @@ def deviations(data: dict, channel: list[dict], box: dict | None, path: str) -> 
     return out
 
 
-def plug_widths(compares: list[dict], fitted_path: str, tol: float = 1e-5) -> list[dict]:
-    """Per MD scene: the MD plug width and R_c(f), plug width of each closure (units of H)."""
-    from hydro.branch import solve
-    from hydro.solver import border_point
-    from hydro.walls import for_scene
+def read_states(path) -> dict:
+    """One scene's ``plugflow hydro closure-states`` file: its summary (boundary, and per
+    closure label R_c and the plug widths w) and its compared states (``variants``)."""
+    import h5py
 
+    from hydro.io import load_variants
+    from plugflow.io import InputError
+
+    try:
+        with h5py.File(path, "r") as h5:
+            summary = json.loads(h5.attrs["summary"])
+    except (OSError, KeyError, ValueError) as exc:
+        raise InputError(f"{path} is not a plugflow hydro closure-states file: {exc}") from None
+    return {**summary, "variants": load_variants(path)}
+
+
+def _states_for(compare: dict, states: dict, path) -> dict:
+    """The states of ``compare``'s scene (a states file of another scene is refused)."""
+    if states["scene"] != run_key(compare):
+        raise ValueError(f"{path} holds the hydro states of {states['scene']}, not of "
+                         f"{run_key(compare)}: give one states file per --compare, in order")
+    return states
+
+
+def plug_widths(compares: list[dict], states: list[dict], paths=None) -> list[dict]:
+    """Per MD scene: the MD plug width and, per closure, R_c(f) and the plug widths of its
+    states at the scene's R (units of H), with the scene's own wall conditions (kinetic for
+    rough, no-slip for bounce-back walls), as the pipeline's comparison uses them; the hydro
+    numbers come from each scene's ``plugflow hydro closure-states`` file (``states``)."""
     rows = []
-    for d in compares:
+    for i, (d, st) in enumerate(zip(compares, states, strict=True)):
+        st = _states_for(d, st, paths[i] if paths else f"states file {i + 1}")
         sc = d["scene"]
         hp = sc["hydro"]
         pw = d["md"]["plug_width"]
-        # the wall conditions of the scene's own wall (kinetic for rough, no-slip for
-        # bounce-back walls), as the pipeline's comparison uses them
-        wall = for_scene(sc["walls"], "auto", hp["eps"], sc.get("L"))
         row = {"engine": d["engine"], "f": hp["f"], "R": hp["R"], "r": sc["r"],
                "N": sc["N"], "w_md": pw["area_fraction"] / hp["H"],
-               "w_md_err": pw["area_fraction_err"] / hp["H"], "boundary": wall.kind}
+               "w_md_err": pw["area_fraction_err"] / hp["H"], "boundary": st["boundary"]}
         for name in ("enskog", "gzb", "fitted"):
-            c = f"fitted:{fitted_path}" if name == "fitted" else name
-            b = border_point(hp["f"], c, tol, wall=wall)
-            row[f"R_c_{name}"] = b.R if b.converged else None
-            sols = [s for s in solve(hp["R"], hp["f"], c, 0.0, tol, wall=wall)
-                    if s.converged]
-            row[f"w_{name}"] = [s.plug_width for s in sols] if sols else None
+            c = st["closures"].get(name) or {}
+            row[f"R_c_{name}"] = c.get("R_c")
+            row[f"w_{name}"] = c.get("w")
         rows.append(row)
     return rows
 
 
-def fitted_comparisons(compares: list[dict], profiles: list, fitted_path: str,
-                       tol: float = 1e-5) -> list[dict]:
+def fitted_comparisons(compares: list[dict], profiles: list, states: list[dict],
+                       paths=None) -> list[dict]:
     """Per MD run: its profiles against the fitted closure's hydro state, with each wall
     condition its wall admits (no-slip; and kinetic for rough walls), the numbers of
     ``compare.json`` ``comparison.variants`` (:func:`analysis.compare._profiles_against`).
+    The states are those of each scene's ``plugflow hydro closure-states`` file (``fitted``
+    among its closures).
 
     The runs are those the closure was fitted to (their local measurements are its data), so
     these rows are in sample: a floor on the closure's error, not a test of it.
     """
-    from hydro.branch import solve
-    from hydro.io import compared_state, md_state
-    from hydro.walls import for_scene
-
     from .compare import _profiles_against
     from .io import read_profiles
 
     rows = []
-    for d, prof in zip(compares, profiles, strict=True):
+    for i, (d, prof, st) in enumerate(zip(compares, profiles, states, strict=True)):
+        where = paths[i] if paths else f"states file {i + 1}"
+        st = _states_for(d, st, where)
         sc, hp = d["scene"], d["scene"]["hydro"]
         p, _ = read_profiles(prof)
         variants = {}
         for kind in ["no-slip"] + (["kinetic"] if sc["walls"] == "rough" else []):
-            wall = for_scene(sc["walls"], kind, hp["eps"], sc.get("L"))
-            best = compared_state(solve(hp["R"], hp["f"], f"fitted:{fitted_path}", 0.0, tol,
-                                        wall=wall))
-            variants[f"fitted_{kind}"] = (None if best is None else _profiles_against(
-                p, md_state(best, hp["H"], hp["eps"]), hp["H"]))
+            name = f"fitted_{kind}"
+            if name not in st["variants"]:
+                raise ValueError(f"{where} has no fitted closure's state with {kind} walls "
+                                 "(plugflow hydro closure-states --closure ... "
+                                 "fitted:FITTED.json)")
+            hv = st["variants"][name]
+            variants[name] = None if hv is None else _profiles_against(p, hv, hp["H"])
         rows.append({"engine": d["engine"], "scene": run_key(d), "in_sample": True,
                      "variants": variants})
     return rows
@@ -224,15 +245,13 @@ def run_key(compare: dict) -> dict:
 BORDER_F = (0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7)  # densities of the phase borders drawn
 
 
-def borders(fitted_path: str, fs=BORDER_F, tol: float = 1e-5) -> dict:
-    """The phase border R_c(f) of enskog, gzb and the fitted closure."""
-    from hydro.solver import border
-
+def borders(paths) -> dict:
+    """The phase borders R_c(f) of ``plugflow hydro border`` JSON files, by closure label."""
     out = {}
-    for name in ("enskog", "gzb", "fitted"):
-        c = f"fitted:{fitted_path}" if name == "fitted" else name
-        sols = border(list(fs), c, tol)
-        out[name] = {"f": list(fs), "R_c": [s.R if s.converged else None for s in sols]}
+    for p in paths:
+        b = read_json(p, "phase border", needs=("f", "R_c", "closure"))
+        label = "fitted" if str(b["closure"]).startswith("fitted:") else b["closure"]
+        out[label] = {"f": list(b["f"]), "R_c": list(b["R_c"])}
     return out
 
 

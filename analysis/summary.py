@@ -34,10 +34,11 @@ def _wave(md: dict) -> str:
 
 
 def _fitted_rows(fitted) -> dict:
-    """{(engine, scene key): variants} from ``plugflow closure-fit``'s ``comparisons``."""
+    """{(engine, scene key): variants} from ``plugflow closure-table``'s ``comparisons``."""
     if not fitted:
         return {}
-    d = read_json(fitted, "fitted closure", needs=("params",))
+    d = read_json(fitted, "fitted-closure table (plugflow closure-table --profiles --out)",
+                  needs=("params", "comparisons"))
     return {(c["engine"], json.dumps(c["scene"], sort_keys=True)): c["variants"]
             for c in d.get("comparisons", [])}
 

@@ -233,6 +233,55 @@ def cmd_scene(args) -> int:
     return 0 if sols and not any(s.status == "failed" for s in sols) else 1
 
 
+def closure_label(closure: str) -> str:
+    """A closure's name in tables: ``fitted`` for ``fitted:PATH``, else the name itself."""
+    return "fitted" if closure.startswith("fitted:") else closure
+
+
+def cmd_closure_states(args) -> int:
+    """One scene's steady states under several closures, for the closure tables.
+
+    One HDF5 file (``--out``, the layout of hydro.io.write_solutions): its attribute
+    ``summary`` (JSON; also printed by ``--json``) holds ``scene``, ``R``, ``f``, ``boundary``
+    (the scene's own wall conditions) and, per closure label, ``closure``, ``R_c`` (the phase
+    border at the scene's f with those conditions) and ``w`` (the plug widths of every
+    converged state at the scene's R, units of H); per closure and each wall condition the
+    scene's wall admits (no-slip; and kinetic for rough walls) the compared state is
+    ``/variants/{label}_{condition}``.
+    """
+    from .branch import solve
+    from .io import write_solutions
+    from .solver import border_point
+    from .walls import for_scene
+
+    scene = read_json(args.scene, "scene", needs=("hydro", "walls", "L", "N", "r", "f",
+                                                  "L_over_H"))
+    hp = scene["hydro"]
+    own = for_scene(scene["walls"], "auto", hp["eps"], scene.get("L"))
+    kinds = ["no-slip"] + (["kinetic"] if own.kind == "kinetic" else [])
+    out = {"scene": {k: scene[k] for k in ("r", "f", "N", "L_over_H", "walls")},
+           "R": hp["R"], "f": hp["f"], "boundary": own.kind, "closures": {}}
+    variants = {}
+    for closure in args.closure:
+        label = closure_label(closure)
+        row = {"closure": closure}
+        for kind in kinds:
+            wall = for_scene(scene["walls"], kind, hp["eps"], scene.get("L"))
+            sols = solve(hp["R"], hp["f"], closure, 0.0, args.tol, wall=wall)
+            variants[f"{label}_{kind}"] = (hp, sols)
+            if kind == own.kind:
+                b = border_point(hp["f"], closure, args.tol, wall=wall)
+                ok = [s.plug_width for s in sols if s.converged]
+                row.update(R_c=b.R if b.converged else None, w=ok or None)
+        out["closures"][label] = row
+    write_solutions(args.out, [], eps=hp["eps"], variants=variants,
+                    meta={"R": hp["R"], "f": hp["f"], "H": hp["H"],
+                          "summary": json.dumps(_clean(out))})
+    if args.json:
+        _print(_clean(out))
+    return 0
+
+
 def cmd_stability(args) -> int:
     """Dispersion relation s(k) of the steady state at (R, f, eps) or of a pipeline scene."""
     import numpy as np
@@ -389,6 +438,18 @@ def register_cli(sub) -> None:
     walls(r, auto=True)
     geometry(r)
     r.set_defaults(func=cmd_branch)
+
+    cs = hs.add_parser("closure-states", help="one scene's states under several closures "
+                                               "(R_c, plug widths, compared states)")
+    cs.add_argument("scene", help="scene.json written by `plugflow scene`")
+    cs.add_argument("--closure", nargs="+", required=True,
+                    help="closures: built-in names or fitted:PATH (plugflow closure-fit)")
+    cs.add_argument("--out", required=True,
+                    help="HDF5: attribute summary (R_c, plug widths per closure) and "
+                         "/variants/{label}_{no-slip|kinetic}, the compared states")
+    cs.add_argument("--tol", type=A.tolerance, default=DEFAULT_TOL)
+    cs.add_argument("--json", action="store_true")
+    cs.set_defaults(func=cmd_closure_states)
 
     c = hs.add_parser("scene", help="hydro profiles for one scene JSON of the pipeline")
     c.add_argument("scene", help="scene.json written by `plugflow scene`")

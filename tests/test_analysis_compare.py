@@ -122,13 +122,25 @@ def test_fitted_closure_rows(compared, cli, tmp_path):
     # the enskog kinetic numbers of compare.json (1e-3: the fitted form's central-difference
     # dZ against enskog's analytic one moves the state by ~1e-5, the solver tolerance); the
     # summary shows the row, labelled in sample, in that run's table only.
-    from analysis.closure_fit import fitted_comparisons
+    from analysis.closure_fit import fitted_comparisons, plug_widths, read_states
 
     d, out = compared
     fit = tmp_path / "fitted.json"
     fit.write_text(json.dumps({"closure": "fitted", "params": {
         k: {"a": 0.0, "k": 2.0} for k in ("Z", "G", "F_eta", "F_k")}}))
-    rows = fitted_comparisons([out], [d / "profiles.h5"], str(fit))
+    # the fitted closure's states are solved by the hydro stage; the analysis reads them
+    states = tmp_path / "states.h5"
+    p = cli("hydro", "closure-states", d / "scene.json", "--closure", "enskog",
+            f"fitted:{fit}", "--out", states, "--json")
+    assert p.returncode == 0, p.stderr
+    st = read_states(states)
+    assert st["boundary"] == "kinetic" and set(st["closures"]) == {"enskog", "fitted"}
+    # an uncorrected fit has enskog's border and plug widths (the same 1e-3 as below)
+    assert st["closures"]["fitted"]["R_c"] == pytest.approx(st["closures"]["enskog"]["R_c"],
+                                                            rel=1e-3)
+    [row] = plug_widths([out], [st])
+    assert row["boundary"] == "kinetic" and row["R_c_gzb"] is None  # gzb was not asked for
+    rows = fitted_comparisons([out], [d / "profiles.h5"], [st])
     v = rows[0]["variants"]
     assert set(v) == {"fitted_no-slip", "fitted_kinetic"}  # a rough wall admits both
     c = out["comparison"]
@@ -136,6 +148,10 @@ def test_fitted_closure_rows(compared, cli, tmp_path):
         assert v["fitted_kinetic"][k] == pytest.approx(c[k], rel=1e-3), k
         assert v["fitted_no-slip"][k] == pytest.approx(c["variants"]["enskog_no-slip"][k],
                                                        rel=1e-3), k
+    # a states file of another scene is refused, naming it
+    other_scene = dict(st, scene=dict(st["scene"], f=0.123))
+    with pytest.raises(ValueError, match="not of"):
+        fitted_comparisons([out], [d / "profiles.h5"], [other_scene], ["other.h5"])
     fit.write_text(json.dumps({**json.loads(fit.read_text()), "comparisons": rows}))
     p = cli("summary", d / "cmp.json", "--out", tmp_path / "s.html", "--markdown",
             tmp_path / "s.md", "--fitted", fit)

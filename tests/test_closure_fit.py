@@ -104,13 +104,23 @@ def test_cli_fit_then_hydro_with_it(cli, tmp_path):
     meas = tmp_path / "closures.json"
     meas.write_text(json.dumps(synthetic_channel(TRUE)))
     out = tmp_path / "fit.json"
-    p = cli("closure-fit", meas, "--out", out, "--table", tmp_path / "fit.md", "--html",
-            tmp_path / "fit.html", "--phase-plot", tmp_path / "borders.png", "--json")
+    p = cli("closure-fit", meas, "--out", out, "--json")
     assert p.returncode == 0, p.stderr
+    # the phase borders are hydro jobs (plugflow hydro border), the tables read them
+    borders = []
+    for c in ("enskog", "gzb", f"fitted:{out}"):
+        borders.append(tmp_path / f"border_{c.split(':')[0]}.json")
+        q = cli("hydro", "border", "--f", *cf.BORDER_F, "--closure", c, "--out", borders[-1])
+        assert q.returncode == 0, q.stderr
+    t = cli("closure-table", out, "--borders", *borders, "--out", tmp_path / "table.json",
+            "--table", tmp_path / "fit.md", "--html", tmp_path / "fit.html", "--phase-plot",
+            tmp_path / "borders.png")
+    assert t.returncode == 0, t.stderr
     page = (tmp_path / "fit.html").read_text()
     assert page.count("<table>") == 2 and "<td>enskog</td>" in page
     data = json.loads(out.read_text())
     assert set(data["params"]) == {"Z", "G", "F_eta", "F_k"}
+    data = json.loads((tmp_path / "table.json").read_text())
     assert {"enskog", "gzb", "fitted"} == set(data["deviations"]) == set(data["borders"])
     # every closure has a finite border at these densities (all below n_eta), falling with f
     for name in ("enskog", "gzb", "fitted"):
@@ -118,9 +128,6 @@ def test_cli_fit_then_hydro_with_it(cli, tmp_path):
         assert all(r is not None and r > 0 for r in rc), (name, rc)
         assert all(np.diff(rc) < 0), (name, rc)
     assert (tmp_path / "borders.png").stat().st_size > 1000
-    q = cli("hydro", "border", "--f", "0.5", "--closure", f"fitted:{out}", "--json")
-    assert q.returncode == 0, q.stderr
-    assert json.loads(q.stdout)["R_c"][0] > 0
     r = cli("hydro", "border", "--f", "0.5", "--closure", "fitted:/nonexistent.json")
     assert r.returncode == 2 and "does not exist" in r.stderr
 

@@ -173,3 +173,64 @@ def test_plug_states_equal_the_shooting_solution():
         assert got["n_center"] > N_ETA
         _check(got, want)
         guess = s
+
+
+GAP = 0.022  # the gap of tests/test_hydro_branch.py's bistable window
+
+
+def _solid_rhs(R, P):
+    """Inside a plug with the ``gap`` option: the density n_fluid(P, T) + gap, no shear."""
+    def rhs(y, s):
+        T, Q, m, u, I = s
+        n = min(density(P, T), 1 - GAP - 1e-12) + GAP
+        st = math.sqrt(T)
+        return [Q / (st * F_k(n)), R * n * n * chi(n) * T * st, n, 0.0, n * u]
+    return rhs
+
+
+def _R_of_w(w, f, guess):
+    """R of the plug of width w by shooting: unknowns (T0, P, R); conditions n_fluid = n_eta
+    at the interface y = w/2, Q(1/2) = 0, m(1/2) = f/2."""
+    yi = 0.5 * w
+
+    def miss(x):
+        T0, P, R = (math.exp(v) for v in x)
+        a = solve_ivp(_solid_rhs(R, P), (0, yi), [T0, 0, 0, 0, 0], method="DOP853",
+                      rtol=1e-11, atol=1e-14)
+        b = solve_ivp(_rhs(R, P), (yi, 0.5), a.y[:, -1], method="DOP853", rtol=1e-11,
+                      atol=1e-14)
+        T, Q, m, _, _ = b.y[:, -1]
+        return [a.y[0, -1] * N_ETA * Z(N_ETA) / P - 1, Q / (R * T**1.5), m / (0.5 * f) - 1]
+
+    r = root(miss, [math.log(v) for v in guess], method="hybr", options={"xtol": 1e-12})
+    assert r.success, r.message
+    return [math.exp(v) for v in r.x]
+
+
+@pytest.mark.slow
+def test_bistable_window_equals_the_shooting_fold():
+    """With the gap option the plug branch folds below R_c: the bistable window R_fold < R <
+    R_c. The fold by shooting: the minimum over w of R(w), each R(w) shot independently."""
+    from scipy.optimize import minimize_scalar
+
+    from hydro import bistable_window, border_point, plug_branch
+
+    b = plug_branch(0.5, "enskog", gap=GAP, w_stop=0.1)
+    R_c = border_point(0.5).R
+    R_fold, _ = bistable_window(b, R_c)
+    w_fold = b.folds[0][0]
+    near = min(b.solutions, key=lambda s: abs(s.plug_width - w_fold))
+    guess = [1.05 * near.tau0 / EPS, 0.95 * near.Pi / EPS, 1.02 * near.R]
+
+    def R(w):
+        guess[:] = _R_of_w(w, 0.5, guess)  # continue from the last root
+        return guess[2]
+
+    m = minimize_scalar(R, bounds=(0.3 * w_fold, 3 * w_fold), method="bounded",
+                        options={"xatol": 1e-7})
+    # measured 2.8e-8 in R_fold (the solver refines its folds to its tolerance); the width at
+    # the fold is flat to second order in R, so only to 4e-4 relative (bound 1e-2)
+    assert m.fun == pytest.approx(R_fold, rel=RTOL)
+    assert m.x == pytest.approx(w_fold, rel=1e-2)
+    # the window itself, (R_c - R_fold) / R_c = 0.70 %, pinned by both computations
+    assert (R_c - m.fun) / R_c == pytest.approx((R_c - R_fold) / R_c, rel=1e-3)

@@ -20,7 +20,7 @@ def md_targets():
     if ENGINES["edmd"]:
         out += expand(RESULTS + "/{scene}/edmd/closures.json", scene=SCENES)
         if config["closures"]["fit"]:
-            out.append(RESULTS + "/closures/fitted.json")
+            out.append(FIT_TABLE)  # workflow/rules/closures.smk
     if md_engines():
         out.append(RESULTS + "/summary.html")
         if ENGINES["hydro"]:
@@ -193,7 +193,7 @@ rule summary:
     input:
         cmp=compare_files(),
         # the fitted closure's rows (in sample) beside the built-in closures'
-        fitted=RESULTS + "/closures/fitted.json" if ENGINES["edmd"] and config["closures"]["fit"] else [],
+        fitted=FIT_TABLE if ENGINES["edmd"] and config["closures"]["fit"] else [],
         # accuracy.target: the errors predicted before each run, beside those it reached
         settings=[c.replace("compare.json", "settings.json") for c in compare_files()]
         if TARGET is not None
@@ -279,41 +279,6 @@ rule edmd_box:
     shell:
         "{PLUGFLOW} edmd box --area-fractions {params.box} --N {params.box_N} --r {params.r} "
         "--out {output} > {log} 2>&1"
-
-
-rule closure_fit:
-    input:
-        meas=expand(RESULTS + "/{scene}/edmd/closures.json", scene=SCENES),
-        cmp=expand(RESULTS + "/{scene}/edmd/compare.json", scene=SCENES),
-        prof=expand(RESULTS + "/{scene}/edmd/profiles.h5", scene=SCENES),
-        box=RESULTS + "/closures/box.json",
-    output:
-        json=RESULTS + "/closures/fitted.json",
-        md=RESULTS + "/closures/fitted.md",
-        html=report(
-            RESULTS + "/closures/fitted.html",
-            caption="../report/closure_table.rst",
-            category="Closures",
-        ),
-        png=report(
-            RESULTS + "/closures/fitted.png",
-            caption="../report/closure_fit.rst",
-            category="Closures",
-        ),
-        phase=report(
-            RESULTS + "/closures/phase_borders.png",
-            caption="../report/closure_borders.rst",
-            category="Closures",
-        ),
-    resources:
-        **res("closure_fit"),
-    log:
-        RESULTS + "/closures/logs/fit.log",
-    shell:
-        "{PLUGFLOW} closure-fit {input.meas} --compare {input.cmp} --profiles {input.prof} "
-        "--box-file {input.box} "
-        "--out {output.json} --table {output.md} --html {output.html} "
-        "--plot {output.png} --phase-plot {output.phase} --json > {log} 2>&1"
 
 
 rule md_branches:

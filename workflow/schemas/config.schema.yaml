@@ -227,7 +227,8 @@ properties:
     propertyNames:
       enum: [default, scene, hydro_scene, hydro_border, hydro_branch, hydro_stability, edmd_scene, edmd_run,
              lammps_run, profiles, profiles_insitu, compare, summary, md_figures, edmd_closures,
-             edmd_box, closure_fit, md_branches]
+             edmd_box, closure_fit, hydro_closure_states, hydro_closure_border, closure_table,
+             md_branches]
     additionalProperties:
       type: object
       additionalProperties: false
