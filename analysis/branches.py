@@ -2,9 +2,9 @@
 
 The MD scenes of one study share the geometry (N, f, L/H: so H, the filled width, f_hydro and
 eps are fixed) and differ in r, hence in R. For each closure and wall condition the hydro's
-plug branch w(R) is traced at that f and eps (:func:`hydro.branch.plug_branch`; the kinetic
-wall conditions depend on eps, MODEL.md section 2a) and the phase border R_c found; the MD
-points are the plug widths of the scenes' ``compare.json`` files.
+plug branch w(R) and the phase border R_c at that f and eps are traced by the hydro stage
+(``plugflow hydro branch``; the kinetic wall conditions depend on eps, MODEL.md section 2a)
+and read here; the MD points are the plug widths of the scenes' ``compare.json`` files.
 
 The MD's own border: the R where the centre area fraction, interpolated linearly in R between
 the scenes around it, reaches 0.71; its error from the centre values' statistical errors.
@@ -56,30 +56,32 @@ def md_border(points: list[dict]) -> dict | None:
     return None
 
 
-def branches(f: float, eps: float, R_max: float, closures, boundaries, spacing: float = 1.0,
-             tol: float = 1e-5) -> dict:
-    """{"{closure}_{boundary}": {R, w, stable, R_c, status}} at fixed f and eps."""
-    from hydro.branch import plug_branch
-    from hydro.solver import border_point
-    from hydro.walls import NO_SLIP, kinetic
-
+def read_branches(paths, f: float, eps: float) -> dict:
+    """{"{closure}_{boundary}": {closure, boundary, R, w, stable, R_c, status}} from
+    ``plugflow hydro branch --out`` files, each traced at the scenes' f (and, for kinetic
+    walls, their eps); a branch of another channel is refused, naming its file."""
     out = {}
-    for c in closures:
-        for b in boundaries:
-            wall = NO_SLIP if b == "no-slip" else kinetic(eps, spacing)
-            br = plug_branch(f, c, 0.0, R_max=R_max, tol=tol, wall=wall)
-            bp = border_point(f, c, tol, wall=wall)
-            name = f"{Path(c.split(':', 1)[1]).stem if c.startswith('fitted:') else c}_{b}"
-            out[name] = {"closure": c, "boundary": b, "R": [float(x) for x in br.lam],
-                         "w": [float(x) for x in br.s],
-                         "stable": [bool(x) for x in br.stable],
-                         "R_c": float(bp.R) if bp.converged else None, "status": br.status}
+    for p in paths:
+        b = read_json(p, "plug branch (plugflow hydro branch --out)",
+                      needs=("R", "w", "stable", "R_c", "status", "closure", "boundary", "f"))
+        if not math.isclose(b["f"], f, rel_tol=1e-9):
+            raise ValueError(f"{p}: a branch at f = {b['f']}, the scenes' f is {f}")
+        if b["boundary"] == "kinetic" and not math.isclose(b.get("boundary_eps") or 0.0, eps,
+                                                           rel_tol=1e-9):
+            raise ValueError(f"{p}: kinetic walls at eps = {b.get('boundary_eps')}, the "
+                             f"scenes' eps is {eps}")
+        c = b["closure"]
+        name = f"{Path(c.split(':', 1)[1]).stem if c.startswith('fitted:') else c}_{b['boundary']}"
+        out[name] = {"closure": c, "boundary": b["boundary"], "R": list(b["R"]),
+                     "w": list(b["w"]), "stable": [bool(x) for x in b["stable"]],
+                     "R_c": b["R_c"], "status": b["status"]}
     return out
 
 
-def study(paths, closures=("enskog", "gzb"), boundaries=("no-slip", "kinetic"),
-          plug_start=()) -> dict:
-    """The whole figure's data: MD points (random and plug starts), the MD border, branches."""
+def study(paths, branch_files, plug_start=()) -> dict:
+    """The whole figure's data: MD points (random and plug starts), the MD border, and the
+    hydro's branches (``plugflow hydro branch`` files at the scenes' f and eps: the hydro
+    stage traces them; `workflow/rules/hydro.smk` rule hydro_md_branch)."""
     pts = load_points(paths)
     plug = load_points(plug_start, start="plug")
     every = pts + plug
@@ -90,12 +92,8 @@ def study(paths, closures=("enskog", "gzb"), boundaries=("no-slip", "kinetic"),
         raise ValueError("the scenes of one w(R) figure must share N, f, L/H and walls "
                          f"(got {len(geo)} different geometries)")
     f, eps = every[0]["f"], every[0]["eps"]
-    from hydro.walls import rough_wall_spacing
-
-    spacing = rough_wall_spacing(every[0]["L"]) if every[0]["walls"] == "rough" else 1.0
-    R_max = 1.3 * max(p["R"] for p in every)
     return {"f": f, "eps": eps, "md": pts, "md_plug_start": plug, "md_border": md_border(pts),
-            "branches": branches(f, eps, R_max, closures, boundaries, spacing)}
+            "branches": read_branches(branch_files, f, eps)}
 
 
 def plot(data: dict, path) -> None:

@@ -274,9 +274,7 @@ def cmd_md_branches(args) -> int:
 
     from .branches import plot, study
 
-    closures = list(args.closures) + [f"fitted:{p}" for p in args.fitted or []]
-    data = study(args.compare, closures=closures, boundaries=args.boundaries,
-                 plug_start=args.plug_start or [])
+    data = study(args.compare, args.branches, plug_start=args.plug_start or [])
     write_json(args.out, data)
     if args.plot:
         plot(data, args.plot)
@@ -648,10 +646,10 @@ def register_cli(sub) -> None:
     mb.add_argument("compare", nargs="+", help="compare.json of scenes of one geometry")
     mb.add_argument("--plug-start", dest="plug_start", nargs="*",
                     help="compare.json of the same scenes started from a plug")
-    mb.add_argument("--closures", nargs="+", default=["enskog", "gzb"])
-    mb.add_argument("--fitted", nargs="*", help="fitted-closure files to add as closures")
-    mb.add_argument("--boundaries", nargs="+", default=["no-slip", "kinetic"],
-                    choices=["no-slip", "kinetic"])
+    mb.add_argument("--branches", nargs="+", required=True,
+                    help="plugflow hydro branch --out files, one per closure and wall "
+                         "condition, at the scenes' f and eps (e.g. --f F --eps EPS "
+                         "--wall-spacing S --boundary kinetic --R-max X)")
     mb.add_argument("--out", required=True, help="JSON: MD points, MD border, branches")
     mb.add_argument("--plot", help="PNG")
     mb.add_argument("--json", action="store_true", help="print the borders")

@@ -296,3 +296,17 @@ def bistable_window(branch: Branch, R_c: float):
     return (min(lows), R_c) if lows else None
 
 
+def md_geometry(scenes) -> dict:
+    """What ``plugflow hydro branch`` needs to trace the w(R) of one MD figure's scenes
+    (:class:`plugflow.scene.Scene` of one geometry): the filled-width f and eps, the rough
+    wall's disk spacing, and R_max = 1.3 times the largest R of the scenes."""
+    from .walls import rough_wall_spacing
+
+    hyd = [s.hydro() for s in scenes]
+    if len({(s.N, s.f, s.L_over_H, s.walls) for s in scenes}) != 1:
+        raise ValueError("figures.md_branches: the scenes of one w(R) figure must share N, f, "
+                         "L/H and walls")
+    s0 = scenes[0]
+    spacing = rough_wall_spacing(s0.L) if s0.walls == "rough" else 1.0
+    return {"f": hyd[0]["f"], "eps": hyd[0]["eps"], "spacing": spacing,
+            "R_max": 1.3 * max(h["R"] for h in hyd)}

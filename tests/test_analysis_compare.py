@@ -103,8 +103,24 @@ def test_md_branches_command(compared, cli, tmp_path):
     # one scene: its point on every branch of the hydro's w(R) at its own f and eps; no
     # border from a single scene
     d, out = compared
-    p = cli("md-branches", d / "cmp.json", "--out", tmp_path / "b.json", "--plot",
-            tmp_path / "b.png", "--json")
+    # the branches are hydro jobs at the scene's f and eps (rule hydro_md_branch)
+    from hydro.branch import md_geometry
+    from plugflow.scene import Scene
+
+    sc = out["scene"]
+    g = md_geometry([Scene(r=sc["r"], f=sc["f"], N=sc["N"], L_over_H=sc["L_over_H"],
+                           walls=sc["walls"])])
+    assert g["f"] == sc["hydro"]["f"] and g["eps"] == sc["hydro"]["eps"]  # the same floats
+    files = []
+    for c in ("enskog", "gzb"):
+        for b in ("no-slip", "kinetic"):
+            files.append(tmp_path / f"{c}_{b}.json")
+            q = cli("hydro", "branch", "--f", repr(g["f"]), "--eps", repr(g["eps"]),
+                    "--wall-spacing", repr(g["spacing"]), "--boundary", b, "--closure", c,
+                    "--R-max", repr(g["R_max"]), "--out", files[-1])
+            assert q.returncode == 0, q.stderr
+    p = cli("md-branches", d / "cmp.json", "--branches", *files, "--out", tmp_path / "b.json",
+            "--plot", tmp_path / "b.png", "--json")
     assert p.returncode == 0, p.stderr
     data = json.loads((tmp_path / "b.json").read_text())
     assert set(data["branches"]) == {"enskog_no-slip", "enskog_kinetic", "gzb_no-slip",
@@ -115,6 +131,11 @@ def test_md_branches_command(compared, cli, tmp_path):
     b = data["branches"]
     assert b["enskog_kinetic"]["R_c"] < b["enskog_no-slip"]["R_c"]
     assert (tmp_path / "b.png").stat().st_size > 1000
+    # a branch of another density is refused, naming its file
+    other = tmp_path / "other.json"
+    other.write_text(json.dumps(dict(json.loads(files[0].read_text()), f=0.3)))
+    r = cli("md-branches", d / "cmp.json", "--branches", other, "--out", tmp_path / "c.json")
+    assert r.returncode == 2 and "other.json" in r.stderr and not (tmp_path / "c.json").exists()
 
 
 def test_fitted_closure_rows(compared, cli, tmp_path):

@@ -283,7 +283,8 @@ rule edmd_box:
 
 rule md_branches:
     input:
-        expand(RESULTS + "/{scene}/edmd/compare.json", scene=SCENES),
+        cmp=expand(RESULTS + "/{scene}/edmd/compare.json", scene=SCENES),
+        branches=MD_BRANCHES,
     output:
         json=RESULTS + "/md_branches.json",
         png=report(
@@ -296,5 +297,5 @@ rule md_branches:
     log:
         RESULTS + "/logs/md_branches.log",
     shell:
-        "{PLUGFLOW} md-branches {input} --out {output.json} --plot {output.png} --json "
-        "> {log} 2>&1"
+        "{PLUGFLOW} md-branches {input.cmp} --branches {input.branches} --out {output.json} "
+        "--plot {output.png} --json > {log} 2>&1"

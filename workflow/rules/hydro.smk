@@ -139,3 +139,38 @@ rule hydro_branch:
         "--closure {wildcards.closure} --N {wildcards.N} --L-over-H {wildcards.LH} "
         "--walls {wildcards.walls} --boundary {params.boundary} --tol {params.tol} "
         "--out {output.json} --plot {output.png} > {log} 2>&1"
+
+
+# The hydro's w(R) of the MD scenes' one geometry (figures.md_branches, the seed's Fig. 3): a
+# branch per closure and wall condition at the scenes' f and eps, read by md_branches.
+MD_BRANCHES = [f"{RESULTS}/hydro/md_branch_{c}_{b}.json"
+               for c in ("enskog", "gzb") for b in ("no-slip", "kinetic")]
+
+
+def md_branch_geometry():
+    from hydro.branch import md_geometry
+
+    return md_geometry(pfconfig.scenes(config))
+
+
+rule hydro_md_branch:
+    wildcard_constraints:
+        closure="enskog|gzb",
+        boundary="no-slip|kinetic",
+    output:
+        RESULTS + "/hydro/md_branch_{closure}_{boundary}.json",
+    params:
+        # repr: the same floats as each scene.json's hydro numbers
+        g=lambda w: {k: repr(float(v)) for k, v in md_branch_geometry().items()},
+        tol=HYDRO["tol"],
+    resources:
+        **res("hydro_md_branch"),
+    log:
+        RESULTS + "/hydro/logs/md_branch_{closure}_{boundary}.log",
+    benchmark:
+        RESULTS + "/hydro/benchmarks/md_branch_{closure}_{boundary}.tsv"
+    shell:
+        "{PLUGFLOW} hydro branch --f {params.g[f]} --eps {params.g[eps]} "
+        "--wall-spacing {params.g[spacing]} --boundary {wildcards.boundary} "
+        "--closure {wildcards.closure} --R-max {params.g[R_max]} --tol {params.tol} "
+        "--out {output} > {log} 2>&1"

@@ -228,7 +228,7 @@ properties:
       enum: [default, scene, hydro_scene, hydro_border, hydro_branch, hydro_stability, edmd_scene, edmd_run,
              lammps_run, profiles, profiles_insitu, compare, summary, md_figures, edmd_closures,
              edmd_box, closure_fit, hydro_closure_states, hydro_closure_border, closure_table,
-             md_branches]
+             md_branches, hydro_md_branch]
     additionalProperties:
       type: object
       additionalProperties: false
