@@ -15,7 +15,14 @@ from pathlib import Path
 import numpy as np
 
 from plugflow import args as A
-from plugflow.io import InputError, atomic_path, read_json, write_json
+from plugflow.io import (
+    LAMMPS_INSITU,
+    InputError,
+    atomic_path,
+    read_json,
+    read_lammps_meta,
+    write_json,
+)
 from plugflow.scene import filled_width
 
 #: chi^2 per cell of the density's variation along x, against its noise, above which a scene
@@ -71,7 +78,7 @@ def _profiles_insitu(args) -> int:
     except ValueError as exc:
         print(f"plugflow profiles: {exc}", file=sys.stderr)
         return 2
-    meta = json.loads((work / "trajectory.dump.meta.json").read_text())
+    meta = read_lammps_meta(work, needs=("H", "walls", "dump_dt", "scene"))
     # no x-dependence test without positions: chi2 None
     p, info = _profile_info(args, p, filled_width(meta["H"], meta["walls"]), meta["dump_dt"],
                             "lammps", None, t0, p.grid, source="in-situ")
@@ -85,7 +92,7 @@ def cmd_profiles(args) -> int:
     from .coarse import Grid, coarse_grain, density_map
     from .trajectory import open_trajectory
 
-    if Path(args.trajectory).name == "profiles_insitu.txt":
+    if Path(args.trajectory).name == LAMMPS_INSITU:
         return _profiles_insitu(args)
     t0 = time.process_time()
     scene = None
@@ -163,7 +170,7 @@ def cmd_compare(args) -> int:
             info["steady_state_reached"] = bool(info["steady_state_reached"]
                                                 and run["steady_state_reached"])
     if args.insitu:
-        meta = json.loads(Path(args.insitu).with_name("trajectory.dump.meta.json").read_text())
+        meta = read_lammps_meta(Path(args.insitu).parent, needs=("derived",))
         info["insitu"] = insitu_crosscheck(p, args.insitu, meta["derived"]["dt"])
     from .errors import achieved
 

@@ -23,13 +23,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from plugflow.scene import NU_ETA
 from plugflow.steady import (  # noqa: F401 (steady_start re-exported)
     mean_error,
     steady_start,
     steady_state,
 )
-
-NU_ETA = 0.71
 
 
 @dataclass

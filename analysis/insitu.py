@@ -21,6 +21,8 @@ from pathlib import Path
 
 import numpy as np
 
+from plugflow.io import LAMMPS_META, read_lammps_meta
+
 from .coarse import Profiles, profile_shapes_hold
 from .compare import read_insitu
 
@@ -30,11 +32,11 @@ def insitu_profiles(path, t_start: float | None = None, blocks: int = 8) -> Prof
     ``trajectory.dump.meta.json`` and ``run_summary.json``)."""
     path = Path(path)
     work = path.parent
-    for need in ("trajectory.dump.meta.json", "run_summary.json"):
+    for need in (LAMMPS_META, "run_summary.json"):
         if not (work / need).is_file():
             raise ValueError(f"{work / need} is missing: {path} is not in a finished LAMMPS "
                              "run directory")
-    meta = json.loads((work / "trajectory.dump.meta.json").read_text())
+    meta = read_lammps_meta(work, needs=("H", "derived"))
     summary = json.loads((work / "run_summary.json").read_text())
     t, y, blk = read_insitu(path, meta["derived"]["dt"])
     if len(t) == 0:

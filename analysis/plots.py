@@ -11,7 +11,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from scipy.spatial import cKDTree  # noqa: E402
 
-NU_ETA = 0.71
+from plugflow.scene import NU_ETA  # noqa: E402
 
 
 def overlay(p, hyd, path, title=""):

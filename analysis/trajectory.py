@@ -22,6 +22,8 @@ from pathlib import Path
 import h5py
 import numpy as np
 
+from plugflow.io import read_json
+
 
 class TrajectoryError(ValueError):
     """A trajectory that cannot be used: missing, truncated, irregular, or of unknown kind."""
@@ -251,7 +253,8 @@ def open_trajectory(path, scene: dict | None = None, in_memory: bool = False,
     if not meta_path.is_file():
         raise TrajectoryError(f"{path}: unknown trajectory kind (no {meta_path.name} beside a "
                               "LAMMPS dump, and not an .h5 H5MD file)")
-    meta = json.loads(meta_path.read_text())
+    meta = read_json(meta_path, "LAMMPS run meta", needs=("N", "L", "H", "walls", "y_low",
+                                                          "derived"))
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")

@@ -27,6 +27,7 @@ import numpy as np
 
 from plugflow import __version__
 from plugflow.io import atomic_path
+from plugflow.scene import N_MAX
 
 
 def _attrs(obj, d: dict):
@@ -98,7 +99,7 @@ def md_state(solution, H: float, eps: float, g: float = 1.0) -> dict:
     """One converged solution in MD units, as :func:`load_hydro`'s ``conventions`` entries
     (y from the centre in d, n in 1/d^2, u in sqrt(g d), T in g d, P), for the hydro width
     ``H`` and Knudsen parameter ``eps``."""
-    n_max = 2 / math.sqrt(3)
+    n_max = N_MAX
     s = solution
     return {"H": H, "y": s.y * H, "n": s.n * n_max, "u": s.u(eps) * math.sqrt(g * H),
             "T": s.T(eps) * g * H, "P": float(s.P(eps)) * n_max * g * H,
@@ -120,7 +121,7 @@ def load_hydro(path, H_hydro: float, g: float = 1.0):
 
 
 def _load_hydro(path, H_hydro: float, g: float = 1.0):
-    n_max = 2 / math.sqrt(3)
+    n_max = N_MAX
     with h5py.File(path, "r") as h5:
         best = None
         for name, grp in h5["solutions"].items():
@@ -154,7 +155,7 @@ def load_variants(path, g: float = 1.0) -> dict:
 
     try:
         with h5py.File(path, "r") as h5:
-            return _conventions(h5, g, 2 / math.sqrt(3), "variants")
+            return _conventions(h5, g, N_MAX, "variants")
     except (OSError, KeyError) as exc:
         raise InputError(f"{path} is not a complete hydro file (plugflow hydro closure-states "
                          f"--states): {exc}") from None

@@ -30,6 +30,7 @@ from string import Template
 
 import numpy as np
 
+from plugflow.io import LAMMPS_INSITU, LAMMPS_META
 from plugflow.scene import Scene
 from plugflow.walls import names as wall_names
 
@@ -187,7 +188,7 @@ def write_inputs(scene: Scene, s: LammpsSettings, workdir, extend_to: float | No
         gravity=repr(s.gravity), dt=repr(d["dt"]),
         thermo_every=max(1, d["dump_every"] // 10), prof_every=max(1, d["dump_every"] // 10),
         prof_repeat=10, prof_window=d["dump_every"],
-        prof_file="profiles_insitu.txt" if s.dump else "profiles_insitu.txt.part",
+        prof_file=LAMMPS_INSITU if s.dump else LAMMPS_INSITU + ".part",
         dump_every=d["dump_every"], dump_file="trajectory.dump.part",
         dump_append="yes" if extend_to is not None else "no",
         restart_every=max(d["dump_every"] * 10, 1), restart_a="restart.a",
@@ -203,5 +204,5 @@ def write_inputs(scene: Scene, s: LammpsSettings, workdir, extend_to: float | No
         return workdir / name
     meta = {"N": N, "L": L, "H": H, "walls": s.walls, "y_low": ylo, "dump_dt": d["dump_dt"],
             "scene": asdict(scene), "settings": asdict(s), "derived": d}
-    (workdir / "trajectory.dump.meta.json").write_text(json.dumps(meta, indent=2))
+    (workdir / LAMMPS_META).write_text(json.dumps(meta, indent=2))
     return workdir / "in.lmp"

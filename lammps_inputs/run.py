@@ -3,7 +3,6 @@ restitution measurement (LAMMPS Python module)."""
 
 from __future__ import annotations
 
-import json
 import math
 import os
 import re
@@ -12,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from plugflow.io import write_json
+from plugflow.io import LAMMPS_DUMP, LAMMPS_INSITU, read_lammps_meta, write_json
 
 from .generate import contact_commands
 from .runtime import executable, lammps, mpiexec
@@ -77,7 +76,7 @@ def finish_run(workdir) -> dict:
 
     workdir = Path(workdir)
     th = read_thermo(workdir / "log.lammps")
-    meta = json.loads((workdir / "trajectory.dump.meta.json").read_text())
+    meta = read_lammps_meta(workdir, needs=("derived", "settings"))
     t_steady, reached = steady_start(th["Time"], th["vxm"])
     t_steady_ke, reached_ke = steady_start(th["Time"], th["ke"])
     loop = re.findall(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps",
@@ -97,7 +96,7 @@ def finish_run(workdir) -> dict:
         "settings": meta["settings"],
     }
     summary["output"] = "trajectory" if meta["settings"].get("dump", True) else "profiles"
-    for name in ("trajectory.dump", "profiles_insitu.txt"):
+    for name in (LAMMPS_DUMP, LAMMPS_INSITU):
         part = workdir / f"{name}.part"
         if part.exists():
             os.replace(part, workdir / name)

@@ -85,6 +85,26 @@ def read_json(path, kind: str = "JSON", needs=()) -> dict:
     return require_keys(data, path, kind, needs)
 
 
+#: A LAMMPS run's folder, as lammps_inputs writes it and the analysis reads it: the dump, its
+#: meta file (the scene and the derived numbers LAMMPS does not record) and the in-situ slabs
+LAMMPS_DUMP = "trajectory.dump"
+LAMMPS_META = LAMMPS_DUMP + ".meta.json"
+LAMMPS_INSITU = "profiles_insitu.txt"
+#: what the meta file holds (lammps_inputs.generate.write_inputs); ``derived`` has ``dt``
+LAMMPS_META_KEYS = ("N", "L", "H", "walls", "y_low", "dump_dt", "scene", "settings",
+                    "derived")
+
+
+def read_lammps_meta(workdir, needs=LAMMPS_META_KEYS) -> dict:
+    """The meta file of the LAMMPS run folder ``workdir`` with (at least) the keys ``needs``
+    (``derived`` with its ``dt``); one-sentence errors naming it."""
+    path = Path(workdir) / LAMMPS_META
+    meta = read_json(path, "LAMMPS run meta", needs=needs)
+    if "derived" in needs:
+        require_keys(meta["derived"], path, "LAMMPS run meta (derived)", ("dt",))
+    return meta
+
+
 def read_run_settings(path, engine: str) -> dict:
     """{"t_end", "frame_interval"} (and "overlap" where chosen, LAMMPS) of a ``plugflow
     settings`` JSON for ``engine``; one-sentence errors naming the file (another engine's file,

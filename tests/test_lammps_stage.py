@@ -69,6 +69,10 @@ def test_input_lists_every_derived_number(tmp_path):
     assert "dump" in text and "x y z vx vy vz" in text
     meta = json.loads((tmp_path / "trajectory.dump.meta.json").read_text())
     assert meta["N"] == 300
+    from plugflow.io import LAMMPS_META_KEYS, read_lammps_meta
+
+    assert set(meta) == set(LAMMPS_META_KEYS)  # the layout every reader expects
+    assert read_lammps_meta(tmp_path)["derived"]["dt"] == meta["derived"]["dt"]
 
 
 def test_short_run_end_to_end_and_profiles(tmp_path, cli):
