@@ -19,6 +19,7 @@ from plugflow.io import (
     LAMMPS_INSITU,
     InputError,
     atomic_path,
+    print_json,
     read_json,
     read_lammps_meta,
     write_json,
@@ -58,8 +59,7 @@ def _write_profiles(args, p, prov: dict, info: dict) -> None:
 
     write_profiles(args.out, p, prov, extra={"summary": info})
     if args.json:
-        json.dump(info, sys.stdout, indent=2, default=float)
-        sys.stdout.write("\n")
+        print_json(info)
 
 
 def _profiles_insitu(args) -> int:
@@ -286,10 +286,8 @@ def cmd_md_branches(args) -> int:
     if args.plot:
         plot(data, args.plot)
     if args.json:
-        json.dump({"md_border": data["md_border"],
-                   "R_c": {k: b["R_c"] for k, b in data["branches"].items()}}, sys.stdout,
-                  indent=2)
-        sys.stdout.write("\n")
+        print_json({"md_border": data["md_border"],
+                    "R_c": {k: b["R_c"] for k, b in data["branches"].items()}})
     return 0
 
 
@@ -316,10 +314,9 @@ def cmd_order(args) -> int:
     if args.plot:
         plot(chans, box, args.plot)
     if args.json:
-        json.dump({"plug_global_psi6": [[c["r"], c["plug_global_psi6"],
-                                         c["plug_global_psi6_err"]] for c in data["channels"]],
-                   "boxes": data["boxes"]}, sys.stdout, indent=2)
-        sys.stdout.write("\n")
+        print_json({"plug_global_psi6": [[c["r"], c["plug_global_psi6"],
+                                          c["plug_global_psi6_err"]] for c in data["channels"]],
+                    "boxes": data["boxes"]})
     return 0
 
 
@@ -348,8 +345,7 @@ def cmd_plan(args) -> int:
         base = REPO / "config.yaml"  # as Snakemake lays a --configfile over it
     data = plan(load(args.config, base=base), cores=args.cores)
     if args.json:
-        json.dump(data, sys.stdout, indent=2, allow_nan=False, default=float)
-        sys.stdout.write("\n")
+        print_json(data)
     else:
         for r in data["scenes"]:
             sc = r["scene"]
@@ -453,8 +449,7 @@ def cmd_closures(args) -> int:
         if args.plot:
             plot_absent(str(exc), args.plot)
         if args.json:
-            json.dump({"status": "not_steady", "message": str(exc)}, sys.stdout, indent=2)
-            sys.stdout.write("\n")
+            print_json({"status": "not_steady", "message": str(exc)})
         return 0
     v = verdict(m)
 
@@ -466,9 +461,7 @@ def cmd_closures(args) -> int:
     if args.plot:
         plot(m, args.plot, box=box)
     if args.json:
-        json.dump({"verdict": v, "t_window": m["t_window"], "blocks": m["blocks"]}, sys.stdout,
-                  indent=2)
-        sys.stdout.write("\n")
+        print_json({"verdict": v, "t_window": m["t_window"], "blocks": m["blocks"]})
     return 0
 
 
@@ -493,9 +486,7 @@ def cmd_closure_fit(args) -> int:
     if args.plot:
         cf.plot(data, channel, args.plot, args.out)
     if args.json:
-        json.dump({"params": data["params"], "deviations": data["deviations"]}, sys.stdout,
-                  indent=2, default=float)
-        sys.stdout.write("\n")
+        print_json({"params": data["params"], "deviations": data["deviations"]})
     return 0
 
 
@@ -533,9 +524,7 @@ def cmd_closure_table(args) -> int:
             tmp.write_text(cf.table_html(md, "Closures against the EDMD: deviations, and plug "
                                              "widths per scene"))
     if args.json:
-        json.dump({"deviations": fitted["deviations"], "plug_widths": rows}, sys.stdout,
-                  indent=2, default=float)
-        sys.stdout.write("\n")
+        print_json({"deviations": fitted["deviations"], "plug_widths": rows})
     return 0
 
 

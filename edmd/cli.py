@@ -10,9 +10,10 @@ events_per_collision`` ({pair, wall, cell_crossing, stale, all}), ``state`` (wha
 
 from __future__ import annotations
 
-import json
 import sys
 import time
+
+from plugflow.io import print_json
 
 
 def cmd_run(args) -> int:
@@ -28,8 +29,7 @@ def cmd_run(args) -> int:
     for w in summary.get("warnings", []):
         print(f"plugflow edmd: warning: {w}", file=sys.stderr)
     if args.json:
-        json.dump(summary, sys.stdout, indent=2, sort_keys=True)
-        sys.stdout.write("\n")
+        print_json(summary, sort_keys=True)
     return 0
 
 
@@ -65,8 +65,7 @@ def cmd_bench(args) -> int:
                 state=args.state, t_steady=args.t_steady, frame_interval=args.frame_interval,
                 progress=True)  # (on stderr: the JSON on stdout stays clean)
     if args.json:
-        json.dump(res, sys.stdout, indent=2, sort_keys=True)
-        sys.stdout.write("\n")
+        print_json(res, sort_keys=True)
     else:
         ev = res["events_per_collision"]
         print(f"N = {res['N']}, f = {res['f']} ({res['state']}): "
@@ -90,8 +89,7 @@ def cmd_box(args) -> int:
     out["cpu_seconds"] = time.process_time() - t0
     write_json(args.out, out)
     if args.json:
-        json.dump(out, sys.stdout, indent=2, allow_nan=True)
-        sys.stdout.write("\n")
+        print_json(out)
     return 0
 
 

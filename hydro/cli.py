@@ -11,7 +11,7 @@ import json
 import sys
 
 from plugflow import args as A
-from plugflow.io import json_clean, read_json, write_json
+from plugflow.io import json_clean, print_json, read_json, write_json
 from plugflow.walls import names as wall_names
 
 from .closures import available
@@ -32,8 +32,7 @@ def _closure_arg(name: str) -> str:
 
 
 def _print(data):
-    json.dump(data, sys.stdout, indent=2, default=float, allow_nan=True)
-    sys.stdout.write("\n")
+    print_json(data)
 
 
 _clean = json_clean  # JSON has no NaN: a missing number is reported as null

@@ -6,14 +6,12 @@ max_overlap_over_d`` (plus ``target_wall``, the separate overlaps, ``k_n``).
 
 from __future__ import annotations
 
-import json
-import sys
 from pathlib import Path
 
 import yaml
 
 from plugflow import args as A
-from plugflow.io import read_json
+from plugflow.io import print_json, read_json
 from plugflow.walls import names as wall_names
 
 
@@ -109,8 +107,7 @@ def cmd_run(args) -> int:
         run_lammps(work, args.ranks, args.threads, log=args.log)
     summary = finish_run(work)
     if args.json:
-        json.dump(summary, sys.stdout, indent=2, default=float)
-        sys.stdout.write("\n")
+        print_json(summary)
     return 0
 
 
@@ -120,8 +117,7 @@ def cmd_restitution(args) -> int:
     res = measure_restitution(args.r, args.kn, args.wall, speed=args.speed,
                               wall_restitution=args.wall_restitution)
     if args.json:
-        json.dump(res, sys.stdout, indent=2)
-        sys.stdout.write("\n")
+        print_json(res)
     else:
         print(f"target {res['target']}: pair {res['measured_pair']:.5f}, wall "
               f"{res['measured_wall']:.5f} (target {res['target_wall']}), peak overlap "

@@ -6,20 +6,18 @@ Run ``plugflow --help`` for the list, ``plugflow SUBCOMMAND --help`` for each.
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import sys
 
 from . import __version__
 from . import args as A
 from .config import ConfigError, load
-from .io import DiskFullError, disk_full_errno, write_json
+from .io import DiskFullError, disk_full_errno, print_json, write_json
 from .scene import WALL_MODELS, Scene, SceneError
 
 
 def _print_json(data) -> None:
-    json.dump(data, sys.stdout, indent=2, sort_keys=True, default=float)
-    sys.stdout.write("\n")
+    print_json(data, sort_keys=True)
 
 
 def cmd_scene(args) -> int:

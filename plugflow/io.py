@@ -32,6 +32,16 @@ def atomic_path(path: str | os.PathLike):
         raise
 
 
+def print_json(data, sort_keys: bool = False) -> None:
+    """The one way a command prints JSON (``--json``): NaN and infinities as null
+    (:func:`json_clean`; JSON has no NaN), numpy values as Python ones, indented."""
+    import sys
+
+    json.dump(json_clean(data), sys.stdout, indent=2, sort_keys=sort_keys, allow_nan=False,
+              default=float)
+    sys.stdout.write("\n")
+
+
 def write_json(path, data) -> None:
     with atomic_path(path) as tmp:
         tmp.write_text(json.dumps(data, indent=2, sort_keys=True, default=float) + "\n")

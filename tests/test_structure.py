@@ -117,3 +117,30 @@ def test_the_schema_and_the_engines_take_their_wall_models_from_the_one_table():
         LammpsSettings(walls=n)
     with pytest.raises(ValueError, match="bounce-back"):
         LammpsSettings(walls="bounce-back")
+
+
+def test_json_is_printed_one_way_and_strictly(capsys):
+    """Every command prints its --json through plugflow.io.print_json (NaN and infinities as
+    null: strict JSON any reader takes), and nothing else writes JSON to stdout."""
+    import json
+
+    import numpy as np
+
+    from plugflow.io import print_json
+
+    others = []
+    for module, _, path in _modules():
+        if module == "plugflow.io":
+            continue
+        chunks = path.read_text().split("json.dump(")[1:]
+        # a json.dump( whose call names sys.stdout (the call's text up to its end of statement)
+        if any("sys.stdout" in c.split(")\n", 1)[0] for c in chunks):
+            others.append(str(path.relative_to(REPO)))
+    assert not others, others
+    print_json({"a": float("nan"), "b": np.float64(1.5), "c": np.array([1.0, np.inf])})
+
+    def refuse(name):
+        raise ValueError(f"non-standard JSON constant {name}")
+
+    assert json.loads(capsys.readouterr().out, parse_constant=refuse) == {
+        "a": None, "b": 1.5, "c": [1.0, None]}
