@@ -62,6 +62,7 @@ include: "workflow/rules/hydro.smk"
 include: "workflow/rules/closures.smk"
 include: "workflow/rules/edmd.smk"
 include: "workflow/rules/lammps.smk"
+include: "workflow/rules/analysis.smk"
 include: "workflow/rules/accuracy.smk"
 
 

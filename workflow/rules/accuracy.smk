@@ -3,9 +3,13 @@
 ACC = config["accuracy"]
 ACC_SCENE = ACC["scene"]
 ACC_DIR = RESULTS + "/accuracy"
+#: the study's wall: the first sweep wall model both engines run (plugflow/walls.py: rough)
+ACC_WALLS = next(n for n in wall_names(sweep=True) if n in wall_names("lammps")
+                 and n in wall_names("edmd"))
 ACC_EDMD_ARGS = (
     f"--r {ACC_SCENE['r']} --f {ACC_SCENE['f']} --N {ACC_SCENE['N']} "
-    f"--L-over-H {ACC_SCENE['L_over_H']} --walls rough --sample-interval 5.0 --seed 2"
+    f"--L-over-H {ACC_SCENE['L_over_H']} --walls {ACC_WALLS} "
+    f"--sample-interval {ACC['frame_interval']} --seed {ACC['seed']}"
 )
 ACC_RUNS = (
     [("edmd_t_end", v, v == config["edmd"]["t_end"], f"edmd_tend~{v}") for v in ACC["edmd_t_end"]]
@@ -41,43 +45,43 @@ rule accuracy_scene:
 
 
 def acc_edmd_params(w):
-    kind, value = w.run.split("~")
-    t_end = ACC["reference_t_end"] if kind == "ref" else ACC["edmd_tc_t_end"]
-    tc = ACC["reference_tc"] if kind == "ref" else config["edmd"]["tc"]
-    if kind == "edmd_tend":
-        t_end = float(value)
-    if kind == "edmd_tc":
-        tc = float(value)
+    t_end = ACC["reference_t_end"] if w.knob == "ref" else ACC["edmd_tc_t_end"]
+    tc = ACC["reference_tc"] if w.knob == "ref" else config["edmd"]["tc"]
+    if w.knob == "edmd_tend":
+        t_end = float(w.value)
+    if w.knob == "edmd_tc":
+        tc = float(w.value)
     return f"--t-end {t_end} --tc {tc}"
 
 
 rule accuracy_edmd:
     output:
-        traj=f"{ACC_DIR}/{{run}}/trajectory.h5",
-        summary=f"{ACC_DIR}/{{run}}/run_summary.json",
+        traj=f"{ACC_DIR}/{{knob}}~{{value}}/trajectory.h5",
+        summary=f"{ACC_DIR}/{{knob}}~{{value}}/run_summary.json",
     wildcard_constraints:
-        run="ref~edmd|edmd_tend~[0-9.e+-]+|edmd_tc~[0-9.e+-]+",
+        knob="ref|edmd_tend|edmd_tc",
+        value="edmd|[0-9.e+-]+",
     params:
         args=acc_edmd_params,
     resources:
         **res("edmd_run"),
     log:
-        f"{ACC_DIR}/logs/{{run}}.log",
+        f"{ACC_DIR}/logs/{{knob}}~{{value}}.log",
     shell:
         "{PLUGFLOW} edmd make-scene {ACC_EDMD_ARGS} {params.args} "
-        "--out {ACC_DIR}/{wildcards.run}/scene.yaml > {log} 2>&1 && "
-        "{PLUGFLOW} edmd run {ACC_DIR}/{wildcards.run}/scene.yaml --out {output.traj} --force "
+        "--out {ACC_DIR}/{wildcards.knob}~{wildcards.value}/scene.yaml > {log} 2>&1 && "
+        "{PLUGFLOW} edmd run {ACC_DIR}/{wildcards.knob}~{wildcards.value}/scene.yaml "
+        "--out {output.traj} --force "
         "--quiet --json > {output.summary}.part 2>> {log} && "
         "mv {output.summary}.part {output.summary}"
 
 
 def acc_lammps_params(w):
-    kind, value = w.run.split("~")
     overlap, dtf = config["lammps"]["overlap"], config["lammps"]["dt_factor"]
-    if kind == "lammps_overlap":
-        overlap = float(value)
+    if w.knob == "lammps_overlap":
+        overlap = float(w.value)
     else:
-        dtf = float(value)
+        dtf = float(w.value)
     return f"--overlap {overlap} --dt-factor {dtf}"
 
 
@@ -85,20 +89,21 @@ rule accuracy_lammps:
     input:
         f"{ACC_DIR}/scene.json",
     output:
-        traj=f"{ACC_DIR}/{{run}}/trajectory.dump",
-        summary=f"{ACC_DIR}/{{run}}/run_summary.json",
+        traj=f"{ACC_DIR}/{{knob}}~{{value}}/trajectory.dump",
+        summary=f"{ACC_DIR}/{{knob}}~{{value}}/run_summary.json",
     wildcard_constraints:
-        run="lammps_(overlap|dt)~[0-9.e+-]+",
+        knob="lammps_overlap|lammps_dt",
+        value="[0-9.e+-]+",
     params:
         args=acc_lammps_params,
     resources:
         **res("lammps_run"),
     log:
-        f"{ACC_DIR}/logs/{{run}}.log",
+        f"{ACC_DIR}/logs/{{knob}}~{{value}}.log",
     shell:
-        "{PLUGFLOW} lammps run {input} --workdir {ACC_DIR}/{wildcards.run} --force "
-        "{params.args} --v-ref {config[lammps][v_ref]} --t-end {ACC[lammps_t_end]} "
-        "--dump-interval 5.0 --seed 2 > {log} 2>&1"
+        "{PLUGFLOW} lammps run {input} --workdir {ACC_DIR}/{wildcards.knob}~{wildcards.value} "
+        "--force {params.args} --v-ref {config[lammps][v_ref]} --t-end {ACC[lammps_t_end]} "
+        "--dump-interval {ACC[frame_interval]} --seed {ACC[seed]} > {log} 2>&1"
 
 
 def acc_traj(w):

@@ -1,5 +1,18 @@
-# LAMMPS soft disks per scene (MODEL.md section 7); profiles and comparison in edmd.smk.
+# LAMMPS soft disks per scene (MODEL.md section 7); profiles and comparison in analysis.smk.
 LMP = config["lammps"]
+# lammps.output auto: when the EDMD runs the same scenes, it already gives the snapshots, the
+# maps and the x-dependence test, so LAMMPS keeps no trajectory; without the EDMD it does.
+LMP_INSITU = config["lammps"]["output"] == "profiles" or (
+    config["lammps"]["output"] == "auto" and ENGINES["edmd"]
+)
+if config["lammps"]["output"] == "auto" and ENGINES["lammps"]:
+    print(
+        "plugflow: lammps.output auto -> "
+        + ("in-situ profiles (the EDMD gives snapshots, maps, x-test)" if LMP_INSITU else
+           "trajectory (no EDMD in this sweep)"),
+        file=sys.stderr,
+    )
+LMP_MAIN = "profiles_insitu.txt" if LMP_INSITU else "trajectory.dump"
 # MPI ranks become SLURM tasks and OpenMP threads cpus per task; with more than one rank the
 # `mpi` resource tells the SLURM job step not to wrap the job in `srun -n1`, because
 # `plugflow lammps run --ranks` starts its own mpiexec inside the allocation.

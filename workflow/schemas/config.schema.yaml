@@ -272,6 +272,10 @@ properties:
           N: {type: integer, minimum: 2, description: "number of disks, an integer >= 2"}
           L_over_H: {type: number, exclusiveMinimum: 0,
                      description: "channel aspect ratio L/H, allowed range (0, inf)"}
+      seed: {type: integer, minimum: 0, default: 2,
+             description: "random seed of the study's runs, integer >= 0"}
+      frame_interval: {type: number, exclusiveMinimum: 0, default: 5.0,
+                       description: "time between the study's frames (EDMD samples, LAMMPS dump), > 0"}
       reference_t_end: {type: number, exclusiveMinimum: 0, default: 1000.0,
                         description: "length of the EDMD reference run, > 0"}
       reference_tc: {type: number, minimum: 0, default: 1.0e-5,
