@@ -242,6 +242,75 @@ def run_scene(scene, out, progress: bool = True, resume: bool = True, force: boo
                           abort_after_checkpoints)
 
 
+#: interval counters a run starts from (a resumed one adds its checkpoint's)
+NO_STATS = {"pair_collisions": 0.0, "wall_collisions": 0.0, "events": 0.0, "tc_elastic": 0.0}
+
+
+def _frame_observables(pos, vel, H, walls) -> dict:
+    """The observables of one frame's state: mean v_x, kinetic energy, temperature."""
+    return {"mean_vx": float(vel[:, 0].mean()),
+            "kinetic_energy": 0.5 * float(np.sum(vel * vel)),
+            "temperature": kinetic_temperature(pos[:, 1], vel, H,
+                                               None if walls == "periodic" else 1.0)}
+
+
+def _resume(out, part, ckpt, key, force, progress):
+    """(simulation, counters, bin sums) of the run continued from its checkpoint, or None:
+    no checkpoint, or a damaged or stale one (said on stderr and removed; a stale one without
+    ``force`` is an error)."""
+    if not (ckpt.exists() and part.exists()):
+        return None
+    try:
+        sim, attrs = load_checkpoint(ckpt)
+        stale = attrs.get("scene") != key
+    except (OSError, KeyError, ValueError, EDMDError) as exc:
+        # truncated or corrupt (a kill while writing, a full disk): start again, say so
+        print(f"edmd: checkpoint {ckpt} is damaged ({exc}); starting {out.name} afresh",
+              file=sys.stderr)
+        ckpt.unlink()
+        return None
+    if stale:
+        if not force:
+            raise EDMDError(f"checkpoint {ckpt} belongs to a different scene; rerun with "
+                            f"--force to discard it (and {part}) and start afresh")
+        print(f"edmd: checkpoint {ckpt} is of another scene; --force: starting afresh",
+              file=sys.stderr)
+        ckpt.unlink()
+        return None
+    try:
+        _truncate(part, sim.report_time)
+    except (OSError, KeyError, ValueError) as exc:
+        print(f"edmd: {part} is damaged ({exc}); starting {out.name} afresh", file=sys.stderr)
+        ckpt.unlink()
+        return None
+    base_stats = {k: float(attrs["stats"].get(k, 0.0)) + float(attrs.get(f"base_{k}", 0.0))
+                  for k in NO_STATS}
+    if progress:
+        print(f"edmd: resuming {out.name} from t = {sim.report_time:g}", file=sys.stderr)
+    return sim, base_stats, attrs["bins"]
+
+
+def _start(scene, part, L, H, N, profile):
+    """A new run: its simulation, and the trajectory file with frame 0 written."""
+    sim = Simulation.random(N, L, H, scene["r"], scene["gravity"], scene["walls"],
+                            scene["tc"], seed=scene["seed"], profile=profile)
+    _create_h5md(part, scene, L, H, N)
+    with h5py.File(part, "a") as h5:
+        _write_frame(h5, sim, 0, sim.report_time)
+        # observables are per frame (MDAnalysis reads them by frame index); at t = 0 the
+        # interval quantities are undefined
+        pos, vel = sim.state()
+        first = dict.fromkeys(OBSERVABLES, float("nan"))
+        first.update(pair_collisions=0.0, wall_collisions=0.0, tc_elastic=0.0,
+                     **_frame_observables(pos, vel, H, scene["walls"]))
+        nb0 = n_bins(scene, H)
+        if nb0:
+            first.update({name: np.zeros(nb0) for name in BIN_OBSERVABLES})
+        for name, v in first.items():
+            _append(h5["observables"][name], 0, sim.report_time, v)
+    return sim
+
+
 def _run_scene(scene, out, part, ckpt, progress, resume, force, profile,
                abort_after_checkpoints):
     if out.exists() and not force:
@@ -251,64 +320,11 @@ def _run_scene(scene, out, part, ckpt, progress, resume, force, profile,
     geo = geometry(scene)
     L, H, N = geo.L, geo.H, scene["N"]
     key = json.dumps(scene, sort_keys=True)
-
-    base_stats = {"pair_collisions": 0.0, "wall_collisions": 0.0, "events": 0.0,
-                  "tc_elastic": 0.0}
-    sim = None
-    base_bins: dict = {}
-    if resume and ckpt.exists() and part.exists():
-        try:
-            sim, attrs = load_checkpoint(ckpt)
-            stale = attrs.get("scene") != key
-        except (OSError, KeyError, ValueError, EDMDError) as exc:
-            # truncated or corrupt (a kill while writing, a full disk): start again, say so
-            print(f"edmd: checkpoint {ckpt} is damaged ({exc}); starting {out.name} afresh",
-                  file=sys.stderr)
-            sim, stale = None, False
-            ckpt.unlink()
-        if sim is not None and stale:
-            if not force:
-                raise EDMDError(f"checkpoint {ckpt} belongs to a different scene; rerun with "
-                                f"--force to discard it (and {part}) and start afresh")
-            print(f"edmd: checkpoint {ckpt} is of another scene; --force: starting afresh",
-                  file=sys.stderr)
-            sim = None
-            ckpt.unlink()
-        if sim is not None:
-            try:
-                _truncate(part, sim.report_time)
-            except (OSError, KeyError, ValueError) as exc:
-                print(f"edmd: {part} is damaged ({exc}); starting {out.name} afresh",
-                      file=sys.stderr)
-                sim = None
-                ckpt.unlink()
-        if sim is not None:
-            base_stats = {k: float(attrs["stats"].get(k, 0.0))
-                          + float(attrs.get(f"base_{k}", 0.0)) for k in base_stats}
-            base_bins = attrs["bins"]
-            if progress:
-                print(f"edmd: resuming {out.name} from t = {sim.report_time:g}",
-                      file=sys.stderr)
-    if sim is None:
-        sim = Simulation.random(N, L, H, scene["r"], scene["gravity"], scene["walls"],
-                                scene["tc"], seed=scene["seed"], profile=profile)
-        _create_h5md(part, scene, L, H, N)
-        with h5py.File(part, "a") as h5:
-            _write_frame(h5, sim, 0, sim.report_time)
-            # observables are per frame (MDAnalysis reads them by frame index); at t = 0 the
-            # interval quantities are undefined
-            pos, vel = sim.state()
-            first = dict.fromkeys(OBSERVABLES, float("nan"))
-            first.update(pair_collisions=0.0, wall_collisions=0.0, tc_elastic=0.0,
-                         mean_vx=float(vel[:, 0].mean()),
-                         kinetic_energy=0.5 * float(np.sum(vel * vel)),
-                         temperature=kinetic_temperature(pos[:, 1], vel, H, None if
-                                                         scene["walls"] == "periodic" else 1.0))
-            nb0 = n_bins(scene, H)
-            if nb0:
-                first.update({name: np.zeros(nb0) for name in BIN_OBSERVABLES})
-            for name, v in first.items():
-                _append(h5["observables"][name], 0, sim.report_time, v)
+    resumed = _resume(out, part, ckpt, key, force, progress) if resume else None
+    if resumed is not None:
+        sim, base_stats, base_bins = resumed
+    else:
+        sim, base_stats, base_bins = _start(scene, part, L, H, N, profile), dict(NO_STATS), {}
 
     nbin = n_bins(scene, H)
     if nbin:
@@ -335,17 +351,15 @@ def _run_scene(scene, out, part, ckpt, progress, resume, force, profile,
             d = {name: cur[name] - prev[name] for name in cur}
             dt = sim.report_time - prev_t
             pos, vel = sim.state()
-            T = kinetic_temperature(pos[:, 1], vel, H, None if scene["walls"] == "periodic"
-                                    else 1.0)
+            frame = _frame_observables(pos, vel, H, scene["walls"])
+            T = frame["temperature"]
             obs = {
-                "temperature": T,
+                **frame,
                 "pressure": sim.pressure(d, T, dt),
                 "pair_collisions": base_stats["pair_collisions"] + cur["pair_collisions"],
                 "wall_collisions": base_stats["wall_collisions"] + cur["wall_collisions"],
                 "events_per_second": d["events"] / max(now - prev_wall, 1e-12),
                 "collisions_per_second": d["pair_collisions"] / max(now - prev_wall, 1e-12),
-                "mean_vx": float(vel[:, 0].mean()),
-                "kinetic_energy": 0.5 * float(np.sum(vel * vel)),
                 "tc_elastic": base_stats["tc_elastic"] + cur["tc_elastic"],
             }
             if nbin:
