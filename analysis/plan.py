@@ -38,6 +38,7 @@ import math
 import numpy as np
 
 from plugflow.scene import N_MAX, NU_MAX
+from plugflow.walls import WALLS
 
 #: EDMD pair collisions per CPU second against N (log-linear between the points)
 EDMD_RATE = ((1_000, 1.23e6), (6_480, 1.24e6), (30_000, 0.81e6), (100_000, 0.81e6),
@@ -94,9 +95,14 @@ def collision_rate(hyd: dict, L: float) -> float:
 #: densities of hydro.border_f), a branch (per geometry and density), coarse-graining one MD
 #: run (6-10 s at 61 frames of 1155 disks; scaled with frames x disks), the closures' periodic
 #: boxes, and about 3 s (Python start, imports) for each small job: scene, EDMD scene, compare,
-#: closures, summary, figures
+#: closures, summary, figures. The fitted closure's hydro jobs (fresh-clone pipeline of
+#: 2026-12-17, their benchmark files' CPU time): a scene's closure states, 38.3 s with both
+#: wall conditions (rough walls) and 18.8 s with one (bounce-back); a closure's phase border at
+#: the 7 densities of its figure, 2.7-4.6 s
 JOB_SECONDS = {"hydro_scene": 14.8, "stability_plug": 185.0, "stability_one_phase": 11.0,
-               "border": 12.0, "branch": 11.0, "profiles": 8.0, "box": 7.0, "small": 3.0}
+               "border": 12.0, "branch": 11.0, "profiles": 8.0, "box": 7.0, "small": 3.0,
+               "closure_states_two_walls": 38.3, "closure_states_one_wall": 18.8,
+               "closure_border": 3.4}
 PROFILES_REF = 61 * 1155  # frames x disks of the profiles figure above
 BORDER_F_REF = 11
 
@@ -114,8 +120,9 @@ def hydro_state(scene, closure: str, boundary: str, tol: float = PLAN_TOL):
     from hydro.walls import for_scene
 
     hp = scene.hydro()
-    wall = for_scene(scene.walls if scene.walls != "flat" else "bounce-back", boundary,
-                     hp["eps"], scene.L)
+    # a wall the hydro has no conditions for (flat: no steady state) is estimated as no-slip
+    walls = scene.walls if WALLS[scene.walls].hydro else "bounce-back"
+    wall = for_scene(walls, boundary, hp["eps"], scene.L)
     s = compared_state(solve(hp["R"], hp["f"], closure, 0.0, tol, wall=wall))
     if s is None:
         return None
@@ -238,8 +245,12 @@ def plan(config: dict, cores: int = 2) -> dict:
         nf = len(hyd_cfg.get("border_f", [0] * BORDER_F_REF))
         sweep += geometries * (JOB_SECONDS["border"] * nf / BORDER_F_REF
                                + JOB_SECONDS["branch"] * len(hyd_cfg.get("branch_f", [0.5])))
-    if engines.get("edmd", True) and config.get("closures", {}).get("fit", True):
-        sweep += JOB_SECONDS["box"] + JOB_SECONDS["small"]
+    fit = engines.get("edmd", True) and config.get("closures", {}).get("fit", True)
+    if fit:  # the boxes, the fit, the table; a phase border per closure (enskog, gzb, fitted)
+        sweep += JOB_SECONDS["box"] + 2 * JOB_SECONDS["small"] + 3 * JOB_SECONDS["closure_border"]
+    if (engines.get("edmd", True) and engines.get("hydro", True)
+            and config.get("figures", {}).get("md_branches", False)):
+        sweep += 4 * JOB_SECONDS["branch"] + JOB_SECONDS["small"]  # the w(R) figure's branches
     sweep += 2 * JOB_SECONDS["small"]  # summary and figures
     jobs = [r[e]["cpu_seconds"] for r in rows for e in ("edmd", "lammps", "other")
             if e in r and r[e]["cpu_seconds"] is not None] + [sweep]
@@ -267,6 +278,9 @@ def _other_jobs(config: dict, scene, state, row: dict) -> float:
         t += 2 * JOB_SECONDS["small"]  # its scene file or settings, and the comparison
     if "edmd" in row:
         t += JOB_SECONDS["small"]  # the closures measured from the run
+        if config.get("closures", {}).get("fit", True):  # its states under each closure
+            two = WALLS[scene.walls].hydro == "kinetic"
+            t += JOB_SECONDS["closure_states_two_walls" if two else "closure_states_one_wall"]
     return t
 
 
