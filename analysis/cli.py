@@ -498,10 +498,12 @@ def cmd_closure_table(args) -> int:
     fitted = read_json(args.fitted, "fitted closure", needs=("params", "deviations"))
     compares = [read_json(p, "comparison", needs=("scene", "md", "engine"))
                 for p in args.compare]
-    for opt, files in (("--states", args.states), ("--profiles", args.profiles)):
-        if (files or opt == "--states") and len(files) != len(compares):
+    for opt, files in (("--states", args.states), ("--profiles", args.profiles or None)):
+        if files is not None and len(files) != len(compares):
             raise ValueError(f"closure-table: {len(files)} {opt} files for {len(compares)} "
                              "--compare files; give one per run, in order")
+    if args.phase_plot and not args.borders:  # before anything is written
+        raise ValueError("closure-table: --phase-plot draws the --borders files; give them")
     states = [cf.read_states(p) for p in args.states]
     rows = cf.plug_widths(compares, states, args.states)
     out = {"params": fitted["params"], "deviations": fitted["deviations"],
@@ -512,8 +514,6 @@ def cmd_closure_table(args) -> int:
         out["borders"] = cf.borders(args.borders)
     cf.write(out, args.out)
     if args.phase_plot:
-        if not args.borders:
-            raise ValueError("closure-table: --phase-plot draws the --borders files; give them")
         cf.phase_plot(out["borders"], rows, args.phase_plot)
     md = cf.table(rows, fitted["deviations"])
     if args.table:

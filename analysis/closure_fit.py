@@ -247,11 +247,12 @@ BORDER_F = (0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7)  # densities of the phase borders
 
 def borders(paths) -> dict:
     """The phase borders R_c(f) of ``plugflow hydro border`` JSON files, by closure label."""
+    from hydro.closures import closure_label
+
     out = {}
     for p in paths:
         b = read_json(p, "phase border", needs=("f", "R_c", "closure"))
-        label = "fitted" if str(b["closure"]).startswith("fitted:") else b["closure"]
-        out[label] = {"f": list(b["f"]), "R_c": list(b["R_c"])}
+        out[closure_label(b["closure"])] = {"f": list(b["f"]), "R_c": list(b["R_c"])}
     return out
 
 

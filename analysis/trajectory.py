@@ -179,7 +179,9 @@ def _open_with_scene(path: Path, scene: dict, in_memory: bool, dt: float | None 
 
 
 def _dump_y_bounds(path) -> tuple[float, float]:
-    """The y bounds of a LAMMPS dump's first frame (its ``ITEM: BOX BOUNDS`` block)."""
+    """The y bounds of a LAMMPS dump's first frame (its ``ITEM: BOX BOUNDS`` block), read from
+    the text in double precision: MDAnalysis' ``ts.dimensions`` holds the box in float32, which
+    would move y by ~4e-7 d from the native path's offset (the meta file's y_low)."""
     with open(path) as fh:
         for line in fh:
             if line.startswith("ITEM: BOX BOUNDS"):

@@ -14,7 +14,7 @@ from plugflow import args as A
 from plugflow.io import json_clean, print_json, read_json, write_json
 from plugflow.walls import names as wall_names
 
-from .closures import available
+from .closures import available, closure_label
 from .solver import DEFAULT_TOL
 
 
@@ -230,11 +230,6 @@ def cmd_scene(args) -> int:
         _print(_clean({**wall.describe(), "solutions": [s.summary(hp["eps"]) for s in sols]}))
     # "no_solution" is a result (written, with its reason); only a failed solve fails the job
     return 0 if sols and not any(s.status == "failed" for s in sols) else 1
-
-
-def closure_label(closure: str) -> str:
-    """A closure's name in tables: ``fitted`` for ``fitted:PATH``, else the name itself."""
-    return "fitted" if closure.startswith("fitted:") else closure
 
 
 def cmd_closure_states(args) -> int:

@@ -342,6 +342,11 @@ def available() -> list[str]:
     return sorted(_REGISTRY)
 
 
+def closure_label(closure: str) -> str:
+    """A closure's name in tables: ``fitted`` for ``fitted:PATH``, else the name itself."""
+    return "fitted" if str(closure).startswith("fitted:") else closure
+
+
 register(Enskog())
 register(GZB())
 _ENSKOG_CHI = _REGISTRY["enskog"].chi

@@ -149,7 +149,7 @@ def _load_hydro(path, H_hydro: float, g: float = 1.0):
 
 def load_variants(path, g: float = 1.0) -> dict:
     """The ``/variants`` of ``path`` (``plugflow hydro scene --variants`` or ``plugflow hydro
-    closure-states --states``): {name: the compared state in MD units as :func:`load_hydro`,
+    closure-states --out``): {name: the compared state in MD units as :func:`load_hydro`,
     or None where none converged}. A missing or foreign file is an InputError naming it."""
     from plugflow.io import InputError
 
@@ -157,8 +157,8 @@ def load_variants(path, g: float = 1.0) -> dict:
         with h5py.File(path, "r") as h5:
             return _conventions(h5, g, N_MAX, "variants")
     except (OSError, KeyError) as exc:
-        raise InputError(f"{path} is not a complete hydro file (plugflow hydro closure-states "
-                         f"--states): {exc}") from None
+        raise InputError(f"{path} is not a complete hydro file (plugflow hydro scene or "
+                         f"closure-states --out): {exc}") from None
 
 
 def _number(x) -> float:

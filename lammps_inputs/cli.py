@@ -53,12 +53,14 @@ def _scene(args):
                    or k not in sc]
         if missing:
             raise ValueError(f"{args.scene} is not a scene file (it lacks {', '.join(missing)})")
-    from plugflow.walls import WALLS
+    from plugflow.walls import WallError, wall
 
-    w = WALLS.get(sc.get("walls", "rough"))
-    if w is None or w.lammps is None:
+    try:
+        wall(sc.get("walls", "rough"), "lammps")
+    except WallError:
         raise ValueError(f"{args.scene}: a {sc.get('walls')} scene; LAMMPS has no such wall "
-                         f"(its walls: {', '.join(wall_names('lammps'))}; plugflow/walls.py)")
+                         f"(its walls: {', '.join(wall_names('lammps'))}; plugflow/walls.py)"
+                         ) from None
     walls = "flat" if getattr(args, "walls", None) == "flat" else "rough"
     return Scene(r=sc["r"], f=sc["f"], N=sc["N"], L_over_H=sc["L_over_H"], walls=walls)
 

@@ -128,6 +128,11 @@ def test_cli_fit_then_hydro_with_it(cli, tmp_path):
         assert all(r is not None and r > 0 for r in rc), (name, rc)
         assert all(np.diff(rc) < 0), (name, rc)
     assert (tmp_path / "borders.png").stat().st_size > 1000
+    # a phase plot without its borders is refused before anything is written
+    r = cli("closure-table", out, "--out", tmp_path / "t2.json", "--phase-plot",
+            tmp_path / "b2.png")
+    assert r.returncode == 2 and "--borders" in r.stderr
+    assert not (tmp_path / "t2.json").exists() and not (tmp_path / "b2.png").exists()
     r = cli("hydro", "border", "--f", "0.5", "--closure", "fitted:/nonexistent.json")
     assert r.returncode == 2 and "does not exist" in r.stderr
 

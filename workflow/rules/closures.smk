@@ -1,12 +1,14 @@
 # The closure fitted to the EDMD's local measurements, and its tables. The fit is analysis
 # (closure_fit); every hydro solve with the fitted closure is a hydro job (closure-states per
 # scene, the phase borders per closure); closure_table then only reads their files.
+from analysis.closure_fit import BORDER_F
+
 FIT = RESULTS + "/closures/fitted.json"
 FIT_TABLE = RESULTS + "/closures/fitted_table.json"
 #: the closures of the tables: the built-in ones beside the fit
 CLOSURE_SPECS = {"enskog": "enskog", "gzb": "gzb", "fitted": "fitted:" + FIT}
-#: densities of the phase borders drawn (analysis.closure_fit.BORDER_F)
-CLOSURE_BORDER_F = "0.1 0.2 0.3 0.4 0.5 0.6 0.7"
+#: densities of the phase borders drawn
+CLOSURE_BORDER_F = " ".join(str(f) for f in BORDER_F)
 
 
 rule closure_fit:
