@@ -1,0 +1,117 @@
+"""The regularised plug's critical L/H as DELTA -> 0 and under refinement (docs/stability.md).
+
+The seed's Fig. 1 state (kinetic walls, the rough wall's spacing) with the plug's fluidity
+floored at DELTA (hydro.closures.Regularised). For each DELTA (largest first) and each
+resolution (intervals per Chebyshev domain), the sinuous mode that bounds the unstable band is
+followed by shift-invert (hydro.stability.nearest_eigenpair, one LU per solve) from the
+eigenvalue of the previous DELTA or resolution, and the band edge k_c (Re s(k_c) = 0) is found
+by the secant method in k. A full QZ spectrum is computed once, at the first (DELTA, points),
+to pick the mode. At each k_c the mode's Chebyshev tail and its eigenvalue at 3/2 of the
+resolution are reported (hydro.stability's two tests of a resolved mode), and the leading
+eigenvalue of the full sinuous spectrum is not recomputed (the band edge is what the critical
+L/H needs; the fastest mode lies at smaller k).
+
+    .venv/bin/python docs/scripts/stability_delta.py --deltas 1e-3 3e-4 1e-4 3e-5 \
+        --points 64 96 128 --json delta.json
+    .venv/bin/python docs/scripts/stability_delta.py --deltas 3e-5 1e-5 --points 96 128 192 \
+        --seed K RE_S IM_S      # from the last DELTA's row (k_c, growth_at_k_c, frequency)
+"""
+
+import argparse
+import json
+import math
+import time
+
+import numpy as np
+
+from hydro import stability as st
+from hydro.walls import kinetic
+
+#: the Fig. 1 state in the hydro's convention (docs/stability.md)
+R, F, EPS, SPACING = 1795.03, 0.50533, 0.0026057, 0.99535
+
+
+def sinuous(base, k):
+    Ar, Br, Q = st._reduced(base, k)["sinuous"]
+    return Ar, Br, Q
+
+
+def track(base, k, sigma):
+    """The sinuous eigenvalue nearest sigma at k, and its eigenvector (full stacking)."""
+    Ar, Br, Q = sinuous(base, k)
+    s, v = st.nearest_eigenpair(Ar, Br, sigma)
+    return s, Q @ v
+
+
+def edge(base, k0, s0, k1, tol=1e-7, steps=40):
+    """Secant in k for Re s = 0 along the branch through (k0, s0); returns (k_c, s(k_c))."""
+    s_a = track(base, k0, s0)[0]
+    ka, kb = k0, k1
+    s_b = track(base, kb, s_a)[0]
+    for _ in range(steps):
+        if s_b.real == s_a.real:
+            break
+        kc = kb - s_b.real * (kb - ka) / (s_b.real - s_a.real)
+        ka, s_a = kb, s_b
+        kb, s_b = kc, track(base, kc, s_b)[0]
+        if abs(kb - ka) < tol * kb:
+            break
+    return kb, s_b
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--deltas", type=float, nargs="+", default=[1e-3, 3e-4, 1e-4, 3e-5])
+    ap.add_argument("--points", type=int, nargs="+", default=[64, 96, 128])
+    ap.add_argument("--k-start", type=float, default=2.45,
+                    help="k H where the sinuous mode is picked from the full spectrum")
+    ap.add_argument("--seed", type=float, nargs=3, metavar=("K", "RE_S", "IM_S"),
+                    help="start from this eigenvalue at this k H (a row of an earlier run) "
+                    "instead of the full spectrum")
+    ap.add_argument("--json")
+    args = ap.parse_args()
+    wall = kinetic(EPS, SPACING)
+    rows, seed_k, seed_s = [], args.k_start, None
+    if args.seed:
+        seed_k, seed_s = args.seed[0], complex(args.seed[1], args.seed[2])
+    for delta in args.deltas:
+        k_here, s_here = seed_k, seed_s
+        for P in args.points:
+            t0 = time.process_time()
+            try:
+                sol, base, fine, used = st.prepared(R, F, EPS, "enskog", wall, P, 1e-8, delta)
+            except st.StabilityError as exc:
+                rows.append({"delta": delta, "points": P, "error": str(exc)})
+                print(json.dumps(rows[-1]), flush=True)
+                continue
+            if s_here is None:  # the first state: pick the least stable resolved sinuous mode
+                ms = [m for m in st.modes(base, k_here, 6, check=fine)
+                      if m["symmetry"] == "sinuous"]
+                best = ([m for m in ms if m["resolved"]] or ms)[0]
+                s_here = complex(best["growth_rate"], best["frequency"])
+            s_here = track(base, k_here, s_here)[0]  # carry the seed to this (delta, P)
+            kc, sc = edge(base, k_here, s_here, k_here * 1.01)
+            _, vec = track(base, kc, sc)
+            Af, Bf, _ = sinuous(fine, kc)
+            s_fine = st.nearest_eigenpair(Af, Bf, sc, vector=False)[0]
+            width = float(np.ptp(sol.y[sol.n >= st.N_ETA]))
+            row = {"delta": delta, "points": P, "plug_width": width,
+                   "k_c": float(kc), "critical_L_over_H": 2 * math.pi / kc,
+                   "frequency": float(sc.imag), "growth_at_k_c": float(sc.real),
+                   "fine_shift": float(abs(s_fine - sc)), "fine_growth": float(s_fine.real),
+                   "tail": st.tail(base, vec), "cpu_seconds": time.process_time() - t0}
+            rows.append(row)
+            print(json.dumps(row), flush=True)
+            k_here, s_here = kc, sc
+        # the next DELTA starts from this DELTA's coarsest resolved result
+        first = next((r for r in rows if r.get("delta") == delta and "k_c" in r), None)
+        if first is not None:
+            seed_k, seed_s = first["k_c"], complex(first["growth_at_k_c"], first["frequency"])
+    if args.json:
+        with open(args.json, "w") as fh:
+            json.dump({"R": R, "f": F, "eps": EPS, "wall_spacing": SPACING, "rows": rows}, fh,
+                      indent=1)
+
+
+if __name__ == "__main__":
+    main()
