@@ -72,21 +72,29 @@ def read_thermo(logfile) -> dict:
 
 def finish_run(workdir) -> dict:
     """After a successful run: steady-state check, peak overlap, rename the trajectory."""
-    from plugflow.steady import steady_start
+    from plugflow.steady import steady_start, steady_state
 
     workdir = Path(workdir)
     th = read_thermo(workdir / "log.lammps")
     meta = read_lammps_meta(workdir, needs=("derived", "settings"))
-    t_steady, reached = steady_start(th["Time"], th["vxm"])
-    t_steady_ke, reached_ke = steady_start(th["Time"], th["ke"])
+    # Steady: judged as the trajectories are (level reached, no drift over the window), with
+    # the block means held to their own correlation time, since the thermo is sampled ten
+    # times per frame, far more often than the flow decorrelates (the default plug scene's
+    # kinetic energy: tau = 33 time units; with samples taken as independent, a 680-unit run
+    # of it was "not steady" while its frames passed every test). The averaging start of the
+    # in-situ profiles stays the stricter independent-sample one (a later start, never an
+    # earlier one than before).
+    series = {"mean_velocity": th["vxm"], "kinetic_energy": th["ke"]}
+    _, steady, _ = steady_state(th["Time"], series, correlated=True)
+    t_steady = max(steady_start(th["Time"], x)[0] for x in series.values())
     loop = re.findall(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps",
                       (workdir / "log.lammps").read_text())
     cpu = sum(float(t) * int(p) for t, p, _ in loop)
     steps = sum(int(s) for *_, s in loop)
     dmin = th["dmin"][th["dmin"] > 0]
     summary = {
-        "steady_state_reached": bool(reached and reached_ke),
-        "t_steady": max(t_steady, t_steady_ke),
+        "steady_state_reached": bool(steady),
+        "t_steady": t_steady,
         "t_end": float(th["Time"][-1]),
         "max_overlap_over_d": float(1.0 - dmin.min()) if len(dmin) else 0.0,
         "cpu_seconds": cpu,

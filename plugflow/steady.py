@@ -7,13 +7,22 @@ import math
 import numpy as np
 
 
-def steady_start(t: np.ndarray, x: np.ndarray, blocks: int = 10) -> tuple[float, bool]:
+def steady_start(t: np.ndarray, x: np.ndarray, blocks: int = 10,
+                 correlated: bool = False) -> tuple[float, bool]:
     """First time after which ``x`` stays at its late-time level.
 
     The last half of the series defines the level m and its spread s (standard deviation);
     the start is the beginning of the first of ``blocks`` blocks whose mean lies within
     3 s/sqrt(block length) + 1 % of |m| of it, with every later block too. Returns
     (t_start, reached); ``reached`` is False if only the last block qualifies.
+
+    ``correlated``: the block length counts independent samples only, len * dt / (2 tau) with
+    tau the integrated autocorrelation time of the late half (:func:`mean_error`), so that a
+    series sampled much more often than it decorrelates (LAMMPS' thermo: ten samples per
+    frame, tau of the plug scene's kinetic energy 33 time units) is not held to a tolerance
+    its block means cannot meet. Without it the samples are taken as independent, which is
+    what the frame-based checks of the coarse-graining have always done (and were measured
+    with: docs/errors.md).
     """
     t, x = np.asarray(t), np.asarray(x)
     n = len(x)
@@ -22,8 +31,14 @@ def steady_start(t: np.ndarray, x: np.ndarray, blocks: int = 10) -> tuple[float,
     late = x[n // 2:]
     m, s = late.mean(), late.std(ddof=1)
     size = n // blocks
+    independent = size
+    if correlated and n > 1:
+        dt = float(t[1] - t[0])
+        tau = mean_error(late, dt)["tau"]
+        if tau is not None and dt > 0:
+            independent = min(size, size * dt / (2.0 * tau))
     means = np.array([x[i * size:(i + 1) * size].mean() for i in range(blocks)])
-    tol = 3 * s / math.sqrt(size) + 0.01 * abs(m)
+    tol = 3 * s / math.sqrt(independent) + 0.01 * abs(m)
     ok = np.abs(means - m) <= tol
     first = blocks - 1
     for i in range(blocks - 1, -1, -1):
@@ -66,15 +81,16 @@ def drift(t: np.ndarray, x: np.ndarray, t_start: float, blocks: int = 8,
             "drifts": bool(abs(change) > allowed)}
 
 
-def steady_state(t, series: dict) -> tuple[float, bool, dict]:
+def steady_state(t, series: dict, correlated: bool = False) -> tuple[float, bool, dict]:
     """Steady state judged on several series at once (e.g. mean velocity and kinetic energy).
 
-    The averaging window starts at the latest :func:`steady_start` of the series; the run is
-    steady if every series reached its level and none drifts over that window
-    (:func:`drift`). Returns (t_start, steady, detail) with detail {name: {"start",
-    "reached", "drift"}}.
+    The averaging window starts at the latest :func:`steady_start` of the series (with its
+    ``correlated`` option); the run is steady if every series reached its level and none
+    drifts over that window (:func:`drift`: the drift test is what keeps a correlated start,
+    whose tolerance a drifting series widens, honest). Returns (t_start, steady, detail) with
+    detail {name: {"start", "reached", "drift"}}.
     """
-    starts = {name: steady_start(t, x) for name, x in series.items()}
+    starts = {name: steady_start(t, x, correlated=correlated) for name, x in series.items()}
     t0 = max(s for s, _ in starts.values())
     detail = {name: {"start": s, "reached": ok, "drift": drift(t, series[name], t0)}
               for name, (s, ok) in starts.items()}

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import yaml
 
-from plugflow.steady import drift, steady_state
+from plugflow.steady import drift, steady_start, steady_state
 
 
 def _ar1(rng, n, phi=0.6, sigma=1.0):
@@ -52,6 +52,36 @@ def test_steady_state_needs_every_series():
     T = detail["temperature"]
     assert not ok and (not T["reached"] or T["drift"]["drifts"])
     assert not detail["mean_velocity"]["drift"]["drifts"]
+
+
+
+def test_densely_sampled_stationary_series_reaches_its_level():
+    # LAMMPS' thermo: many samples per correlation time (here 1000 samples, tau ~ 30, mean 0
+    # so the 1 % margin is nil). Taken as independent, the block means' tolerance is 3.3
+    # times too narrow: 97 % of 400 stationary series measured "never reached" (the old
+    # thermo check, which called a steady 680-unit LAMMPS run of the plug scene unsteady).
+    # Held to their correlation time: 0 of 400; with the drift test on top 3.5 %. 10 %
+    # separates the right tolerance from the wrong one by a wide margin both ways.
+    rng = np.random.default_rng(21)
+    t = np.arange(1000.0)
+    phi = math.exp(-1 / 30)
+    series = [_ar1(rng, 1000, phi) for _ in range(100)]
+    assert sum(not steady_start(t, x)[1] for x in series) > 50
+    assert sum(not steady_start(t, x, correlated=True)[1] for x in series) < 10
+    assert sum(not steady_state(t, {"x": x}, correlated=True)[1] for x in series) < 10
+
+
+def test_correlated_start_still_sees_a_ramp():
+    # The correlated tolerance widens with the series' own correlation, which a ramp raises:
+    # the drift test must then catch it. A 20 % climb over the run under 3 % noise of the
+    # same correlation time: called steady in 9.5 % of 200 series measured (4.5 % with the
+    # independent-sample start); one in five would mean the drift test no longer decides.
+    rng = np.random.default_rng(22)
+    t = np.arange(1000.0)
+    phi = math.exp(-1 / 30)
+    called = sum(steady_state(t, {"x": 10 * (1 + 0.2 * t / 1000) + _ar1(rng, 1000, phi, 0.3)},
+                              correlated=True)[1] for _ in range(100))
+    assert called < 20
 
 
 @pytest.fixture(scope="module")

@@ -20,6 +20,7 @@ L/H needs; the fastest mode lies at smaller k).
 import argparse
 import json
 import math
+import sys
 import time
 
 import numpy as np
@@ -43,15 +44,24 @@ def track(base, k, sigma):
     return s, Q @ v
 
 
-def edge(base, k0, s0, k1, tol=1e-7, steps=40):
-    """Secant in k for Re s = 0 along the branch through (k0, s0); returns (k_c, s(k_c))."""
+def edge(base, k0, s0, k1, tol=2e-5, steps=40, max_step=0.05):
+    """Secant in k for Re s = 0 along the branch through (k0, s0); returns (k_c, s(k_c)).
+
+    Each step is at most ``max_step`` of k (the branch is followed by shift-invert from the
+    previous eigenvalue, which holds only for small steps; a flat Re s(k) would otherwise throw
+    the secant far away). Every iterate is printed to stderr. ``tol`` 2e-5 of k: below DELTA =
+    1e-4 the eigenvalue's real part carries a numerical noise of about 5e-4 at fixed k (the
+    secant's last iterates jitter by 1e-4 in k), so a finer tolerance buys nothing."""
     s_a = track(base, k0, s0)[0]
     ka, kb = k0, k1
     s_b = track(base, kb, s_a)[0]
     for _ in range(steps):
+        print(f"  k = {kb:.7f}  s = {s_b.real:+.3e} {s_b.imag:+.5f}i", file=sys.stderr,
+              flush=True)
         if s_b.real == s_a.real:
             break
         kc = kb - s_b.real * (kb - ka) / (s_b.real - s_a.real)
+        kc = min(max(kc, kb * (1 - max_step)), kb * (1 + max_step))
         ka, s_a = kb, s_b
         kb, s_b = kc, track(base, kc, s_b)[0]
         if abs(kb - ka) < tol * kb:
