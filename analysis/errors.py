@@ -212,12 +212,14 @@ def achieved(p, H_fill: float, series: dict | None) -> dict:
 
 
 #: LAMMPS' systematic error against true hard disks per unit peak overlap (at v_ref), taken as
-#: linear in the overlap (the soft disks' effective diameter shrinks by about it): on the default
-#: plug scene at overlap 0.02, Q 4.4 % and u0 4.2 % above the EDMD (the summary's LAMMPS - EDMD
-#: difference, fresh-clone pipeline of 2026-12-16, statistical errors 0.3 %); the accuracy
-#: study's N = 400 scene gave 1.25 per unit overlap at 0.04 and 0.08 (docs/speed_accuracy.md):
-#: the larger is taken
-LAMMPS_ERROR_PER_OVERLAP = 2.2
+#: linear in the overlap (the soft disks' effective diameter shrinks by about it), the largest
+#: factor measured: on the default plug scene at overlap 0.04, Q 10.8 % and u0 10.6 % (+- 0.6)
+#: above the EDMD (2.7 per unit overlap; the accuracy-target run of docs/errors.md, 2026-12-17);
+#: at 0.02 the same scene gave 4.4 % and 4.2 % (2.2; fresh-clone pipeline of 2026-12-16), the
+#: f = 0.3 rough scene 4.7 % and 4.1 % (2.3), the accuracy study's N = 400 scene 1.25 at 0.04
+#: and 0.08 (docs/speed_accuracy.md): the error grows faster than linearly on the plug scene,
+#: and the envelope is taken
+LAMMPS_ERROR_PER_OVERLAP = 2.7
 #: the peak overlaps the accuracy study measured, softest (cheapest) first
 LAMMPS_OVERLAPS = (0.08, 0.04, 0.02, 0.01)
 

@@ -192,30 +192,31 @@ def test_plan_predicts_errors_and_chooses_run_lengths(cli, tmp_path):
             st["t_end"] / 600.0)
         if "lammps" in row:
             # its run length and frames fixed; the stiffness still chosen, and said short of
-            # a 1 % target (the stiffest measured overlap is 2.2 % off the hard disks)
+            # a 1 % target (the stiffest measured overlap is 2.7 % off the hard disks)
             ls = row["lammps"]["settings"]
             assert ls["t_end"] == 200.0 and ls["chosen"] == ["lammps.overlap"]
             assert ls["overlap"] == 0.01 and "does not meet" in ls["why"]
 
 
-@pytest.mark.parametrize("target, expect", [(0.4, 0.08), (0.2, 0.04), (0.1, 0.02),
-                                            (0.05, 0.01), (0.01, 0.01)])
+@pytest.mark.parametrize("target, expect", [(0.5, 0.08), (0.4, 0.04), (0.2, 0.02),
+                                            (0.1, 0.01), (0.06, 0.01), (0.05, 0.01),
+                                            (0.01, 0.01)])
 def test_lammps_stiffness_is_the_softest_within_half_the_target(target, expect):
-    # the systematic error is 2.2 x the peak overlap (4.4 % at 0.02 on the default plug
-    # scene); half the target is left to the statistical error; below 4.4 % nothing
+    # the systematic error is 2.7 x the peak overlap (10.8 % at 0.04 on the default plug
+    # scene); half the target is left to the statistical error; below 5.4 % nothing
     # measured qualifies and the stiffest measured is taken, said as short of the target
     from analysis.errors import lammps_overlap
 
     ov, why = lammps_overlap(target)
     assert ov == expect
-    assert ("does not meet" in why) == (target < 0.044)
+    assert ("does not meet" in why) == (target < 0.054)
 
 
 def test_lammps_run_settings_carry_the_stiffness(cli, tmp_path, scene_json):
     sc = scene_json
     out = tmp_path / "settings.json"
     p = cli("settings", sc, "--engine", "lammps", "--t-end", 200, "--frame-interval", 10,
-            "--overlap", 0.02, "--target", 0.2, "--out", out)
+            "--overlap", 0.02, "--target", 0.4, "--out", out)
     assert p.returncode == 0, p.stderr
     d = json.loads(out.read_text())
     assert d["overlap"] == 0.04 and "lammps.overlap" in d["chosen"]
