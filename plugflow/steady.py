@@ -32,7 +32,7 @@ def steady_start(t: np.ndarray, x: np.ndarray, blocks: int = 10,
     m, s = late.mean(), late.std(ddof=1)
     size = n // blocks
     independent = size
-    if correlated and n > 1:
+    if correlated:  # n >= 2 * blocks here (returned above otherwise)
         dt = float(t[1] - t[0])
         tau = mean_error(late, dt)["tau"]
         if tau is not None and dt > 0:

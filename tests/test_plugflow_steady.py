@@ -54,7 +54,6 @@ def test_steady_state_needs_every_series():
     assert not detail["mean_velocity"]["drift"]["drifts"]
 
 
-
 def test_densely_sampled_stationary_series_reaches_its_level():
     # LAMMPS' thermo: many samples per correlation time (here 1000 samples, tau ~ 30, mean 0
     # so the 1 % margin is nil). Taken as independent, the block means' tolerance is 3.3

@@ -33,8 +33,8 @@ R, F, EPS, SPACING = 1795.03, 0.50533, 0.0026057, 0.99535
 
 
 def sinuous(base, k):
-    Ar, Br, Q = st._reduced(base, k)["sinuous"]
-    return Ar, Br, Q
+    """The sinuous class's reduced pencil (A, B) and its map Q back to the full stacking."""
+    return st._reduced(base, k)["sinuous"]
 
 
 def track(base, k, sigma):
@@ -45,7 +45,8 @@ def track(base, k, sigma):
 
 
 def edge(base, k0, s0, k1, tol=2e-5, steps=40, max_step=0.05):
-    """Secant in k for Re s = 0 along the branch through (k0, s0); returns (k_c, s(k_c)).
+    """Secant in k for Re s = 0 along the branch through (k0, s0); returns k_c, s(k_c) and
+    its eigenvector.
 
     Each step is at most ``max_step`` of k (the branch is followed by shift-invert from the
     previous eigenvalue, which holds only for small steps; a flat Re s(k) would otherwise throw
@@ -54,7 +55,7 @@ def edge(base, k0, s0, k1, tol=2e-5, steps=40, max_step=0.05):
     secant's last iterates jitter by 1e-4 in k), so a finer tolerance buys nothing."""
     s_a = track(base, k0, s0)[0]
     ka, kb = k0, k1
-    s_b = track(base, kb, s_a)[0]
+    s_b, v_b = track(base, kb, s_a)
     for _ in range(steps):
         print(f"  k = {kb:.7f}  s = {s_b.real:+.3e} {s_b.imag:+.5f}i", file=sys.stderr,
               flush=True)
@@ -63,10 +64,10 @@ def edge(base, k0, s0, k1, tol=2e-5, steps=40, max_step=0.05):
         kc = kb - s_b.real * (kb - ka) / (s_b.real - s_a.real)
         kc = min(max(kc, kb * (1 - max_step)), kb * (1 + max_step))
         ka, s_a = kb, s_b
-        kb, s_b = kc, track(base, kc, s_b)[0]
+        kb, (s_b, v_b) = kc, track(base, kc, s_b)
         if abs(kb - ka) < tol * kb:
             break
-    return kb, s_b
+    return kb, s_b, v_b
 
 
 def main():
@@ -89,7 +90,7 @@ def main():
         for P in args.points:
             t0 = time.process_time()
             try:
-                sol, base, fine, used = st.prepared(R, F, EPS, "enskog", wall, P, 1e-8, delta)
+                sol, base, fine, _ = st.prepared(R, F, EPS, "enskog", wall, P, 1e-8, delta)
             except st.StabilityError as exc:
                 rows.append({"delta": delta, "points": P, "error": str(exc)})
                 print(json.dumps(rows[-1]), flush=True)
@@ -100,8 +101,7 @@ def main():
                 best = ([m for m in ms if m["resolved"]] or ms)[0]
                 s_here = complex(best["growth_rate"], best["frequency"])
             s_here = track(base, k_here, s_here)[0]  # carry the seed to this (delta, P)
-            kc, sc = edge(base, k_here, s_here, k_here * 1.01)
-            _, vec = track(base, kc, sc)
+            kc, sc, vec = edge(base, k_here, s_here, k_here * 1.01)
             Af, Bf, _ = sinuous(fine, kc)
             s_fine = st.nearest_eigenpair(Af, Bf, sc, vector=False)[0]
             width = float(np.ptp(sol.y[sol.n >= st.N_ETA]))
