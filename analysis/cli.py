@@ -116,8 +116,13 @@ def cmd_profiles(args) -> int:
     from .waves import kymograph, wave_test
 
     first = int((traj.times < p.t_window[0] - 1e-9).sum())
-    frames = [(t, pos) for t, pos, _ in traj.frames(start=first)]
-    waves = wave_test(frames, traj.L, traj.H)
+    frames, u_max = [], 0.0
+    for t, pos, vel in traj.frames(start=first):
+        frames.append((t, pos))
+        central = np.abs(pos[:, 1]) < traj.H / 8
+        if central.any():  # the centre line's speed bounds what the flow carries
+            u_max = max(u_max, abs(float(vel[central, 0].mean())))
+    waves = wave_test(frames, traj.L, traj.H, max_speed=u_max)
     p, info = _profile_info(args, p, filled_width(traj.H, traj.walls), traj.frame_interval,
                             traj.engine, chi2, t0, grid.label,
                             waves={k: {x: waves[k][x] for x in ("k", "wavelength",

@@ -19,9 +19,13 @@ no hydrodynamic wave of the channel reaches); a wave is detected where that rati
 
 For the detected mode, the phase of A_k(t) drifts at the wave's angular frequency; the phase
 velocity is its slope over k (unwrapped phases, least squares), reported only where the frames
-resolve it (phase steps steady and below pi/4, an eighth of a wavelength per frame: a
-structure carried by the flow at u moves u dt between frames, and speeds that differ by
-n L / (k dt) give the same phase steps).
+resolve it: phase steps steady and below pi/4 (an eighth of a wavelength per frame), and, when
+the fastest speed U of the flow is given (``max_speed``; the command line passes the largest
+mean x-velocity over the frames of the disks within H/8 of the centre line), 2 U dt below the
+wavelength. Speeds that differ by n L / (k dt) give the same phase steps, so a structure
+carried by the flow between sparse frames aliases; only when the interval [-U, U] is shorter
+than L / (k dt) does one speed in it fit the steps (without U a carried wave can be reported
+at an alias: the Fig. 4 channels with frames 10 time units apart, docs/fig4.md).
 
 What a detection means: the noise floor is that of independent disks. A sheared granular fluid
 also has long-wave fluctuations of its own, stronger than white noise, and a dense core carried
@@ -72,7 +76,7 @@ def _modes(series):
     return np.fft.rfft(series, axis=1)[:, 1:ncol // 2 + 1] / ncol
 
 
-def _analyse(A, times, L: float, threshold: float) -> dict:
+def _analyse(A, times, L: float, threshold: float, max_speed: float | None = None) -> dict:
     P = np.mean(np.abs(A) ** 2, axis=0)
     nk = len(P)
     floor = float(np.median(P[nk // 2:]))
@@ -89,7 +93,12 @@ def _analyse(A, times, L: float, threshold: float) -> dict:
         # per frame (a structure carried by a fast flow between sparse frames aliases)
         step = np.angle(A[1:, k - 1] / A[:-1, k - 1])
         # an eighth of a wavelength per frame at most: beyond, c and c + n L / (k dt) alias
-        out["speed_resolved"] = bool(np.std(step) < 0.3 and abs(np.mean(step)) < 0.25 * math.pi)
+        resolved = bool(np.std(step) < 0.3 and abs(np.mean(step)) < 0.25 * math.pi)
+        if max_speed is not None:
+            # one speed in [-U, U] per phase step only if 2 U dt < L / k
+            dt = float(np.median(np.diff(times)))
+            resolved = resolved and 2.0 * abs(max_speed) * dt < L / k
+        out["speed_resolved"] = resolved
         if out["speed_resolved"]:
             phase = np.unwrap(np.angle(A[:, k - 1]))
             omega = float(np.polyfit(times, phase, 1)[0])
@@ -98,18 +107,20 @@ def _analyse(A, times, L: float, threshold: float) -> dict:
 
 
 def wave_test(frames, L: float, H: float, ncol: int = 32,
-              threshold: float = THRESHOLD) -> dict:
+              threshold: float = THRESHOLD, max_speed: float | None = None) -> dict:
     """The sinuous (centre line) and varicose (central density) wave tests of a trajectory.
 
     ``frames``: iterable of (time, positions (N, 2)) with y from the channel centre. Returns
     {"sinuous": {...}, "varicose": {...}, "ncol", "frames"}; per kind: the strongest long mode
     ``k`` (wavelength L/k), its ``power_ratio`` over the noise floor, ``detected``, and for a
     detected wave its ``speed`` (along +x, the direction of gravity, positive) and
-    ``amplitude`` (of y_c in d, of n_c relative).
+    ``amplitude`` (of y_c in d, of n_c relative). ``max_speed``: the fastest speed of the flow,
+    which bounds how fast it can carry a structure; without it the speed is reported whenever
+    the phase steps are small and steady, which an aliased wave's can be too.
     """
     times, yc, nc = column_series(frames, L, H, ncol)
-    return {"sinuous": _analyse(_modes(yc), times, L, threshold),
-            "varicose": _analyse(_modes(nc), times, L, threshold),
+    return {"sinuous": _analyse(_modes(yc), times, L, threshold, max_speed),
+            "varicose": _analyse(_modes(nc), times, L, threshold, max_speed),
             "ncol": ncol, "frames": len(times), "threshold": threshold}
 
 

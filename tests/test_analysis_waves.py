@@ -63,3 +63,18 @@ def test_varicose_wave_and_its_speed():
     # is good to ~3 %: 10 % (measured: -0.77)
     assert r["varicose"]["speed"] == pytest.approx(-0.8, rel=0.1)
     assert not r["sinuous"]["detected"]  # a varicose wave does not move the centre line
+
+
+def test_a_wave_carried_faster_than_the_frames_resolve_is_not_given_a_speed():
+    """A wave travelling one wavelength plus 0.5 d per frame makes the same phase steps as one
+    at 0.5 d per frame: the steps alone report the alias. Given the flow's fastest speed U
+    (here 120 d per frame, above the wave's 100.5), 2 U dt > L: no speed is reported; with
+    U = 1 (a slow flow, which cannot carry the fast wave) the slow speed is the only one."""
+    rng = np.random.default_rng(4)
+    fast = synthetic(rng, sinuous=2.0, speed=L + 0.5)
+    alias = wave_test(fast, L, H)["sinuous"]
+    assert alias["speed_resolved"] and alias["speed"] == pytest.approx(0.5, rel=0.1)
+    r = wave_test(fast, L, H, max_speed=L + 20.0)["sinuous"]
+    assert r["detected"] and r["speed_resolved"] is False and r["speed"] is None
+    slow = wave_test(synthetic(rng, sinuous=2.0, speed=0.5), L, H, max_speed=1.0)["sinuous"]
+    assert slow["speed_resolved"] and slow["speed"] == pytest.approx(0.5, rel=0.1)
