@@ -48,6 +48,10 @@ def main():
                     help="rms of the amplitudes over windows of this length (time units)")
     ap.add_argument("--fit", type=float, nargs=2, metavar=("T0", "T1"))
     ap.add_argument("--plot")
+    ap.add_argument("--line", type=float, nargs=3, action="append", default=[],
+                    metavar=("RATE", "T0", "A0"),
+                    help="with --plot: draw A0 exp(RATE (t - T0)) over 150 time units (e.g. "
+                    "a linear theory's growth rate)")
     ap.add_argument("--json")
     a = ap.parse_args()
     labels = a.label or a.trajectory
@@ -88,8 +92,15 @@ def main():
         fig, ax = plt.subplots(figsize=(6.4, 4.0), constrained_layout=True)
         for label, d in out.items():
             ax.semilogy(d["t"], d["k1"], ".-", ms=3, lw=0.8, label=label)
+        ax.axhline(float(np.mean(nz)), color="0.5", lw=0.8, ls=":",
+                   label="noise level (independent disks)")
+        for rate, t0, a0 in a.line:
+            tt = np.linspace(t0, t0 + 150.0, 50)
+            ax.semilogy(tt, a0 * np.exp(rate * (tt - t0)), "k--", lw=1,
+                        label=f"exp({rate:+.4f} t)")
+        ax.set_ylim(bottom=0.05)
         ax.set_xlabel(r"$t\ (d/g)^{1/2}$")
-        ax.set_ylabel("sinuous mode k = 1: amplitude of the centre line / d")
+        ax.set_ylabel("S amplitude (centre line, k = 1) / d")
         ax.legend(fontsize=8)
         fig.savefig(a.plot, dpi=120)
     if a.json:
