@@ -311,14 +311,6 @@ def cmd_stability(args) -> int:
     data = _clean(res)
     if args.out:
         write_json(args.out, data)
-    if args.plot and res["status"] != "refused":
-        from .plots import dispersion
-
-        dispersion(data, args.plot)
-    elif args.plot and args.record_refusal:
-        from .plots import message_figure
-
-        message_figure(f"linear stability not computed: {res['message']}", args.plot)
     if args.json:
         _print(data)
     elif res["status"] == "refused":
@@ -329,6 +321,15 @@ def cmd_stability(args) -> int:
               + ("none (no k of the grid grows)" if Lc is None else
                  f"{Lc:.4g}" + (" (a bound: the largest k grows)" if res["critical_is_bound"]
                                 else "")))
+    # the figure after the result is out: a failed plot loses no computed number
+    if args.plot and res["status"] != "refused":
+        from .plots import dispersion
+
+        dispersion(data, args.plot)
+    elif args.plot and args.record_refusal:
+        from .plots import message_figure
+
+        message_figure(f"linear stability not computed: {res['message']}", args.plot)
     return 1 if res["status"] == "refused" and not args.record_refusal else 0
 
 

@@ -253,6 +253,19 @@ def test_cli_stability_json(cli, tmp_path):
     assert png.stat().st_size > 1000
 
 
+def test_dispersion_figure_without_a_resolved_mode(tmp_path):
+    """A result whose modes are all unresolved still gets its figure (matplotlib refuses a log
+    k axis with no data point: the plot once raised there and lost the printed JSON)."""
+    from hydro.plots import dispersion
+
+    res = {"k": [1.0, 2.0], "R": 1.0, "f": 0.5, "eps": 0.01, "closure": "enskog",
+           "boundary": "kinetic",
+           "modes": [[{"growth_rate": -0.1, "symmetry": "sinuous", "resolved": False}],
+                     [{"growth_rate": -0.2, "symmetry": "varicose", "resolved": False}]]}
+    dispersion(res, tmp_path / "d.png")
+    assert (tmp_path / "d.png").stat().st_size > 1000
+
+
 def test_cli_stability_needs_eps(cli):
     p = cli("hydro", "stability", "--f", "0.3", "--R", "100", "--k", "1")
     assert p.returncode != 0 and "--eps" in p.stderr
