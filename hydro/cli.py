@@ -315,12 +315,15 @@ def cmd_stability(args) -> int:
         _print(data)
     elif res["status"] == "refused":
         print(f"hydro stability: {res['message']}", file=sys.stderr)
+    elif res["status"] == "unresolved":
+        print(f"unresolved: {res['message']}; raise --points")
     else:
         Lc = res["critical_L_over_H"]
         print(f"{res['status']}: critical L/H = "
               + ("none (no k of the grid grows)" if Lc is None else
                  f"{Lc:.4g}" + (" (a bound: the largest k grows)" if res["critical_is_bound"]
-                                else "")))
+                                else ""))
+              + (f" ({res['message']})" if res["message"] else ""))
     # the figure after the result is out: a failed plot loses no computed number
     if args.plot and res["status"] != "refused":
         from .plots import dispersion

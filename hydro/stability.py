@@ -663,8 +663,10 @@ def analyse(R: float, f: float, eps: float, ks, closure="enskog", wall: Wall = N
     """Dispersion relation of the steady state at (R, f, eps): the public ``plugflow hydro
     stability`` result (JSON keys ``k``, ``modes``, ``critical_L_over_H``, ``status``).
 
-    ``status``: ``unstable`` (a resolved mode grows at some k of the grid), ``stable``, or
-    ``refused`` (no analysable state: the reason in ``message``). With ``regularise`` = delta
+    ``status``: ``unstable`` (a resolved mode grows at some k of the grid), ``stable`` (none
+    does), ``unresolved`` (no mode is resolved at any k: neither is claimed; more ``points``
+    may resolve them), or ``refused`` (no analysable state: the reason in ``message``). The
+    k values without a resolved mode are named in ``message``. With ``regularise`` = delta
     a plug state (R above the border) is replaced by that of the regularised closure (a plug of
     finite viscosity, MODEL.md section 2b), solved on three Chebyshev domains split at the
     plug's edges; one-phase states are analysed as they are (``regularise`` null in the
@@ -709,8 +711,13 @@ def analyse(R: float, f: float, eps: float, ks, closure="enskog", wall: Wall = N
     rows = [[{key: v for key, v in m.items() if key not in shape_keys} for m in r] for r in rows]
     out.update(modes=rows, critical_L_over_H=Lc,
                critical_is_bound=bool(Lc is not None and lead[int(np.argmax(out["k"]))] > 0),
-               status="unstable" if any(x > 0 for x in lead) else "stable",
-               message="", phases=sol.phases, H=base.H, seconds=time.perf_counter() - t0,
+               status=("unstable" if any(x > 0 for x in lead) else
+                       "stable" if np.any(np.isfinite(lead)) else "unresolved"),
+               message=("" if np.all(np.isfinite(lead)) else
+                        "no resolved mode at k = " + ", ".join(
+                            f"{k:.4g}" for k, x in zip(out["k"], lead, strict=True)
+                            if not np.isfinite(x))),
+               phases=sol.phases, H=base.H, seconds=time.perf_counter() - t0,
                state={"n_center": float(np.max(base.n)), "u0": float(np.max(base.u)),
                       "T0": float(base.T[len(base.y) // 2]), "P": base.p})
     return out

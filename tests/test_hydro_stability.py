@@ -253,6 +253,15 @@ def test_cli_stability_json(cli, tmp_path):
     assert png.stat().st_size > 1000
 
 
+def test_nothing_resolved_is_not_called_stable():
+    """On 6 Chebyshev intervals no mode passes the tail and resolution tests: the result makes
+    no claim (status unresolved, the k values named), where it used to say stable."""
+    res = S.analyse(100.0, 0.3, EPS, [2.0, 5.0], count=3, points=6)
+    assert not any(m["resolved"] for row in res["modes"] for m in row)
+    assert res["status"] == "unresolved" and res["critical_L_over_H"] is None
+    assert res["message"] == "no resolved mode at k = 2, 5"
+
+
 def test_dispersion_figure_without_a_resolved_mode(tmp_path):
     """A result whose modes are all unresolved still gets its figure (matplotlib refuses a log
     k axis with no data point: the plot once raised there and lost the printed JSON)."""
