@@ -600,15 +600,25 @@ def steady_state(R: float, f: float, eps: float, closure="enskog", wall: Wall = 
     return sol
 
 
+def _largest_k_grows(ks, growth) -> bool:
+    """Whether the leading growth rate at the largest k with a resolved mode is positive (then
+    :func:`critical_length` is a bound)."""
+    resolved = [(k, g) for k, g in zip(ks, growth, strict=True) if np.isfinite(g)]
+    return bool(resolved) and max(resolved)[1] > 0
+
+
 def critical_length(ks, growth) -> float | None:
     """The smallest L/H for which the channel's fundamental k = 2 pi / L grows.
 
     From the largest k of the grid at which the leading growth rate is positive, the zero
     crossing above it interpolated linearly; None when no k of the grid grows. When the
     largest k of the grid grows, the bound 2 pi / k_max is returned (the true value is
-    smaller; the caller says so).
+    smaller; the caller says so). k values whose growth is not finite (no resolved mode there)
+    are left out: the crossing is interpolated between resolved values only.
     """
     ks, growth = np.asarray(ks, float), np.asarray(growth, float)
+    keep = np.isfinite(growth)
+    ks, growth = ks[keep], growth[keep]
     order = np.argsort(ks)
     ks, growth = ks[order], growth[order]
     up = np.nonzero((growth > 0) & (ks > 0))[0]
@@ -710,7 +720,7 @@ def analyse(R: float, f: float, eps: float, ks, closure="enskog", wall: Wall = N
     shape_keys = {"y", *"nuvT"}
     rows = [[{key: v for key, v in m.items() if key not in shape_keys} for m in r] for r in rows]
     out.update(modes=rows, critical_L_over_H=Lc,
-               critical_is_bound=bool(Lc is not None and lead[int(np.argmax(out["k"]))] > 0),
+               critical_is_bound=bool(Lc is not None and _largest_k_grows(out["k"], lead)),
                status=("unstable" if any(x > 0 for x in lead) else
                        "stable" if np.any(np.isfinite(lead)) else "unresolved"),
                message=("" if np.all(np.isfinite(lead)) else

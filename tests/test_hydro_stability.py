@@ -235,6 +235,13 @@ def test_critical_length():
         2 * math.pi / 2.0)
     assert S.critical_length([1, 2], [-1, -2]) is None
     assert S.critical_length([1, 2], [1, 2]) == pytest.approx(math.pi)  # a bound
+    # an unresolved k (growth -inf) is no crossing: the resolved largest k grows, a bound
+    # (the interpolation towards -inf once returned 2 pi / k_i as if it were the crossing)
+    assert S.critical_length([2, 3], [0.2, -math.inf]) == pytest.approx(math.pi)
+    assert S._largest_k_grows([2, 3], [0.2, -math.inf])
+    assert S.critical_length([1, 2, 3], [0.2, -0.2, -math.inf]) == pytest.approx(
+        2 * math.pi / 1.5)
+    assert not S._largest_k_grows([1, 2, 3], [0.2, -0.2, -math.inf])
 
 
 def test_cli_stability_json(cli, tmp_path):
