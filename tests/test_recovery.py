@@ -149,18 +149,27 @@ KILL_AT = [round(float(x), 3) for x in np.random.default_rng(2026).uniform(0.03,
 @pytest.mark.parametrize("fraction", KILL_AT)
 def test_kill_minus_nine_at_a_random_moment_recovers_every_result(reference, tmp_path,
                                                                    fraction):
-    d = tmp_path
-    (d / "cfg.yaml").write_text(yaml.safe_dump(CONFIG))
-    cmd, env = _snakemake(d)
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env,
-                            start_new_session=True)
-    try:
-        proc.wait(timeout=fraction * float((reference / "wall_seconds").read_text()))
-        finished = True  # this run was faster than the reference: nothing to recover
-    except subprocess.TimeoutExpired:
-        os.killpg(proc.pid, signal.SIGKILL)
-        proc.wait()
-        finished = False
+    wall = float((reference / "wall_seconds").read_text())
+    for attempt in range(2):
+        d = tmp_path / f"attempt{attempt}"
+        d.mkdir()
+        (d / "cfg.yaml").write_text(yaml.safe_dump(CONFIG))
+        cmd, env = _snakemake(d)
+        t0 = time.monotonic()
+        proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                env=env, start_new_session=True)
+        try:
+            proc.wait(timeout=fraction * wall)
+            finished = True  # this run was faster than the reference: nothing to recover
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+            finished = False
+            break
+        # the machine's speed moved since the reference was timed (a loaded 2-core machine
+        # runs the same sweep up to 2-3 times faster or slower from minute to minute): time
+        # the kill once more against the run just made
+        wall = time.monotonic() - t0
     # the recovery of ./run.sh pipeline: unlock if stale, then --rerun-incomplete
     u = subprocess.run([str(BIN / "plugflow"), "unlock", str(d)], capture_output=True,
                        text=True)
