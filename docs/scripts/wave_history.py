@@ -77,7 +77,8 @@ def main():
         for r in rows:
             print(f"t {r['t']}  k=1 {r['k1']:6.2f} d  k=2 {r['k2']:6.2f} d  "
                   f"noise {r['noise']:5.2f} d")
-        out[label] = {"rows": rows, "t": t.tolist(), "k1": a1.tolist()}
+        out[label] = {"rows": rows, "t": t.tolist(), "k1": a1.tolist(),
+                      "noise": float(np.mean(nz))}
         if a.fit:
             s, e = growth(t, a1, *a.fit)
             out[label]["growth"] = {"window": a.fit, "rate": s, "err": e}
@@ -92,8 +93,9 @@ def main():
         fig, ax = plt.subplots(figsize=(6.4, 4.0), constrained_layout=True)
         for label, d in out.items():
             ax.semilogy(d["t"], d["k1"], ".-", ms=3, lw=0.8, label=label)
-        ax.axhline(float(np.mean(nz)), color="0.5", lw=0.8, ls=":",
-                   label="noise level (independent disks)")
+        # the mean over every trajectory given (each run's own level is in the JSON)
+        ax.axhline(float(np.mean([d["noise"] for d in out.values()])), color="0.5", lw=0.8,
+                   ls=":", label="noise level (independent disks)")
         for rate, t0, a0 in a.line:
             tt = np.linspace(t0, t0 + 150.0, 50)
             ax.semilogy(tt, a0 * np.exp(rate * (tt - t0)), "k--", lw=1,
