@@ -102,15 +102,15 @@ def dispersion(result: dict, path) -> None:
     axs[0].axhline(0.0, color="0.5", lw=0.8)
     lead = [max((m["growth_rate"] for m in row if m["resolved"]), default=np.nan)
             for row in result["modes"]]
-    if not np.any(np.isfinite(lead)):  # a log axis with no data point cannot be drawn
-        axs[0].text(0.5, 0.5, "no resolved mode at any k", ha="center", va="center",
-                    transform=axs[0].transAxes)
-    elif np.all(ks > 0) and len(ks) > 1:
-        axs[0].set_xscale("log")
-    top = np.nanmax(lead) if np.any(np.isfinite(lead)) else np.nan
-    if np.isfinite(top):  # the band near zero is what matters: the rest drops off steeply
+    if np.any(np.isfinite(lead)):
+        if np.all(ks > 0) and len(ks) > 1:
+            axs[0].set_xscale("log")
+        top = np.nanmax(lead)  # the band near zero is what matters: the rest drops off steeply
         span = max(abs(top), 0.05 * np.nanmax(np.abs(lead)))
         axs[0].set_ylim(top - 6 * span, top + 2 * span)
+    else:  # a log axis with no data point cannot be drawn
+        axs[0].text(0.5, 0.5, "no resolved mode at any k", ha="center", va="center",
+                    transform=axs[0].transAxes)
     axs[0].set_xlabel("$k H$")
     axs[0].set_ylabel(r"growth rate Re $s$ / $\sqrt{g/H}$")
     axs[0].legend(fontsize=8)

@@ -708,8 +708,9 @@ def analyse(R: float, f: float, eps: float, ks, closure="enskog", wall: Wall = N
     lead = [max((m["growth_rate"] for m in r if m["resolved"]), default=-math.inf)
             for r in rows]
     Lc = critical_length(out["k"], lead)
+    resolved = np.isfinite(lead)  # per k: a resolved mode exists
     # the least stable resolved mode of the whole curve, with its eigenfunctions (for figures)
-    best = int(np.argmax(lead)) if np.isfinite(np.max(lead)) else None
+    best = int(np.argmax(lead)) if resolved.any() else None
     if best is not None:
         top = [m for m in rows[best] if m["resolved"]][0]
         out["leading_mode"] = {
@@ -722,11 +723,9 @@ def analyse(R: float, f: float, eps: float, ks, closure="enskog", wall: Wall = N
     out.update(modes=rows, critical_L_over_H=Lc,
                critical_is_bound=bool(Lc is not None and _largest_k_grows(out["k"], lead)),
                status=("unstable" if any(x > 0 for x in lead) else
-                       "stable" if np.any(np.isfinite(lead)) else "unresolved"),
-               message=("" if np.all(np.isfinite(lead)) else
-                        "no resolved mode at k = " + ", ".join(
-                            f"{k:.4g}" for k, x in zip(out["k"], lead, strict=True)
-                            if not np.isfinite(x))),
+                       "stable" if best is not None else "unresolved"),
+               message=("" if resolved.all() else "no resolved mode at k = " + ", ".join(
+                   f"{k:.4g}" for k, ok in zip(out["k"], resolved, strict=True) if not ok)),
                phases=sol.phases, H=base.H, seconds=time.perf_counter() - t0,
                state={"n_center": float(np.max(base.n)), "u0": float(np.max(base.u)),
                       "T0": float(base.T[len(base.y) // 2]), "P": base.p})
