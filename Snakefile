@@ -54,7 +54,7 @@ wildcard_constraints:
     N="[0-9]+",
     LH="[0-9.e+-]+",
     walls="|".join(wall_names(sweep=True)),
-    engine="edmd|lammps",
+    engine="edmd|edmd_plug|lammps",
 
 
 include: "workflow/rules/common.smk"

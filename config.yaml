@@ -69,6 +69,12 @@ closures:
   box: [0.1, 0.3, 0.5, 0.6, 0.65, 0.7, 0.72, 0.75]   # periodic boxes in the fit (area fractions)
   box_N: 1000
 
+# The test of bistability (docs/fig3.md, workflow/presets/hysteresis.yaml): with plug_from_r
+# set, every scene runs a second time, from the hydro plug state of its geometry at that r
+hysteresis:
+  plug_from_r: null       # null: one run per scene
+  t_start: 100.0          # the plug starts are averaged from no earlier than this time
+
 # Optional figures (workflow/schemas/config.schema.yaml lists them)
 figures:
   stability: true         # linear stability s(k) of each scene's hydro state (docs/stability.md)

@@ -8,6 +8,11 @@ and read here; the MD points are the plug widths of the scenes' ``compare.json``
 
 The MD's own border: the R where the centre area fraction, interpolated linearly in R between
 the scenes around it, reaches 0.71; its error from the centre values' statistical errors.
+
+The test of bistability (:func:`pairs`): a scene run twice, from the random start and from a
+plug, is bistable at its R if the two runs end apart: their centre area fractions or their
+centre-line velocities differ by more than :data:`APART_SIGMA` standard errors of the
+difference.
 """
 
 from __future__ import annotations
@@ -19,6 +24,12 @@ import numpy as np
 
 from plugflow.io import read_json
 from plugflow.scene import NU_ETA
+
+#: two runs of one scene are apart beyond this many standard errors of their difference: with
+#: Gaussian errors a same-state pair exceeds it with probability 0.0027 per quantity, i.e.
+#: about 3 % over a study of six pairs and two quantities (the errors are the series errors
+#: of ``plugflow compare``, which do not understate: docs/errors.md)
+APART_SIGMA = 3.0
 
 
 def load_points(paths, start: str = "random") -> list[dict]:
@@ -36,6 +47,8 @@ def load_points(paths, start: str = "random") -> list[dict]:
             "w_nu": pw["area_fraction"] / hp["H"], "w_nu_err": pw["area_fraction_err"] / hp["H"],
             "w_shear": pw["shear"] / hp["H"], "w_shear_err": pw["shear_err"] / hp["H"],
             "nu_center": c.get("nu_center_md"), "nu_center_err": c.get("nu_center_md_err"),
+            "u0": c.get("u_center_md"), "u0_err": c.get("u_center_md_err"),
+            "window": md.get("averaging_window"),
             "steady": bool(md.get("steady_state_reached")),
         })
     return sorted(pts, key=lambda x: x["R"])
@@ -54,6 +67,39 @@ def md_border(points: list[dict]) -> dict | None:
                              t * (b["nu_center_err"] or 0.0)) / slope
             return {"R_c": R, "R_c_err": err, "between": [a["R"], b["R"]]}
     return None
+
+
+def pairs(random: list[dict], plug: list[dict]) -> dict:
+    """Each scene run from both starts (paired by r): the two ends side by side, the difference
+    of each quantity in standard errors (``z_nu``, ``z_u0``), ``apart`` if either exceeds
+    :data:`APART_SIGMA`; ``bistable`` if any pair is apart, None without pairs; the R range
+    of the apart pairs (``window``). A plug start with no random start of its r is refused."""
+    by_r = {p["r"]: p for p in random}
+    out = []
+    for q in plug:
+        a = by_r.get(q["r"])
+        if a is None:
+            raise ValueError(f"{q['source']}: a plug start at r = {q['r']} with no random "
+                             "start of the same r to compare it with")
+        row = {"r": q["r"], "R": q["R"]}
+        for key in ("nu_center", "u0"):
+            x, y, ex, ey = a[key], q[key], a[f"{key}_err"], q[f"{key}_err"]
+            row[key] = {"random": x, "random_err": ex, "plug": y, "plug_err": ey}
+            err = math.hypot(ex or 0.0, ey or 0.0)
+            row[f"z_{key}"] = (None if x is None or y is None or err == 0
+                               else (y - x) / err)
+        row["w_nu"] = {"random": a["w_nu"], "random_err": a["w_nu_err"], "plug": q["w_nu"],
+                       "plug_err": q["w_nu_err"]}
+        row["apart"] = any(z is not None and abs(z) > APART_SIGMA
+                           for z in (row["z_nu_center"], row["z_u0"]))
+        out.append(row)
+    out.sort(key=lambda x: x["R"])
+    apart = [x["R"] for x in out if x["apart"]]
+    zs = [abs(z) for x in out for z in (x["z_nu_center"], x["z_u0"]) if z is not None]
+    return {"pairs": out, "threshold_sigma": APART_SIGMA,
+            "bistable": bool(apart) if out else None,
+            "window": [min(apart), max(apart)] if apart else None,
+            "max_abs_z": max(zs) if zs else None}
 
 
 def read_branches(paths, f: float, eps: float) -> dict:
@@ -93,6 +139,7 @@ def study(paths, branch_files, plug_start=()) -> dict:
                          f"(got {len(geo)} different geometries)")
     f, eps = every[0]["f"], every[0]["eps"]
     return {"f": f, "eps": eps, "md": pts, "md_plug_start": plug, "md_border": md_border(pts),
+            "hysteresis": pairs(pts, plug),
             "branches": read_branches(branch_files, f, eps)}
 
 
@@ -135,8 +182,15 @@ def plot(data: dict, path) -> None:
     ax.set_xlim(0, 1.05 * max(p["R"] for p in data["md"] + data["md_plug_start"]))
     ax.set_ylim(bottom=-0.01)
     ax.legend(fontsize=7, loc="upper left")
-    ax.set_title(f"f = {data['f']:.4g}, eps = {data['eps']:.4g}: MD plug widths on the "
-                 "hydro's w(R)", fontsize=9)
+    title = f"f = {data['f']:.4g}, eps = {data['eps']:.4g}: MD plug widths on the hydro's w(R)"
+    h = data.get("hysteresis") or {}
+    if h.get("pairs"):
+        n = len(h["pairs"])
+        title += (f"\nplug against random start at {n} R: "
+                  + (f"apart (> {h['threshold_sigma']:g} sigma) at R = "
+                     f"{h['window'][0]:.4g}-{h['window'][1]:.4g}" if h["bistable"]
+                     else f"the same state at every R (largest |z| {h['max_abs_z']:.2g})"))
+    ax.set_title(title, fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=130)
     plt.close(fig)

@@ -66,9 +66,10 @@ def _profiles_insitu(args) -> int:
     """`plugflow profiles profiles_insitu.txt`: a LAMMPS run that kept no trajectory."""
     from .insitu import insitu_profiles
 
-    if args.snapshot or args.map or args.kernel_width is not None or args.bins:
+    if (args.snapshot or args.map or args.kernel_width is not None or args.bins
+            or args.t_start is not None):
         print("plugflow profiles: in-situ profiles have fixed 1 d slabs and no positions: "
-              "--snapshot, --map, --bins and --kernel-width need a trajectory "
+              "--snapshot, --map, --bins, --kernel-width and --t-start need a trajectory "
               "(lammps.output: trajectory)", file=sys.stderr)
         return 2
     t0 = time.process_time()
@@ -108,7 +109,7 @@ def cmd_profiles(args) -> int:
         grid = Grid(traj.H, kernel_width=args.kernel_width)
     else:
         grid = Grid(traj.H, bins=args.bins or max(8, int(round(traj.H))))
-    p = coarse_grain(traj, grid)
+    p = coarse_grain(traj, grid, t_min=args.t_start)
     nx = max(2, int(round(traj.L / 4)))
     ny = max(2, int(round(traj.H / 4)))
     dens, ux, chi2 = density_map(traj, nx, ny, p.t_window[0])
@@ -291,8 +292,11 @@ def cmd_md_branches(args) -> int:
     if args.plot:
         plot(data, args.plot)
     if args.json:
+        h = data["hysteresis"]
         print_json({"md_border": data["md_border"],
-                    "R_c": {k: b["R_c"] for k, b in data["branches"].items()}})
+                    "R_c": {k: b["R_c"] for k, b in data["branches"].items()},
+                    "bistable": h["bistable"], "hysteresis_window": h["window"],
+                    "max_abs_z": h["max_abs_z"]})
     return 0
 
 
@@ -357,6 +361,9 @@ def cmd_plan(args) -> int:
             parts = [f"{e} {r[e]['cpu_seconds'] / 60:.3g} CPU min, {r[e]['memory_mb']:.0f} MB"
                      + _plan_errors(r[e])
                      for e in ("edmd", "lammps") if e in r and r[e]["cpu_seconds"] is not None]
+            if "edmd_plug" in r and r["edmd_plug"]["cpu_seconds"] is not None:
+                parts.insert(1, f"edmd from a plug {r['edmd_plug']['cpu_seconds'] / 60:.3g} "
+                                "CPU min more")
             print(f"r = {sc['r']:g}, f = {sc['f']:g}, N = {sc['N']}, L/H = {sc['L_over_H']:g}, "
                   f"{sc['walls']} walls: "
                   + "; ".join(parts))
@@ -550,6 +557,10 @@ def register_cli(sub) -> None:
     p.add_argument("--dt", type=A.positive,
                    help="with --scene, a LAMMPS dump without its .meta.json: the run's time "
                         "step (the dump holds step numbers; time = step * dt)")
+    p.add_argument("--t-start", type=A.non_negative, dest="t_start",
+                   help="average from no earlier than this time (the detected steady start "
+                        "is kept if later): a transient the mean velocity and kinetic energy "
+                        "do not show, e.g. a plug start's melting density")
     p.add_argument("--low-memory", action="store_true",
                    help="read the trajectory from disk at each of its passes instead of "
                         "once into memory (16 bytes per disk and frame; one above a "

@@ -142,13 +142,16 @@ class Profiles:
 
 
 def coarse_grain(traj, grid: Grid, blocks: int = 8, t_start: float | None = None,
-                 observable=None) -> Profiles:
+                 observable=None, t_min: float | None = None) -> Profiles:
     """Time-average ``traj`` over its steady part into :class:`Profiles`.
 
     The steady part starts at ``t_start`` or, if None, where both the mean velocity and the
     kinetic energy per disk of the frames reach their late-time levels, and it is steady only
     if neither drifts over the window (:func:`plugflow.steady.steady_state`; the detail is in
-    ``Profiles.meta["steady"]``). ``observable`` replaces the frames' mean velocity.
+    ``Profiles.meta["steady"]``). ``observable`` replaces the frames' mean velocity. ``t_min``:
+    the detected start is moved to ``t_min`` if it lies earlier (a transient the two series do
+    not see, e.g. a plug start melting in its density only at an unchanged mean velocity and
+    kinetic energy); the steady test is the detection's.
     """
     times = traj.times
     detail = None
@@ -159,6 +162,12 @@ def coarse_grain(traj, grid: Grid, blocks: int = 8, t_start: float | None = None
         ke = np.array([0.5 * np.mean(np.sum(v * v, axis=1)) for v in frames])
         t_start, steady, detail = steady_state(times, {"mean_velocity": mean_vx,
                                                        "kinetic_energy": ke})
+        if t_min is not None and t_start < t_min:
+            if t_min > times[-1]:
+                raise ValueError(f"averaging start {t_min:g} lies after the trajectory's last "
+                                 f"frame (t = {times[-1]:g})")
+            detail = dict(detail or {}, detected_start=float(t_start), t_min=float(t_min))
+            t_start = float(t_min)
     else:
         steady = True
     first = int(np.searchsorted(times, t_start - 1e-9))

@@ -222,6 +222,9 @@ def plan(config: dict, cores: int = 2) -> dict:
                                "collisions": coll,
                                "memory_mb": EDMD_MEMORY[0] + EDMD_MEMORY[1] * sc.N / 1e6}
             row["edmd"].update({"error": rs["errors"], "settings": rs})
+            if (config.get("hysteresis") or {}).get("plug_from_r") is not None:
+                # the second run from a plug: the same scene, settings and length
+                row["edmd_plug"] = dict(row["edmd"])
         if with_lammps:  # not between bounce-back walls, nor where a scene switches it off
             rs = run_settings(config, sc, "lammps", state=st)
             s = LammpsSettings(**({k: lmp[k] for k in ("v_ref", "dt_factor", "walls", "seed")
@@ -252,7 +255,9 @@ def plan(config: dict, cores: int = 2) -> dict:
             and config.get("figures", {}).get("md_branches", False)):
         sweep += 4 * JOB_SECONDS["branch"] + JOB_SECONDS["small"]  # the w(R) figure's branches
     sweep += 2 * JOB_SECONDS["small"]  # summary and figures
-    jobs = [r[e]["cpu_seconds"] for r in rows for e in ("edmd", "lammps", "other")
+    if any("edmd_plug" in r for r in rows):  # the plug's own hydro state, per geometry
+        sweep += geometries * (JOB_SECONDS["small"] + JOB_SECONDS["hydro_scene"])
+    jobs = [r[e]["cpu_seconds"] for r in rows for e in ("edmd", "edmd_plug", "lammps", "other")
             if e in r and r[e]["cpu_seconds"] is not None] + [sweep]
     total = sum(jobs)
     # wall time on the given cores: the jobs are independent; the longest bounds it below
@@ -264,7 +269,7 @@ def plan(config: dict, cores: int = 2) -> dict:
 def _other_jobs(config: dict, scene, state, row: dict) -> float:
     """CPU seconds of a scene's jobs besides the MD runs (:data:`JOB_SECONDS`)."""
     engines = config.get("engines", {})
-    md = [e for e in ("edmd", "lammps") if e in row]
+    md = [e for e in ("edmd", "edmd_plug", "lammps") if e in row]
     t = JOB_SECONDS["small"]  # the scene file
     if md or engines.get("hydro", True):
         t += JOB_SECONDS["hydro_scene"]
@@ -287,8 +292,10 @@ def _other_jobs(config: dict, scene, state, row: dict) -> float:
 def plan_line(data: dict) -> str:
     """The plan in one line (``plugflow plan``'s last line; printed when the pipeline starts)."""
     per = {e: sum(r[e]["cpu_seconds"] for r in data["scenes"]
-                  if e in r and r[e]["cpu_seconds"] is not None) for e in ("edmd", "lammps")}
-    parts = ", ".join(f"{e} {v / 60:.3g}" for e, v in per.items()
+                  if e in r and r[e]["cpu_seconds"] is not None)
+           for e in ("edmd", "edmd_plug", "lammps")}
+    label = {"edmd_plug": "edmd plug starts"}
+    parts = ", ".join(f"{label.get(e, e)} {v / 60:.3g}" for e, v in per.items()
                       if any(e in r for r in data["scenes"]))
     other = (sum(r["other"]["cpu_seconds"] for r in data["scenes"])
              + data["sweep_jobs"]["cpu_seconds"])

@@ -176,6 +176,12 @@ def _consistency(config: dict) -> list[str]:
             if _default(config, sec, "start") == "hydro":
                 out.append(f"config key {sec}.start: hydro starts the run from the hydro "
                            "solution, but engines.hydro is false (the hydro stage is off)")
+    if (config.get("hysteresis") or {}).get("plug_from_r") is not None:
+        eng = config.get("engines") or {}
+        for key in ("edmd", "hydro"):
+            if eng.get(key, True) is False:
+                out.append(f"config key hysteresis.plug_from_r: the plug starts are EDMD runs "
+                           f"from a hydro state, but engines.{key} is false")
     prof = config.get("profiles") or {}
     if prof.get("bins") is not None and prof.get("kernel_width") is not None:
         out.append("config keys profiles.bins and profiles.kernel_width are both set; choose "

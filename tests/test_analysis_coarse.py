@@ -153,6 +153,22 @@ def test_profiles_cli(cli, tmp_path):
     assert {"steady_state_reached", "plug_width", "x_dependent", "asymmetry"} <= set(d)
     bad = cli("profiles", traj, "--out", tmp_path / "q.h5", "--bins", 1)
     assert bad.returncode == 2 and "bins" in bad.stderr
+    # --t-start: the window starts no earlier than it (a plug start's averaging, docs/fig3.md)
+    t0, t1 = d["averaging_window"]
+    late = t0 + 0.5 * (t1 - t0)
+    q = cli("profiles", traj, "--out", tmp_path / "r.h5", "--bins", 10, "--t-start", late,
+            "--json")
+    assert q.returncode == 0, q.stderr
+    e = json.loads(q.stdout)
+    assert late <= e["averaging_window"][0] < late + 2 * d["frame_interval"]
+    assert e["frames"] < d["frames"]
+    assert e["steady_state_detail"]["detected_start"] == t0
+    early = cli("profiles", traj, "--out", tmp_path / "s.h5", "--bins", 10, "--t-start", 0,
+                "--json")  # earlier than the detected start: the detection's window is kept
+    assert early.returncode == 0 and json.loads(early.stdout)["averaging_window"][0] == t0
+    after = cli("profiles", traj, "--out", tmp_path / "u.h5", "--t-start", 10 * t1)
+    assert after.returncode == 2 and "after the trajectory's last frame" in after.stderr
+    assert not (tmp_path / "u.h5").exists()
 
 
 def test_figures_cli(cli, tmp_path):
@@ -235,6 +251,23 @@ def test_a_changing_profile_shape_is_not_steady():
     assert not p.steady and not shapes["hold"]
     assert shapes["n"]["mean_z2"] > 2 * shapes["limit"]
     assert shapes["u"]["mean_z2"] < shapes["limit"]  # u did not change
+
+
+def test_t_min_moves_an_earlier_start_only():
+    # a steady fake flow is detected steady from its first frames: t_min = 50 moves the
+    # window's start there (150 of 200 frames left); a t_min before the detected start
+    # changes nothing
+    tr = FakeTrajectory(N=200)
+    g = Grid(tr.H, bins=10)
+    free = coarse_grain(tr, g)
+    assert free.t_window[0] < 50
+    p = coarse_grain(tr, g, t_min=50.0)
+    assert p.t_window[0] == 50.0 and p.frames == 150
+    assert p.meta["steady"]["detected_start"] == free.t_window[0]
+    q = coarse_grain(tr, g, t_min=free.t_window[0] - 1)
+    assert q.t_window == free.t_window and q.frames == free.frames
+    with pytest.raises(ValueError, match="after the trajectory's last frame"):
+        coarse_grain(tr, g, t_min=500.0)
 
 
 def test_a_steady_fake_flow_keeps_its_shapes():

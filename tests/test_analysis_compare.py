@@ -131,6 +131,20 @@ def test_md_branches_command(compared, cli, tmp_path):
     b = data["branches"]
     assert b["enskog_kinetic"]["R_c"] < b["enskog_no-slip"]["R_c"]
     assert (tmp_path / "b.png").stat().st_size > 1000
+    assert data["hysteresis"]["bistable"] is None  # no plug starts given
+    # the test of bistability: the same run as its own plug start is the same state; one whose
+    # centre area fraction lies 10 of its errors higher is apart
+    c = out["comparison"]
+    shifted = tmp_path / "plug.json"
+    shifted.write_text(json.dumps(dict(out, comparison=dict(
+        c, nu_center_md=c["nu_center_md"] + 10 * c["nu_center_md_err"]))))
+    for plug, apart in ((d / "cmp.json", False), (shifted, True)):
+        q = cli("md-branches", d / "cmp.json", "--plug-start", plug, "--branches", *files,
+                "--out", tmp_path / "h.json", "--json")
+        assert q.returncode == 0, q.stderr
+        h = json.loads((tmp_path / "h.json").read_text())["hysteresis"]
+        assert h["bistable"] is apart and json.loads(q.stdout)["bistable"] is apart
+        assert h["pairs"][0]["z_nu_center"] == pytest.approx(10 / 2**0.5 if apart else 0.0)
     # a branch of another density is refused, naming its file
     other = tmp_path / "other.json"
     other.write_text(json.dumps(dict(json.loads(files[0].read_text()), f=0.3)))

@@ -60,3 +60,29 @@ def test_plan_json_keys_and_budget(cli, tmp_path):
     assert d["wall_hours"] >= d["total_cpu_hours"] / 2 - 1e-12
     q = cli("plan", REPO / "config.yaml", "--max-cpu-hours", "0.001")
     assert q.returncode == 2 and "more than --max-cpu-hours" in q.stderr
+
+
+@pytest.mark.slow
+def test_plan_counts_the_plug_starts(tmp_path):
+    # hysteresis.plug_from_r runs every scene twice: the plan charges the second EDMD run at
+    # the cost of the first, its profiles and comparison, and the plug's own hydro solve
+    import copy
+
+    from conftest import REPO
+
+    from analysis.plan import plan
+    from plugflow.config import load
+
+    base = load(REPO / "config.yaml")
+    base["engines"] = {"hydro": True, "edmd": True, "lammps": False}
+    one = plan(base)
+    cfg = copy.deepcopy(base)
+    cfg["hysteresis"] = {"plug_from_r": 0.85, "t_start": 100.0}
+    two = plan(cfg)
+    for a, b in zip(one["scenes"], two["scenes"], strict=True):
+        assert "edmd_plug" not in a
+        assert b["edmd_plug"]["cpu_seconds"] == a["edmd"]["cpu_seconds"] > 0
+        assert b["other"]["cpu_seconds"] > a["other"]["cpu_seconds"]
+    extra = sum(b["edmd_plug"]["cpu_seconds"] for b in two["scenes"]) / 3600
+    assert two["total_cpu_hours"] > one["total_cpu_hours"] + extra - 1e-12
+    assert json.loads(json.dumps(two))["scenes"][0]["edmd_plug"]  # --json prints it

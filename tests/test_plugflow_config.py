@@ -220,6 +220,40 @@ def test_a_preset_runs_its_own_scenes_only(tmp_path):
     assert "preset fig3: 9 scene(s) into results/fig3/" in p.stderr
 
 
+def test_the_hysteresis_preset_runs_each_scene_from_both_starts(tmp_path):
+    # six scenes, each run from the random start and from the hydro plug of the same geometry
+    # at r = plug_from_r (its hydro state made though it is no scene of the sweep); the plug
+    # starts averaged from hysteresis.t_start; md_branches judges the pairs
+    cfg = yaml.safe_load((REPO / "workflow" / "presets" / "hysteresis.yaml").read_text())
+    p = _snakemake(tmp_path, cfg, "-p")
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.count("rule edmd_run:") == 6 and p.stdout.count("rule edmd_plug_run:") == 6
+    src = "results/hysteresis/r~0.987027/f~0.5/N~6480/LH~1.25/walls~rough/hydro.h5"
+    run = re.search(r"edmd run \S*r~0\.989791\S*/edmd_plug/scene\.yaml.*", p.stdout).group(0)
+    assert f"--profile {src}" in run
+    assert re.search(r"edmd make-scene .*--start hydro .*edmd_plug/scene\.yaml", p.stdout)
+    assert re.search(r"profiles \S*edmd_plug/trajectory\.h5 .*--t-start 100\.0", p.stdout)
+    assert not re.search(r"profiles \S*/edmd/trajectory\.h5 .*--t-start", p.stdout)
+    branches = re.search(r"md-branches .*", p.stdout).group(0)
+    assert branches.count("edmd_plug/compare.json") == 6
+    # without the key, no second run
+    q = _snakemake(tmp_path, dict(cfg, hysteresis={"plug_from_r": None}))
+    assert q.returncode == 0 and "edmd_plug" not in q.stdout
+
+
+@pytest.mark.parametrize("change, expect", [
+    ({"hysteresis": {"plug_from_r": 1.5}}, "hysteresis.plug_from_r"),
+    ({"hysteresis": {"plug_from_r": 0.98}, "engines": {"edmd": True, "hydro": False,
+                                                       "lammps": True}},
+     "hysteresis.plug_from_r: the plug starts are EDMD runs from a hydro state, but "
+     "engines.hydro is false"),
+    ({"hysteresis": {"plug_from_r": 0.98, "t_start": -1}}, "hysteresis.t_start"),
+])
+def test_bad_hysteresis_settings_are_named(change, expect):
+    msg = str(pytest.raises(pc.ConfigError, pc.validate, dict(GOOD, **change)).value)
+    assert expect in msg
+
+
 def test_neither_grid_nor_scenes_is_one_sentence():
     msg = str(pytest.raises(pc.ConfigError, pc.validate, {"walls": "rough"}).value)
     assert "needs a grid or a list of scenes" in msg and len(msg) < 200

@@ -15,6 +15,8 @@ L/H needs; the fastest mode lies at smaller k).
         --points 64 96 128 --json delta.json
     .venv/bin/python docs/scripts/stability_delta.py --deltas 3e-5 1e-5 --points 96 128 192 \
         --seed K RE_S IM_S      # from the last DELTA's row (k_c, growth_at_k_c, frequency)
+    .venv/bin/python docs/scripts/stability_delta.py --closure fitted:results/closures/fitted.json \
+        --deltas 3e-4 --points 64 96 --seed 2.7925 0.1633 -32.95   # the fitted closure's edge
 """
 
 import argparse
@@ -79,6 +81,8 @@ def main():
     ap.add_argument("--seed", type=float, nargs=3, metavar=("K", "RE_S", "IM_S"),
                     help="start from this eigenvalue at this k H (a row of an earlier run) "
                     "instead of the full spectrum")
+    ap.add_argument("--closure", default="enskog",
+                    help="enskog | gzb | fitted:PATH (a file of plugflow closure-fit)")
     ap.add_argument("--json")
     args = ap.parse_args()
     wall = kinetic(EPS, SPACING)
@@ -90,7 +94,7 @@ def main():
         for P in args.points:
             t0 = time.process_time()
             try:
-                sol, base, fine, _ = st.prepared(R, F, EPS, "enskog", wall, P, 1e-8, delta)
+                sol, base, fine, _ = st.prepared(R, F, EPS, args.closure, wall, P, 1e-8, delta)
             except st.StabilityError as exc:
                 rows.append({"delta": delta, "points": P, "error": str(exc)})
                 print(json.dumps(rows[-1]), flush=True)
@@ -119,7 +123,8 @@ def main():
             seed_k, seed_s = first["k_c"], complex(first["growth_at_k_c"], first["frequency"])
     if args.json:
         with open(args.json, "w") as fh:
-            json.dump({"R": R, "f": F, "eps": EPS, "wall_spacing": SPACING, "rows": rows}, fh,
+            json.dump({"R": R, "f": F, "eps": EPS, "wall_spacing": SPACING,
+                       "closure": args.closure, "rows": rows}, fh,
                       indent=1)
 
 

@@ -27,7 +27,13 @@ def md_targets():
             out.append(RESULTS + "/md_phase_diagram.png")
     if ENGINES["edmd"] and ENGINES["hydro"] and config["figures"]["md_branches"]:
         out.append(RESULTS + "/md_branches.json")
+    out += plug_compare_files()
     return out
+
+
+def plug_compare_files():
+    """compare.json of every scene's second run from a plug (hysteresis.plug_from_r)."""
+    return expand(RESULTS + "/{scene}/edmd_plug/compare.json", scene=PLUG_SCENES)
 
 
 def profile_args():
@@ -41,12 +47,12 @@ def profile_args():
 
 
 #: the file each engine's profiles are made from
-TRAJECTORY = {"edmd": "trajectory.h5", "lammps": LMP_MAIN}
+TRAJECTORY = {"edmd": "trajectory.h5", "edmd_plug": "trajectory.h5", "lammps": LMP_MAIN}
 
 
 rule profiles:
     wildcard_constraints:
-        engine="edmd" if LMP_INSITU else "edmd|lammps",
+        engine="edmd|edmd_plug" if LMP_INSITU else "edmd|edmd_plug|lammps",
     input:
         lambda w: f"{RESULTS}/{paramspace.wildcard_pattern.format(**w)}/{w.engine}/"
         + TRAJECTORY[w.engine],
@@ -72,6 +78,8 @@ rule profiles:
         ),
     params:
         args=profile_args(),
+        # the plug starts melt in their density only: averaged from hysteresis.t_start on
+        t_start=lambda w: f"--t-start {HYST['t_start']}" if w.engine == "edmd_plug" else "",
     resources:
         **res("profiles"),
     log:
@@ -79,7 +87,7 @@ rule profiles:
     benchmark:
         RESULTS + "/" + SCENE + "/benchmarks/{engine}_profiles.tsv"
     shell:
-        "{PLUGFLOW} profiles {input} --out {output.h5} {params.args} "
+        "{PLUGFLOW} profiles {input} --out {output.h5} {params.args} {params.t_start} "
         "--snapshot {output.snap} --map {output.map} --kymograph {output.kymo} --json "
         "> {log} 2>&1"
 
@@ -190,6 +198,7 @@ rule md_branches:
     input:
         cmp=expand(RESULTS + "/{scene}/edmd/compare.json", scene=SCENES),
         branches=MD_BRANCHES,
+        plug=plug_compare_files(),
     output:
         json=RESULTS + "/md_branches.json",
         png=report(
@@ -197,10 +206,12 @@ rule md_branches:
             caption="../report/md_branches.rst",
             category="Studies",
         ),
+    params:
+        plug=lambda w, input: f"--plug-start {' '.join(input.plug)}" if input.plug else "",
     resources:
         **res("md_branches"),
     log:
         RESULTS + "/logs/md_branches.log",
     shell:
-        "{PLUGFLOW} md-branches {input.cmp} --branches {input.branches} --out {output.json} "
-        "--plot {output.png} --json > {log} 2>&1"
+        "{PLUGFLOW} md-branches {input.cmp} --branches {input.branches} {params.plug} "
+        "--out {output.json} --plot {output.png} --json > {log} 2>&1"

@@ -2,6 +2,14 @@
 EDMD = config["edmd"]
 
 
+_MAKE_SCENE = (
+    "{PLUGFLOW} edmd make-scene {params.args} --t-end {params.e[t_end]} "
+    "--sample-interval {params.e[sample_interval]} --seed {params.e[seed]} "
+    "--tc {params.e[tc]} --checkpoint-interval {params.e[checkpoint_interval]} "
+    "--start {params.start} {params.settings} --out {output} > {log} 2>&1"
+)
+
+
 rule edmd_scene:
     input:
         settings=run_settings_file("edmd"),
@@ -10,16 +18,14 @@ rule edmd_scene:
     params:
         args=scene_args,
         e=EDMD,
+        start=EDMD["start"],
         settings=lambda w, input: f"--run-settings {input.settings}" if input.settings else "",
     resources:
         **res("edmd_scene"),
     log:
         RESULTS + "/" + SCENE + "/logs/edmd_scene.log",
     shell:
-        "{PLUGFLOW} edmd make-scene {params.args} --t-end {params.e[t_end]} "
-        "--sample-interval {params.e[sample_interval]} --seed {params.e[seed]} "
-        "--tc {params.e[tc]} --checkpoint-interval {params.e[checkpoint_interval]} "
-        "--start {params.e[start]} {params.settings} --out {output} > {log} 2>&1"
+        _MAKE_SCENE
 
 
 rule edmd_run:
@@ -83,3 +89,53 @@ rule edmd_box:
     shell:
         "{PLUGFLOW} edmd box --area-fractions {params.box} --N {params.box_N} --r {params.r} "
         "--out {output} > {log} 2>&1"
+
+
+# hysteresis.plug_from_r: every scene runs a second time (edmd_plug/), with the same settings
+# and seed, started from the hydro plug state of the scene of the same geometry at
+# r = plug_from_r; its profiles and comparison are made by the engine-agnostic rules, and
+# md_branches judges each pair (docs/fig3.md: the test of bistability).
+HYST = config["hysteresis"]
+PLUG_SCENES = SCENES if HYST["plug_from_r"] is not None and ENGINES["edmd"] else []
+
+
+def plug_source(w):
+    """hydro.h5 of the plug the second run starts from: w's geometry at r = plug_from_r."""
+    geo = dict(w, r=str(float(HYST["plug_from_r"])))
+    return f"{RESULTS}/{paramspace.wildcard_pattern.format(**geo)}/hydro.h5"
+
+
+rule edmd_plug_scene:
+    input:
+        settings=run_settings_file("edmd"),
+    output:
+        RESULTS + "/" + SCENE + "/edmd_plug/scene.yaml",
+    params:
+        args=scene_args,
+        e=EDMD,
+        start="hydro",
+        settings=lambda w, input: f"--run-settings {input.settings}" if input.settings else "",
+    resources:
+        **res("edmd_scene"),
+    log:
+        RESULTS + "/" + SCENE + "/logs/edmd_plug_scene.log",
+    shell:
+        _MAKE_SCENE
+
+
+rule edmd_plug_run:
+    input:
+        scene=RESULTS + "/" + SCENE + "/edmd_plug/scene.yaml",
+        plug=plug_source,
+    output:
+        traj=RESULTS + "/" + SCENE + "/edmd_plug/trajectory.h5",
+        summary=RESULTS + "/" + SCENE + "/edmd_plug/run_summary.json",
+    resources:
+        **res("edmd_run"),
+    log:
+        RESULTS + "/" + SCENE + "/logs/edmd_plug_run.log",
+    benchmark:
+        RESULTS + "/" + SCENE + "/benchmarks/edmd_plug_run.tsv"
+    shell:
+        "{PLUGFLOW} edmd run {input.scene} --out {output.traj} --force --profile {input.plug} "
+        "--json > {output.summary}.part 2> {log} && mv {output.summary}.part {output.summary}"

@@ -193,6 +193,16 @@ properties:
                   description: "linear stability s(k) of each scene's x-independent hydro state: dispersion relation and leading mode (docs/stability.md; minutes per plug scene) (true/false)"}
       stability_regularise: {type: number, exclusiveMinimum: 0, maximum: 0.01, default: 3.0e-4,
                              description: "fluidity floor that gives plug scenes a plug of finite viscosity for the stability figure, allowed range (0, 0.01]"}
+  hysteresis:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: the test of bistability (docs/fig3.md) - a second EDMD run of every scene, started from a plug
+    properties:
+      plug_from_r: {type: [number, "null"], exclusiveMinimum: 0, maximum: 1, default: null,
+                    description: "restitution of the scene (same N, f, L_over_H, walls) whose hydro plug state starts each scene's second run (null: no second run), allowed range (0, 1]"}
+      t_start: {type: number, minimum: 0, default: 100.0,
+                description: "the plug starts are averaged from no earlier than this time (they melt in their density, not in their mean velocity or kinetic energy), >= 0"}
   preset:
     type: object
     additionalProperties: false
