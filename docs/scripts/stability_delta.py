@@ -16,7 +16,8 @@ L/H needs; the fastest mode lies at smaller k).
     .venv/bin/python docs/scripts/stability_delta.py --deltas 3e-5 1e-5 --points 96 128 192 \
         --seed K RE_S IM_S      # from the last DELTA's row (k_c, growth_at_k_c, frequency)
     .venv/bin/python docs/scripts/stability_delta.py --closure fitted:results/closures/fitted.json \
-        --deltas 3e-4 --points 64 96 --seed 2.7925 0.1633 -32.95   # the fitted closure's edge
+        --deltas 3e-4 1e-4 --points 64 96 128 --seed 2.7925 0.1633 -32.95 \
+        --at-lh 2.0 2.125 2.25 2.375 --json stability_fitted.json   # the fitted closure's edge
 """
 
 import argparse
@@ -72,6 +73,19 @@ def edge(base, k0, s0, k1, tol=2e-5, steps=40, max_step=0.05):
     return kb, s_b, v_b
 
 
+def walk(base, fine, k0, s0, k1, step=0.02):
+    """The branch through (k0, s0) followed to k1 in steps of at most ``step`` of k H; the
+    eigenvalue there, its eigenvalue at 3/2 of the resolution and its Chebyshev tail."""
+    n = max(1, math.ceil(abs(k1 - k0) / step))
+    s, v = s0, None
+    for j in range(1, n + 1):
+        s, v = track(base, k0 + (k1 - k0) * j / n, s)
+    Af, Bf, _ = sinuous(fine, k1)
+    s_fine = st.nearest_eigenpair(Af, Bf, s, vector=False)[0]
+    return {"growth": float(s.real), "frequency": float(s.imag),
+            "fine_growth": float(s_fine.real), "tail": st.tail(base, v)}
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--deltas", type=float, nargs="+", default=[1e-3, 3e-4, 1e-4, 3e-5])
@@ -83,6 +97,9 @@ def main():
                     "instead of the full spectrum")
     ap.add_argument("--closure", default="enskog",
                     help="enskog | gzb | fitted:PATH (a file of plugflow closure-fit)")
+    ap.add_argument("--at-lh", type=float, nargs="*", default=[], metavar="L_OVER_H",
+                    help="also the band-edge mode's growth rate at these channel lengths "
+                    "(k H = 2 pi H / L), followed from k_c")
     ap.add_argument("--json")
     args = ap.parse_args()
     wall = kinetic(EPS, SPACING)
@@ -113,7 +130,10 @@ def main():
                    "k_c": float(kc), "critical_L_over_H": 2 * math.pi / kc,
                    "frequency": float(sc.imag), "growth_at_k_c": float(sc.real),
                    "fine_shift": float(abs(s_fine - sc)), "fine_growth": float(s_fine.real),
-                   "tail": st.tail(base, vec), "cpu_seconds": time.process_time() - t0}
+                   "tail": st.tail(base, vec)}
+            row["at"] = [dict(L_over_H=lh, **walk(base, fine, kc, sc, 2 * math.pi / lh))
+                         for lh in args.at_lh]
+            row["cpu_seconds"] = time.process_time() - t0
             rows.append(row)
             print(json.dumps(row), flush=True)
             k_here, s_here = kc, sc
