@@ -71,7 +71,7 @@ def md_border(points: list[dict]) -> dict | None:
 
 def pairs(random: list[dict], plug: list[dict]) -> dict:
     """Each scene run from both starts (paired by r): the two ends side by side, the difference
-    of each quantity in standard errors (``z_nu``, ``z_u0``), ``apart`` if either exceeds
+    of each quantity in standard errors (``z_nu_center``, ``z_u0``), ``apart`` if either exceeds
     :data:`APART_SIGMA`; ``bistable`` if any pair is apart, None without pairs; the R range
     of the apart pairs (``window``). A plug start with no random start of its r is refused."""
     by_r = {p["r"]: p for p in random}
