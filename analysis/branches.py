@@ -149,7 +149,13 @@ def plot(data: dict, path) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(7.5, 4.8))
+    h = data.get("hysteresis") or {}
+    if h.get("pairs"):  # the test of bistability beside the widths: both starts' centre density
+        fig, (ax, bx) = plt.subplots(1, 2, figsize=(12.5, 4.8),
+                                     gridspec_kw={"width_ratios": [1.5, 1]})
+        _pairs_panel(bx, h)
+    else:
+        fig, ax = plt.subplots(figsize=(7.5, 4.8))
     styles = {"kinetic": "-", "no-slip": "--"}
     for i, (name, b) in enumerate(sorted(data["branches"].items())):
         col = f"C{i // 2 + 2}"
@@ -179,11 +185,12 @@ def plot(data: dict, path) -> None:
                    label="MD border (centre area fraction 0.71)")
     ax.set_xlabel("$R$ (filled width)")
     ax.set_ylabel("plug width $w/H$")
-    ax.set_xlim(0, 1.05 * max(p["R"] for p in data["md"] + data["md_plug_start"]))
+    Rs = [p["R"] for p in data["md"] + data["md_plug_start"]]
+    # from R = 0 unless the scenes crowd near one R (a study of the border alone)
+    ax.set_xlim(0 if min(Rs) < 0.5 * max(Rs) else 0.8 * min(Rs), 1.05 * max(Rs))
     ax.set_ylim(bottom=-0.01)
     ax.legend(fontsize=7, loc="upper left")
     title = f"f = {data['f']:.4g}, eps = {data['eps']:.4g}: MD plug widths on the hydro's w(R)"
-    h = data.get("hysteresis") or {}
     if h.get("pairs"):
         n = len(h["pairs"])
         title += (f"\nplug against random start at {n} R: "
@@ -194,3 +201,25 @@ def plot(data: dict, path) -> None:
     fig.tight_layout()
     fig.savefig(path, dpi=130)
     plt.close(fig)
+
+
+def _pairs_panel(ax, h: dict) -> None:
+    """Centre area fraction against R of the random and the plug start of each scene."""
+    R = np.array([p["R"] for p in h["pairs"]])
+    span = max(float(np.ptp(R)), 1.0)
+    for key, dx, mk, col, lab in (("random", -0.006, "s", "C1", "random start"),
+                                  ("plug", 0.006, "D", "C3", "plug start")):
+        ax.errorbar(R + dx * span, [p["nu_center"][key] for p in h["pairs"]],
+                    yerr=[p["nu_center"][f"{key}_err"] or 0.0 for p in h["pairs"]], fmt=mk,
+                    color=col, ms=6, mfc="white" if key == "plug" else None, capsize=2,
+                    label=lab)
+    for p in h["pairs"]:
+        if p["apart"]:
+            ax.annotate("apart", (p["R"], max(p["nu_center"]["random"], p["nu_center"]["plug"])),
+                        textcoords="offset points", xytext=(0, 8), ha="center", fontsize=7)
+    ax.axhline(NU_ETA, color="0.5", lw=0.8, ls=":", label=f"area fraction {NU_ETA:g}")
+    ax.set_xlabel("$R$ (filled width)")
+    ax.set_ylabel("centre area fraction")
+    ax.legend(fontsize=7, loc="upper left")
+    ax.set_title(f"both starts of each scene (apart: > {h['threshold_sigma']:g} sigma in this "
+                 "or in u0)", fontsize=9)

@@ -140,8 +140,9 @@ def test_md_branches_command(compared, cli, tmp_path):
         c, nu_center_md=c["nu_center_md"] + 10 * c["nu_center_md_err"]))))
     for plug, apart in ((d / "cmp.json", False), (shifted, True)):
         q = cli("md-branches", d / "cmp.json", "--plug-start", plug, "--branches", *files,
-                "--out", tmp_path / "h.json", "--json")
+                "--out", tmp_path / "h.json", "--plot", tmp_path / f"h{apart}.png", "--json")
         assert q.returncode == 0, q.stderr
+        assert (tmp_path / f"h{apart}.png").stat().st_size > 1000  # with the pairs' panel
         h = json.loads((tmp_path / "h.json").read_text())["hysteresis"]
         assert h["bistable"] is apart and json.loads(q.stdout)["bistable"] is apart
         assert h["pairs"][0]["z_nu_center"] == pytest.approx(10 / 2**0.5 if apart else 0.0)

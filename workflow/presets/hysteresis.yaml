@@ -8,6 +8,7 @@
 # Results in results/hysteresis/; the figure is results/hysteresis/md_branches.png (docs/fig3.md).
 preset:
   name: hysteresis
+  expected_cpu_minutes: 56   # measured 2026-12-17: 12 EDMD runs of 217-245 CPU s, hydro and analysis ~10 min
   note: "seed Fig. 3 bistability: 6 scenes at R = 0.91-1.01 R_c,MD, each from a random and a plug start"
 results: results/hysteresis
 grid: null
