@@ -6,7 +6,7 @@ _MAKE_SCENE = (
     "{PLUGFLOW} edmd make-scene {params.args} --t-end {params.e[t_end]} "
     "--sample-interval {params.e[sample_interval]} --seed {params.e[seed]} "
     "--tc {params.e[tc]} --checkpoint-interval {params.e[checkpoint_interval]} "
-    "--start {params.start} {params.settings} --out {output} > {log} 2>&1"
+    "--start {params.e[start]} {params.settings} --out {output} > {log} 2>&1"
 )
 
 
@@ -18,7 +18,6 @@ rule edmd_scene:
     params:
         args=scene_args,
         e=EDMD,
-        start=EDMD["start"],
         settings=lambda w, input: f"--run-settings {input.settings}" if input.settings else "",
     resources:
         **res("edmd_scene"),
@@ -112,8 +111,7 @@ rule edmd_plug_scene:
         RESULTS + "/" + SCENE + "/edmd_plug/scene.yaml",
     params:
         args=scene_args,
-        e=EDMD,
-        start="hydro",
+        e=dict(EDMD, start="hydro"),  # the same settings, started from the plug
         settings=lambda w, input: f"--run-settings {input.settings}" if input.settings else "",
     resources:
         **res("edmd_scene"),
