@@ -209,13 +209,15 @@ def _pairs_panel(ax, h: dict) -> None:
     span = max(float(np.ptp(R)), 1.0)
     for key, dx, mk, col, lab in (("random", -0.006, "s", "C1", "random start"),
                                   ("plug", 0.006, "D", "C3", "plug start")):
-        ax.errorbar(R + dx * span, [p["nu_center"][key] for p in h["pairs"]],
-                    yerr=[p["nu_center"][f"{key}_err"] or 0.0 for p in h["pairs"]], fmt=mk,
+        nan = float("nan")  # a run without a centre value is left out of the panel
+        ax.errorbar(R + dx * span, [_or(p["nu_center"][key], nan) for p in h["pairs"]],
+                    yerr=[_or(p["nu_center"][f"{key}_err"], 0.0) for p in h["pairs"]], fmt=mk,
                     color=col, ms=6, mfc="white" if key == "plug" else None, capsize=2,
                     label=lab)
     for p in h["pairs"]:
         if p["apart"]:
-            ax.annotate("apart", (p["R"], max(p["nu_center"]["random"], p["nu_center"]["plug"])),
+            ys = [y for y in (p["nu_center"]["random"], p["nu_center"]["plug"]) if y is not None]
+            ax.annotate("apart", (p["R"], max(ys) if ys else NU_ETA),
                         textcoords="offset points", xytext=(0, 8), ha="center", fontsize=7)
     ax.axhline(NU_ETA, color="0.5", lw=0.8, ls=":", label=f"area fraction {NU_ETA:g}")
     ax.set_xlabel("$R$ (filled width)")
@@ -223,3 +225,7 @@ def _pairs_panel(ax, h: dict) -> None:
     ax.legend(fontsize=7, loc="upper left")
     ax.set_title(f"both starts of each scene (apart: > {h['threshold_sigma']:g} sigma in this "
                  "or in u0)", fontsize=9)
+
+
+def _or(x, default):
+    return default if x is None else x

@@ -50,3 +50,22 @@ def test_no_pairs_no_verdict_and_an_unpaired_plug_start_is_refused():
     with pytest.raises(ValueError, match="no random start of the same r"):
         pairs([_pt(0.99, 370.0, 0.7, 0.003, 88.0, 0.1)],
               [_pt(0.98, 380.0, 0.7, 0.003, 88.0, 0.1, "plug")])
+
+
+def test_the_pairs_panel_draws_a_run_without_a_centre_value(tmp_path):
+    # a compare.json without nu_center_md (e.g. in-situ profiles) leaves its point out of the
+    # panel instead of failing the figure; an apart pair is marked
+    from analysis.branches import plot
+
+    e = 0.003
+    rnd = [_pt(0.99, 370.0, 0.70, e, 88.0, 0.1), _pt(0.98, 380.0, 0.71, e, 88.0, 0.1)]
+    plug = [_pt(0.99, 370.0, None, None, 88.0, 0.1, "plug"),
+            _pt(0.98, 380.0, 0.74, e, 88.0, 0.1, "plug")]
+    h = pairs(rnd, plug)
+    assert h["pairs"][0]["z_nu_center"] is None and h["bistable"] is True
+    data = {"f": 0.5, "eps": 0.0026, "md": rnd, "md_plug_start": plug, "md_border": None,
+            "hysteresis": h, "branches": {}}
+    for p in rnd + plug:
+        p["w_shear"], p["w_shear_err"] = 0.0, 0.01
+    plot(data, tmp_path / "w.png")
+    assert (tmp_path / "w.png").stat().st_size > 1000
