@@ -320,3 +320,30 @@ def test_check_lays_an_override_over_config_yaml(cli, tmp_path):
 def test_cli_flags_share_the_config_limits(cli, args, expect):
     p = cli(*args)
     assert p.returncode == 2 and expect in p.stderr
+
+
+def _job_priorities(stdout, rule):
+    """{N: priority} of the dry run's jobs of ``rule`` (Snakemake prints `priority: P` for a
+    job whose priority is not 0)."""
+    out = {}
+    for block in re.split(r"\n(?=(?:local)?rule )", stdout):
+        if re.match(rf"(?:local)?rule {rule}:", block):
+            n = int(re.search(r"wildcards:.*\bN=(\d+)", block).group(1))
+            m = re.search(r"priority: ([0-9.]+)", block)
+            out[n] = float(m.group(1)) if m else 0.0
+    return out
+
+
+def test_the_largest_md_run_of_a_sweep_starts_first(tmp_path):
+    # Snakemake starts the ready job of highest priority: the EDMD runs are ranked by N (the
+    # fig4 preset's N = 25920 run, 43 CPU minutes, otherwise started after smaller ones and
+    # ran alone at the end), every one below the LAMMPS run (minutes against seconds)
+    cfg = {"grid": {"r": [0.9], "f": [0.5], "N": [1600, 400, 800], "L_over_H": [1.25]},
+           "closures": {"fit": False}}
+    p = _snakemake(tmp_path, cfg)
+    assert p.returncode == 0, p.stderr
+    edmd = _job_priorities(p.stdout, "edmd_run")
+    lammps = _job_priorities(p.stdout, "lammps_run")
+    assert sorted(edmd) == [400, 800, 1600] and sorted(lammps) == [400, 800, 1600]
+    assert edmd[1600] > edmd[800] > edmd[400] > 0
+    assert min(lammps.values()) > max(edmd.values())

@@ -19,6 +19,21 @@ def res(rule):
     return out
 
 
+# The largest scene of the sweep, for md_priority.
+_N_MAX = int(paramspace.dataframe["N"].max()) if len(SCENES) else 1
+
+
+def md_priority(wildcards):
+    """Snakemake priority of an EDMD run: 1 + 8 N / N_max, i.e. (1, 9], the largest scene's
+    highest (the LAMMPS run, minutes against seconds for an EDMD run of the same scene, keeps
+    10). The longest run of a sweep then starts first and the shorter ones fill the other
+    cores beside it (longest first), instead of the longest starting last and running alone
+    (the fig4 preset: 43 CPU minutes at N = 25920 against 7-30 for the others). N stands for
+    the cost: the scenes of a sweep share edmd.t_end; with accuracy.target each scene's own
+    run length is chosen later, in its settings file, and not weighed here."""
+    return 1.0 + 8.0 * int(wildcards.N) / _N_MAX
+
+
 def scene_args(wildcards):
     p = paramspace.instance(wildcards)
     return f"--r {p['r']} --f {p['f']} --N {p['N']} --L-over-H {p['LH']} --walls {p['walls']}"

@@ -40,6 +40,7 @@ rule edmd_run:
         summary=RESULTS + "/" + SCENE + "/edmd/run_summary.json",
     params:
         profile=lambda w, input: f"--profile {input.hydro}" if EDMD["start"] == "hydro" else "",
+    priority: md_priority
     resources:
         **res("edmd_run"),
     log:
@@ -128,6 +129,7 @@ rule edmd_plug_run:
     output:
         traj=RESULTS + "/" + SCENE + "/edmd_plug/trajectory.h5",
         summary=RESULTS + "/" + SCENE + "/edmd_plug/run_summary.json",
+    priority: md_priority
     resources:
         **res("edmd_run"),
     log:
