@@ -5,7 +5,9 @@ amplitude 2 |A_k| of its longest modes k = 1, 2 (d), against the noise level of 
 disks (the median amplitude of the upper half of the modes, frame by frame). Printed as one
 row per frame, or as the rms over windows of ``--window`` time units; ``--fit T0 T1``: the
 growth rate of the k = 1 amplitude over t = T0-T1 (least squares of its logarithm, with the
-standard error of the slope); ``--plot``: the k = 1 amplitude of every trajectory given.
+standard error of the slope); ``--landau T0 T1``: the local growth rate frame by frame
+against the amplitude and its fit to s + c a^2 (whether the growth speeds up as the S grows);
+``--plot``: the k = 1 amplitude of every trajectory given.
 
     .venv/bin/python docs/scripts/wave_history.py traj.h5 --window 50 --fit 130 230
     .venv/bin/python docs/scripts/wave_history.py a.h5 b.h5 --label A --label B --plot g.png
@@ -40,6 +42,28 @@ def growth(t, a, t0, t1):
     return float(slope), float(math.sqrt(cov[0, 0]))
 
 
+def local_rates(t, a, t0, t1):
+    """(amplitude, local growth rate) per frame inside [t0, t1]: the centred difference of
+    ln a between the two neighbouring frames, at the frame's own amplitude."""
+    la = np.log(a)
+    i = np.arange(1, len(t) - 1)
+    i = i[(t[i] >= t0) & (t[i] <= t1)]
+    return a[i], (la[i + 1] - la[i - 1]) / (t[i + 1] - t[i - 1])
+
+
+def landau(t, a, t0, t1):
+    """Fit of the local growth rate to s + c a^2 over [t0, t1] (the cubic Landau equation
+    da/dt = s a + c a^3): s, c and their standard errors from the residual scatter (c > 0: the
+    growth speeds up with the amplitude, a subcritical onset; c < 0: it saturates)."""
+    amp, rate = local_rates(t, a, t0, t1)
+    if len(amp) < 4:
+        raise SystemExit(f"fewer than 4 frames in t = {t0}-{t1}")
+    (c, s), cov = np.polyfit(amp ** 2, rate, 1, cov=True)
+    return {"s": float(s), "s_err": float(math.sqrt(cov[1, 1])), "c": float(c),
+            "c_err": float(math.sqrt(cov[0, 0])), "frames": int(len(amp)),
+            "amplitude": [float(amp.min()), float(amp.max())]}
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("trajectory", nargs="+")
@@ -47,6 +71,8 @@ def main():
     ap.add_argument("--window", type=float, default=0.0,
                     help="rms of the amplitudes over windows of this length (time units)")
     ap.add_argument("--fit", type=float, nargs=2, metavar=("T0", "T1"))
+    ap.add_argument("--landau", type=float, nargs=2, metavar=("T0", "T1"),
+                    help="local growth rates of k = 1 over t = T0-T1 and their fit to s + c a^2")
     ap.add_argument("--plot")
     ap.add_argument("--line", type=float, nargs=3, action="append", default=[],
                     metavar=("RATE", "T0", "A0"),
@@ -84,6 +110,16 @@ def main():
             out[label]["growth"] = {"window": a.fit, "rate": s, "err": e}
             print(f"growth of k = 1 over t = {a.fit[0]:g}-{a.fit[1]:g}: {s:+.4f} +- {e:.4f} "
                   "per time unit")
+        if a.landau:
+            amp, rate = local_rates(t, a1, *a.landau)
+            for x, y in zip(amp, rate, strict=True):
+                print(f"  amplitude {x:6.2f} d  local rate {y:+.4f} per time unit")
+            fit = landau(t, a1, *a.landau)
+            out[label]["landau"] = dict(fit, window=a.landau)
+            print(f"local rate = s + c a^2 over t = {a.landau[0]:g}-{a.landau[1]:g} "
+                  f"({fit['frames']} frames, a = {fit['amplitude'][0]:.2f}-"
+                  f"{fit['amplitude'][1]:.2f} d): s = {fit['s']:+.4f} +- {fit['s_err']:.4f}, "
+                  f"c = {fit['c']:+.2e} +- {fit['c_err']:.1e} per time unit per d^2")
     if a.plot:
         import matplotlib
 
