@@ -68,6 +68,10 @@ def bench(N=6480, f=0.5, L_over_H=1.25, r=0.95, walls="rough", tc=1e-4, collisio
           progress=True) -> dict:
     """Collisions and events per second of the channel (default: the seed's Fig. 1 channel).
 
+    Keys ``state`` (``steady`` or ``lattice``: what was timed), ``state_time`` (the time of the
+    cached steady state, or the warm-up after the lattice start) and ``state_detail`` (both in
+    words), besides the rates and ``events_per_collision``.
+
     ``state``: ``steady`` (from the cached state at ``t_steady``) or ``lattice`` (from the random
     start, timed after ``warmup`` time units). ``frame_interval``: the cells' moving frame
     (:class:`edmd.Simulation`; None: the default, 0: cells fixed in the lab).
@@ -78,11 +82,11 @@ def bench(N=6480, f=0.5, L_over_H=1.25, r=0.95, walls="rough", tc=1e-4, collisio
         sim, _ = load_checkpoint(steady_checkpoint(N, f, L_over_H, r, walls, tc, seed,
                                                    t_steady, progress),
                                  frame_interval=frame_interval)
-        label = f"steady, from t = {t_steady:g}"
+        label, since = f"steady, from t = {t_steady:g}", t_steady
     elif state == "lattice":
         sim = _channel(N, f, L_over_H, r, walls, tc, seed, frame_interval)
         sim.run(duration=warmup)
-        label = f"lattice start, timed after t = {warmup:g}"
+        label, since = f"lattice start, timed after t = {warmup:g}", warmup
     else:
         raise ValueError(f"state must be 'steady' or 'lattice', not {state!r}")
     sim.reset_stats()
@@ -98,5 +102,6 @@ def bench(N=6480, f=0.5, L_over_H=1.25, r=0.95, walls="rough", tc=1e-4, collisio
             "events_per_second": st["events"] / dt, "N": N, "f": f, "L_over_H": L_over_H,
             "r": r, "walls": walls, "collisions": int(st["pair_collisions"]),
             "cpu_seconds": dt, "events_per_collision": kinds,
-            "tc_elastic_fraction": st["tc_elastic"] / pc, "state": label,
+            "tc_elastic_fraction": st["tc_elastic"] / pc, "state": state,
+            "state_time": since, "state_detail": label,
             "frame_interval": sim.frame_interval, "frame_velocity": sim.frame_velocity}

@@ -68,7 +68,7 @@ def cmd_bench(args) -> int:
         print_json(res, sort_keys=True)
     else:
         ev = res["events_per_collision"]
-        print(f"N = {res['N']}, f = {res['f']} ({res['state']}): "
+        print(f"N = {res['N']}, f = {res['f']} ({res['state_detail']}): "
               f"{res['collisions_per_second']:.4g} collisions/s, "
               f"{res['events_per_second']:.4g} events/s; per collision: "
               + ", ".join(f"{k} {v:.3g}" for k, v in ev.items()))

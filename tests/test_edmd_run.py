@@ -110,7 +110,8 @@ def test_cli_bench_steady_state_is_made_once(cli, tmp_path, monkeypatch):
     second = cli(*args, "--json")
     assert second.returncode == 0 and "running to" not in second.stderr
     d = json.loads(second.stdout)
-    assert d["state"] == "steady, from t = 3" and d["N"] == 300
+    assert d["state"] == "steady" and d["state_time"] == 3 and d["N"] == 300
+    assert d["state_detail"] == "steady, from t = 3"
     # another scene is another steady state
     third = cli("edmd", "bench", "--N", 320, "--f", 0.4, "--collisions", 5000, "--t-steady", 3)
     assert third.returncode == 0 and len(list(tmp_path.iterdir())) == 2
@@ -124,7 +125,8 @@ def test_cli_bench_json(cli):
     assert {"collisions_per_second", "events_per_second", "N", "f"} <= set(d)
     assert d["N"] == 500 and d["f"] == 0.4
     ev = d["events_per_collision"]
-    assert set(ev) == {"pair", "wall", "cell_crossing", "stale", "all"} and "state" in d
+    assert set(ev) == {"pair", "wall", "cell_crossing", "stale", "all"}
+    assert d["state"] == "lattice" and d["state_time"] == 2.0  # timed after the 2-unit warm-up
     # every event is one of the kinds (the pair events counted once per pair collision)
     assert ev["all"] == pytest.approx(ev["pair"] + ev["wall"] + ev["cell_crossing"]
                                       + ev["stale"], rel=0.01)
