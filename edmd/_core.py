@@ -11,13 +11,13 @@ import numpy as np
 _HERE = Path(__file__).resolve().parent
 
 #: The ABI version this binding is written for (EDMD_ABI_VERSION in edmd.h).
-ABI_VERSION = 4
+ABI_VERSION = 5
 
 
 class Stats(ctypes.Structure):
     _fields_ = [(name, ctypes.c_double) for name in (
         "events", "stale", "pair_collisions", "wall_collisions", "cell_crossings",
-        "tc_elastic", "virial", "wall_impulse", "dissipated", "since")]
+        "cell_crossings_y", "tc_elastic", "virial", "wall_impulse", "dissipated", "since")]
 
     def as_dict(self) -> dict:
         return {name: getattr(self, name) for name, _ in self._fields_}

@@ -9,7 +9,7 @@ one); :func:`bench` times ``collisions`` pair collisions from it in process CPU 
 
 >>> res = bench(N=400, f=0.5, L_over_H=1.25, collisions=20_000, state="lattice")
 >>> sorted(res["events_per_collision"])
-['all', 'cell_crossing', 'pair', 'stale', 'wall']
+['all', 'cell_crossing', 'cell_crossing_x', 'cell_crossing_y', 'pair', 'stale', 'wall']
 """
 
 from __future__ import annotations
@@ -68,7 +68,9 @@ def bench(N=6480, f=0.5, L_over_H=1.25, r=0.95, walls="rough", tc=1e-4, collisio
           progress=True) -> dict:
     """Collisions and events per second of the channel (default: the seed's Fig. 1 channel).
 
-    Keys ``state`` (``steady`` or ``lattice``: what was timed), ``state_time`` (the time of the
+    ``events_per_collision``: events of each kind per pair collision, ``cell_crossing`` being
+    ``cell_crossing_x + cell_crossing_y`` (along and across the flow). Keys ``state``
+    (``steady`` or ``lattice``: what was timed), ``state_time`` (the time of the
     cached steady state, or the warm-up after the lattice start) and ``state_detail`` (both in
     words), besides the rates and ``events_per_collision``.
 
@@ -96,7 +98,9 @@ def bench(N=6480, f=0.5, L_over_H=1.25, r=0.95, walls="rough", tc=1e-4, collisio
     st = sim.stats()
     pc = max(st["pair_collisions"], 1.0)
     kinds = {"pair": 1.0, "wall": st["wall_collisions"] / pc,
-             "cell_crossing": st["cell_crossings"] / pc, "stale": st["stale"] / pc,
+             "cell_crossing": st["cell_crossings"] / pc,
+             "cell_crossing_x": (st["cell_crossings"] - st["cell_crossings_y"]) / pc,
+             "cell_crossing_y": st["cell_crossings_y"] / pc, "stale": st["stale"] / pc,
              "all": st["events"] / pc}
     return {"collisions_per_second": st["pair_collisions"] / dt,
             "events_per_second": st["events"] / dt, "N": N, "f": f, "L_over_H": L_over_H,

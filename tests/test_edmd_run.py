@@ -125,7 +125,11 @@ def test_cli_bench_json(cli):
     assert {"collisions_per_second", "events_per_second", "N", "f"} <= set(d)
     assert d["N"] == 500 and d["f"] == 0.4
     ev = d["events_per_collision"]
-    assert set(ev) == {"pair", "wall", "cell_crossing", "stale", "all"}
+    assert set(ev) == {"pair", "wall", "cell_crossing", "cell_crossing_x", "cell_crossing_y",
+                       "stale", "all"}
+    # the crossings split by axis; both occur in a channel that flows (x) and shears (y)
+    assert ev["cell_crossing"] == pytest.approx(ev["cell_crossing_x"] + ev["cell_crossing_y"])
+    assert ev["cell_crossing_x"] > 0 and ev["cell_crossing_y"] > 0
     assert d["state"] == "lattice" and d["state_time"] == 2.0  # timed after the 2-unit warm-up
     # every event is one of the kinds (the pair events counted once per pair collision)
     assert ev["all"] == pytest.approx(ev["pair"] + ev["wall"] + ev["cell_crossing"]

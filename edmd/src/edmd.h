@@ -33,7 +33,7 @@ extern "C" {
 
 /* Bumped whenever a struct, an enum or a signature below changes: the binding (edmd/_core.py)
  * refuses a library of another version. */
-#define EDMD_ABI_VERSION 4
+#define EDMD_ABI_VERSION 5
 
 enum { EDMD_WALL_ROUGH = 0, EDMD_WALL_BOUNCE = 1, EDMD_WALL_PERIODIC = 2, EDMD_WALL_MODELS = 3 };
 
@@ -56,7 +56,8 @@ typedef struct {
     double stale;           /* events discarded as stale */
     double pair_collisions;
     double wall_collisions; /* wall disks or flat walls */
-    double cell_crossings;
+    double cell_crossings;  /* all cell crossings, along x and along y */
+    double cell_crossings_y; /* those along y (across the flow) */
     double tc_elastic;      /* pair collisions made elastic by the TC guard */
     double virial;          /* sum over pair collisions of r_ij . dp_i  (units m d^2/t) */
     double wall_impulse;    /* sum over wall collisions of |dp_y| (both walls) */

@@ -111,6 +111,7 @@ static int cross_cell(edmd_t *s, int i, int dir) {
         }
         break;
     case DIR_YP:
+        s->st.cell_crossings_y += 1.0;
         cy++;
         if (cy == s->ny) {
             if (s->walls != EDMD_WALL_PERIODIC) return EDMD_ERR_ESCAPED;
@@ -118,7 +119,8 @@ static int cross_cell(edmd_t *s, int i, int dir) {
             s->d[i].y -= s->H;
         }
         break;
-    default:
+    default: /* DIR_YM */
+        s->st.cell_crossings_y += 1.0;
         cy--;
         if (cy < 0) {
             if (s->walls != EDMD_WALL_PERIODIC) return EDMD_ERR_ESCAPED;
