@@ -40,7 +40,9 @@ edmd:
   checkpoint_interval: 60.0
   tc: 1.0e-4              # TC-model time of the inelastic-collapse guard
   seed: 1
-  start: random           # random | hydro (start from the hydro profile)
+  start: random           # random | hydro (start from the hydro profile; its plug is placed
+                          # as one crystal with rows along the flow, which the flow's own
+                          # plug is not: in longer channels the two differ, docs/fig4.md)
 
 profiles:
   bins: null              # null: one slab per d across the channel
