@@ -19,6 +19,7 @@ import json
 import math
 
 import numpy as np
+from wave_history import history, labels_for  # docs/scripts, beside this script
 
 from analysis.order import psi6_local
 from analysis.trajectory import open_trajectory
@@ -54,9 +55,7 @@ def main():
     ap.add_argument("--plot")
     ap.add_argument("--json")
     a = ap.parse_args()
-    labels = a.label or a.trajectory
-    if len(labels) != len(a.trajectory):
-        raise SystemExit("give one --label per trajectory")
+    labels = labels_for(a.trajectory, a.label)
     out = {}
     for path in a.trajectory:
         traj = open_trajectory(path)
@@ -83,7 +82,6 @@ def plot(paths, labels, out, png):
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from wave_history import history
 
     fig, ax = plt.subplots(3, 1, figsize=(6.4, 7.0), sharex=True, constrained_layout=True)
     for path, label in zip(paths, labels, strict=True):

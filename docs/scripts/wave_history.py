@@ -33,6 +33,14 @@ def history(path, ncol: int = 32):
     return times, 2 * A[:, 0], 2 * A[:, 1], 2 * noise
 
 
+def labels_for(paths, labels):
+    """The plot labels of ``paths``: ``labels`` (one per path) or the paths themselves."""
+    labels = labels or paths
+    if len(labels) != len(paths):
+        raise SystemExit("give one --label per trajectory")
+    return labels
+
+
 def growth(t, a, t0, t1):
     """Growth rate of a(t) over [t0, t1] (per time unit) and its standard error."""
     m = (t >= t0) & (t <= t1)
@@ -80,9 +88,7 @@ def main():
                     "a linear theory's growth rate)")
     ap.add_argument("--json")
     a = ap.parse_args()
-    labels = a.label or a.trajectory
-    if len(labels) != len(a.trajectory):
-        raise SystemExit("give one --label per trajectory")
+    labels = labels_for(a.trajectory, a.label)
     out = {}
     for path, label in zip(a.trajectory, labels, strict=True):
         t, a1, a2, nz = history(path)
