@@ -14,11 +14,11 @@ the centre line's sinuous mode (power over the noise floor, its k, its amplitude
 time-averaged plug width (nu >= 0.71), the wave's speed where the frames resolve it, the
 averaging window.
 
-Both end with the EDMD run's CPU seconds (Snakemake's benchmark file).
+Both end with the EDMD run's CPU seconds (`cpu_seconds` of its run summary: every segment of
+a run resumed from checkpoints).
 """
 
 import argparse
-import csv
 import json
 from pathlib import Path
 
@@ -32,8 +32,9 @@ def _read(scene_dir: Path):
     sc = json.loads((scene_dir / "scene.json").read_text())
     with h5py.File(scene_dir / "edmd" / "profiles.h5", "r") as h5:
         summary = json.loads(h5.attrs["summary"])
-    with open(scene_dir / "benchmarks" / "edmd_run.tsv") as fh:
-        cpu = float(list(csv.DictReader(fh, delimiter="\t"))[-1]["cpu_time"])
+    # the engine's own CPU seconds, summed over the segments of a run resumed from checkpoints
+    # (a Snakemake benchmark file times the last job only)
+    cpu = float(json.loads((scene_dir / "edmd" / "run_summary.json").read_text())["cpu_seconds"])
     return sc, summary, cpu
 
 
