@@ -6,7 +6,7 @@
 # Results in results/fig3/; the figure is results/fig3/md_branches.png (docs/fig3.md).
 preset:
   name: fig3
-  expected_cpu_minutes: 32   # 9 EDMD runs of 190-230 CPU s each, measured; hydro and post-processing ~2 min
+  expected_cpu_minutes: 45   # measured 2026-12-18: 9 EDMD runs of 192-298 CPU s (33 min), the other jobs 12 (docs/fig3.md)
   note: "seed Fig. 3: 9 EDMD scenes at R = 0.5-3 R_c, one geometry"
 results: results/fig3
 grid: null
