@@ -5,9 +5,8 @@ JSON keys are public interface (README.md): ``run --json`` prints the run summar
 per unit length, temperature as MODEL.md defines it, both averaged over the second half of the
 run); ``bench --json`` prints ``collisions_per_second, events_per_second, N, f,
 events_per_collision`` ({pair, wall, cell_crossing, cell_crossing_x, cell_crossing_y, stale,
-all}), ``state`` (what was timed:
-``steady`` by default, or ``lattice``; ``state_time``, ``state_detail``) and
-``frame_velocity``.
+all}), ``state`` (what was timed: ``steady`` by default, or ``lattice``), ``state_time``,
+``state_detail`` and ``frame_velocity``.
 """
 
 from __future__ import annotations
@@ -115,7 +114,7 @@ def register_cli(sub) -> None:
     m.add_argument("--gravity", type=float, default=1.0)
     m.add_argument("--walls", default="rough")
     m.add_argument("--checkpoint-interval", type=float, default=None)
-    m.add_argument("--start", default="random", choices=("random", "hydro"),
+    m.add_argument("--start", default="random",  # checked by load_scene, with the rest
                    help="random, or hydro: the density, velocity and temperature of a hydro "
                    "profile (run --profile), its plug placed as one crystal with rows along x, "
                    "which a plug formed by the flow is not (docs/fig4.md)")

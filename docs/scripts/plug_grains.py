@@ -1,13 +1,14 @@
 """The plug's crystal frame by frame (docs/fig4.md): one crystal of one orientation, or grains.
 
 Per frame, psi_6 of every disk (analysis.order.psi6_local); the crystalline disks are those with
-|psi_6| > 0.7 (a dense liquid has 0.3-0.4, a crystal near 1). Printed: the fraction of
-crystalline disks, their global order |<psi_6>| (1 for one crystal of one orientation, small
-for many grains), the crystal's orientation arg(<psi_6>)/6 in degrees (0: close-packed rows
-along the flow, x), and the spread of that orientation between the 16 columns along x that
-hold crystalline disks (the rms of each column's angle about the mean; grains of other
-orientations raise it). ``--core W``: only the disks with |y| < W (the plug, while it is
-straight; the dense fluid next to it has crystalline patches too).
+|psi_6| > 0.7 (a dense liquid has 0.3-0.4, a crystal near 1). Printed: the fraction of all
+disks that are crystalline (and, with ``--core``, inside it), their global order |<psi_6>|
+(1 for one crystal of one orientation, small for many grains), the crystal's orientation
+arg(<psi_6>)/6 in degrees (0: close-packed rows along the flow, x), and the spread of that
+orientation between the 16 columns along x that hold crystalline disks (the rms of each
+column's angle about the mean; grains of other orientations raise it). ``--core W``: only the
+disks with |y| < W (the plug, while it is straight; the dense fluid next to it has crystalline
+patches too).
 
     .venv/bin/python docs/scripts/plug_grains.py traj.h5 --every 50
     .venv/bin/python docs/scripts/plug_grains.py a.h5 b.h5 --label A --label B --core 10 \
@@ -35,12 +36,13 @@ def grains(pos, L, H, ncol=16, core=None):
     out = {"crystalline": float(c.mean())}
     if not c.any():
         return dict(out, order=0.0, angle=float("nan"), spread=float("nan"))
-    g = psi[c].mean()
+    pc = psi[c]
+    g = pc.mean()
     out["order"] = float(abs(g))
     out["angle"] = float(math.degrees(np.angle(g)) / 6)
     col = np.floor((pos[c, 0] % L) / L * ncol).astype(int)
     # each column's orientation relative to the mean's: the phase of its mean psi_6 over g's
-    rel = [np.angle(psi[c][col == j].mean() / g) / 6 for j in range(ncol) if np.any(col == j)]
+    rel = [np.angle(pc[col == j].mean() / g) / 6 for j in range(ncol) if np.any(col == j)]
     out["spread"] = float(math.degrees(math.sqrt(np.mean(np.square(rel)))))
     return out
 

@@ -38,7 +38,7 @@ def _read(scene_dir: Path):
     return sc, summary, cpu
 
 
-def fig3_row(scene_dir: Path) -> tuple[float, str]:
+def fig3_row(scene_dir: Path) -> tuple[float, str, float]:
     sc, s, cpu = _read(scene_dir)
     c = json.loads((scene_dir / "edmd" / "compare.json").read_text())["comparison"]
     pw, var, R = s["plug_width"], c["variants"], sc["hydro"]["R"]
@@ -47,10 +47,10 @@ def fig3_row(scene_dir: Path) -> tuple[float, str]:
                f"{c['nu_center_md']:.4f} ± {c['nu_center_md_err']:.4f} | "
                f"{c['plug_width_hydro']:.1f} | {var['enskog_no-slip']['plug_width_hydro']:.1f} | "
                f"{var['gzb_kinetic']['plug_width_hydro']:.1f} | {c['u_center_md']:.2f} ± "
-               f"{c['u_center_md_err']:.2f} | {c['u_center_hydro']:.1f} | {cpu:.0f} |")
+               f"{c['u_center_md_err']:.2f} | {c['u_center_hydro']:.1f} | {cpu:.0f} |"), cpu
 
 
-def fig4_row(scene_dir: Path) -> tuple[float, str]:
+def fig4_row(scene_dir: Path) -> tuple[float, str, float]:
     sc, s, cpu = _read(scene_dir)
     run = yaml.safe_load((scene_dir / "edmd" / "scene.yaml").read_text())
     w, pw = s["waves"]["sinuous"], s["plug_width"]
@@ -60,7 +60,7 @@ def fig4_row(scene_dir: Path) -> tuple[float, str]:
     return sc["L_over_H"], (
         f"| {sc['L_over_H']:g} | {sc['N']} | {run['t_end']:g} | {s['x_dependence_chi2']:.2f} | "
         f"{w['power_ratio']:.3g} (k = {w['k']}) | {amp} | {pw['area_fraction']:.1f} ± "
-        f"{pw['area_fraction_err']:.1f} | {speed} | {win[0]:g}-{win[1]:g} | {cpu:.0f} |")
+        f"{pw['area_fraction_err']:.1f} | {speed} | {win[0]:g}-{win[1]:g} | {cpu:.0f} |"), cpu
 
 
 HEADERS = {
@@ -84,10 +84,9 @@ def main():
     rows = sorted(make(d) for d in dirs)
     print("| " + " | ".join(HEADERS[a.preset]) + " |")
     print("|" + "---|" * len(HEADERS[a.preset]))
-    for _, line in rows:
+    for _, line, _ in rows:
         print(line)
-    cpu = sum(_read(d)[2] for d in dirs)
-    print(f"\n{len(rows)} scenes; EDMD {cpu / 60:.1f} CPU minutes")
+    print(f"\n{len(rows)} scenes; EDMD {sum(r[2] for r in rows) / 60:.1f} CPU minutes")
 
 
 if __name__ == "__main__":

@@ -59,13 +59,13 @@ def local_rates(t, a, t0, t1):
     return a[i], (la[i + 1] - la[i - 1]) / (t[i + 1] - t[i - 1])
 
 
-def landau(t, a, t0, t1):
-    """Fit of the local growth rate to s + c a^2 over [t0, t1] (the cubic Landau equation
-    da/dt = s a + c a^3): s, c and their standard errors from the residual scatter (c > 0: the
-    growth speeds up with the amplitude, a subcritical onset; c < 0: it saturates)."""
-    amp, rate = local_rates(t, a, t0, t1)
+def landau(amp, rate):
+    """Fit of the local growth rates (:func:`local_rates`) to s + c a^2 (the cubic Landau
+    equation da/dt = s a + c a^3): s, c and their standard errors from the residual scatter
+    (c > 0: the growth speeds up with the amplitude, a subcritical onset; c < 0: it
+    saturates)."""
     if len(amp) < 4:
-        raise SystemExit(f"fewer than 4 frames in t = {t0}-{t1}")
+        raise SystemExit(f"fewer than 4 frames with a local rate (found {len(amp)})")
     (c, s), cov = np.polyfit(amp ** 2, rate, 1, cov=True)
     return {"s": float(s), "s_err": float(math.sqrt(cov[1, 1])), "c": float(c),
             "c_err": float(math.sqrt(cov[0, 0])), "frames": int(len(amp)),
@@ -120,7 +120,7 @@ def main():
             amp, rate = local_rates(t, a1, *a.landau)
             for x, y in zip(amp, rate, strict=True):
                 print(f"  amplitude {x:6.2f} d  local rate {y:+.4f} per time unit")
-            fit = landau(t, a1, *a.landau)
+            fit = landau(amp, rate)
             out[label]["landau"] = dict(fit, window=a.landau)
             print(f"local rate = s + c a^2 over t = {a.landau[0]:g}-{a.landau[1]:g} "
                   f"({fit['frames']} frames, a = {fit['amplitude'][0]:.2f}-"
