@@ -52,7 +52,8 @@ def cmd_make_scene(args) -> int:
     scene = {"N": args.N, "f": args.f, "L_over_H": args.L_over_H, "r": args.r,
              "gravity": args.gravity, "walls": args.walls, "t_end": args.t_end,
              "sample_interval": args.sample_interval, "seed": args.seed, "tc": args.tc,
-             "checkpoint_interval": args.checkpoint_interval, "start": args.start}
+             "checkpoint_interval": args.checkpoint_interval, "start": args.start,
+             "wave_amplitude": args.wave_amplitude}
     scene = load_scene(scene)  # named errors before anything runs
     with atomic_path(args.out) as tmp:
         tmp.write_text(yaml.safe_dump(scene, sort_keys=True))
@@ -104,7 +105,7 @@ def register_cli(sub) -> None:
     r.add_argument("--json", action="store_true", help="print the summary as JSON")
     r.add_argument("--force", action="store_true", help="overwrite a completed trajectory")
     r.add_argument("--quiet", action="store_true", help="no progress lines")
-    r.add_argument("--profile", help="hydro.h5 to start from (scene key start: hydro)")
+    r.add_argument("--profile", help="hydro.h5 to start from (scene key start: hydro or hydro-wave)")
     r.set_defaults(func=cmd_run)
     m = es.add_parser("make-scene", help="write a scene file (used by the pipeline)")
     for name, typ in (("--r", float), ("--f", float), ("--N", int), ("--t-end", float),
@@ -117,7 +118,11 @@ def register_cli(sub) -> None:
     m.add_argument("--start", default="random",  # checked by load_scene, with the rest
                    help="random, or hydro: the density, velocity and temperature of a hydro "
                    "profile (run --profile), its plug placed as one crystal with rows along x, "
-                   "which a plug formed by the flow is not (docs/fig4.md)")
+                   "which a plug formed by the flow is not (docs/fig4.md); or hydro-wave: "
+                   "that profile displaced across the channel by A sin(2 pi x / L), an "
+                   "S-shaped plug")
+    m.add_argument("--wave-amplitude", dest="wave_amplitude", type=float, default=None,
+                   help="A of --start hydro-wave, in d (default H/10)")
     m.add_argument("--run-settings", dest="run_settings",
                    help="JSON of plugflow settings: its t_end and frame_interval replace "
                         "--t-end and --sample-interval")

@@ -2,8 +2,11 @@
 
 Scene file keys (YAML): ``N``, ``f``, ``L_over_H``, ``r``, ``gravity``, ``walls`` (``rough`` |
 ``bounce-back`` | ``periodic``), ``t_end``, ``sample_interval``, ``seed``, ``tc``; optional
-``checkpoint_interval`` (default t_end/10), ``start`` (``random`` or ``hydro``: then
-``run_scene(..., profile=...)`` gives the initial density, velocity and temperature profiles).
+``checkpoint_interval`` (default t_end/10), ``start`` (``random``, ``hydro`` or
+``hydro-wave``: then ``run_scene(..., profile=...)`` gives the initial density, velocity and
+temperature profiles; ``hydro-wave`` displaces them across the channel by
+``wave_amplitude`` sin(2 pi x / L), an S-shaped plug, key ``wave_amplitude`` in d, default
+H/10, only with that start).
 
 Output ``RUN.h5`` is H5MD 1.1 (MDAnalysis reads it with ``convert_units=False``):
 ``/particles/all/{position,velocity}`` (frames, N, 3) with z = 0, ``box/edges`` = (L, H, 1);
@@ -42,7 +45,9 @@ from .sim import EDMDError, Simulation, kinetic_temperature, load_checkpoint, sa
 
 REQUIRED = ("N", "f", "L_over_H", "r", "gravity", "walls", "t_end", "sample_interval", "seed",
             "tc")
-OPTIONAL = {"checkpoint_interval": None, "start": "random"}
+OPTIONAL = {"checkpoint_interval": None, "start": "random", "wave_amplitude": None}
+#: starts that need a hydro profile (``plugflow edmd run --profile``)
+PROFILE_STARTS = ("hydro", "hydro-wave")
 #: a run whose TC guard made more than this fraction of its pair collisions elastic says so
 #: (JSON "warnings" and stderr). Measured at tc = 1e-4: the default scenes 0.6-1.8 %, the
 #: Fig. 1 channel (N = 6480) 4.5 %, all with profiles within 1 % of tc = 1e-5 where the
@@ -120,12 +125,25 @@ def _checked_scene(scene) -> dict:
     out["checkpoint_interval"] = float(out["checkpoint_interval"])
     if not (out["checkpoint_interval"] > 0 and math.isfinite(out["checkpoint_interval"])):
         raise EDMDError("checkpoint_interval must be positive and finite")
-    if out["start"] not in ("random", "hydro"):
-        raise EDMDError(f"start = {out['start']!r}: choose random or hydro")
+    if out["start"] not in ("random",) + PROFILE_STARTS:
+        raise EDMDError(f"start = {out['start']!r}: choose random, hydro or hydro-wave")
     try:
-        geometry(out)
+        geo = geometry(out)
     except SceneError as exc:
         raise EDMDError(str(exc)) from None
+    amp = out.pop("wave_amplitude")  # a key of hydro-wave scenes only (others stay as they were)
+    if out["start"] == "hydro-wave":
+        try:
+            amp = 0.1 * geo.H if amp is None else float(amp)
+        except (TypeError, ValueError):
+            raise EDMDError(f"wave_amplitude = {amp!r} must be a number") from None
+        if not (math.isfinite(amp) and 0 <= amp < 0.5 * geo.H):
+            raise EDMDError(f"wave_amplitude = {amp} must be >= 0 and below H/2 = "
+                            f"{0.5 * geo.H:.4g}")
+        out["wave_amplitude"] = amp
+    elif amp is not None:
+        raise EDMDError(f"wave_amplitude = {amp!r} is for start: hydro-wave only "
+                        f"(start = {out['start']!r})")
     return out
 
 
@@ -293,7 +311,8 @@ def _resume(out, part, ckpt, key, force, progress):
 def _start(scene, part, L, H, N, profile):
     """A new run: its simulation, and the trajectory file with frame 0 written."""
     sim = Simulation.random(N, L, H, scene["r"], scene["gravity"], scene["walls"],
-                            scene["tc"], seed=scene["seed"], profile=profile)
+                            scene["tc"], seed=scene["seed"], profile=profile,
+                            wave_amplitude=scene.get("wave_amplitude", 0.0))
     _create_h5md(part, scene, L, H, N)
     with h5py.File(part, "a") as h5:
         _write_frame(h5, sim, 0, sim.report_time)
@@ -315,8 +334,9 @@ def _run_scene(scene, out, part, ckpt, progress, resume, force, profile,
                abort_after_checkpoints):
     if out.exists() and not force:
         raise EDMDError(f"{out} exists (a completed run); use --force to overwrite it")
-    if scene["start"] == "hydro" and profile is None:
-        raise EDMDError("start: hydro needs a hydro profile (plugflow edmd run --profile FILE)")
+    if scene["start"] in PROFILE_STARTS and profile is None:
+        raise EDMDError(f"start: {scene['start']} needs a hydro profile (plugflow edmd run "
+                        "--profile FILE)")
     geo = geometry(scene)
     L, H, N = geo.L, geo.H, scene["N"]
     key = json.dumps(scene, sort_keys=True)

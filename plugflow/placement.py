@@ -53,7 +53,7 @@ def _lattice(L, H, walls, a):
 
 
 def random_positions(N, L, H, walls, rng, weight=None, spacing=None):
-    """N non-overlapping disk centres, uniformly random or with density ~ ``weight(y)``.
+    """N non-overlapping disk centres, uniformly random or with density ~ ``weight(x, y)``.
 
     Random sequential addition jams near area fraction 0.55, so the disks are put on random
     sites of a triangular lattice with the largest spacing a >= 1 that has room for N, each
@@ -80,7 +80,7 @@ def random_positions(N, L, H, walls, rng, weight=None, spacing=None):
                         f"({walls} walls): at most {len(sites)} at spacing {a:.3f}")
     p = None
     if weight is not None:
-        p = np.maximum(np.asarray(weight(sites[:, 1]), dtype=float), 0.0)
+        p = np.maximum(np.asarray(weight(sites[:, 0], sites[:, 1]), dtype=float), 0.0)
         if not np.any(p > 0):
             raise PlacementError("the density profile is zero everywhere")
         p = p / p.sum()
@@ -101,21 +101,32 @@ def random_positions(N, L, H, walls, rng, weight=None, spacing=None):
     return pos
 
 
-def initial_state(N, L, H, walls, rng, temperature=1.0, profile=None):
+def initial_state(N, L, H, walls, rng, temperature=1.0, profile=None, wave_amplitude=0.0):
     """Positions and velocities for a new run (shared by the EDMD and the LAMMPS inputs).
 
     Without ``profile``: uniform random placement (:func:`random_positions`) and Maxwell
     velocities at ``temperature`` with zero total momentum. With ``profile`` = (y, n, u, T) in
     MD units: density ~ n(y) (as far as free lattice sites allow), velocities u(y) plus
-    sqrt(T(y)) times normal noise.
+    sqrt(T(y)) times normal noise. ``wave_amplitude`` A (with a profile): the profile displaced
+    across the channel by A sin(2 pi x / L), i.e. n(y - A sin(2 pi x / L)) and so on, an
+    S-shaped plug of one wavelength per channel length (the sinuous wave of the seed's Fig. 4);
+    beyond the profile's ends its end values hold.
     """
     if profile is None:
         pos = random_positions(N, L, H, walls, rng)
         vel = rng.standard_normal((N, 2)) * math.sqrt(temperature)
         return pos, vel - vel.mean(axis=0)
     py, pn, pu, pT = (np.asarray(a, dtype=float) for a in profile)
-    pos = random_positions(N, L, H, walls, rng, weight=lambda y: np.interp(y, py, pn))
-    T = np.maximum(np.interp(pos[:, 1], py, pT), 1e-12)
+    if not (math.isfinite(wave_amplitude) and wave_amplitude >= 0):
+        raise PlacementError(f"wave amplitude {wave_amplitude} must be finite and >= 0")
+
+    def rel(x, y):  # y relative to the (displaced) profile
+        return y - wave_amplitude * np.sin(2 * np.pi * x / L) if wave_amplitude else y
+
+    pos = random_positions(N, L, H, walls, rng,
+                           weight=lambda x, y: np.interp(rel(x, y), py, pn))
+    yr = rel(pos[:, 0], pos[:, 1])
+    T = np.maximum(np.interp(yr, py, pT), 1e-12)
     vel = rng.standard_normal((N, 2)) * np.sqrt(T)[:, None]
-    vel[:, 0] += np.interp(pos[:, 1], py, pu)
+    vel[:, 0] += np.interp(yr, py, pu)
     return pos, vel

@@ -279,3 +279,54 @@ def test_inelastic_collapse_and_the_tc_guard_are_named(tmp_path, cli):
     d = json.loads(q.stdout)
     assert d["tc_elastic_fraction"] > 0.10 and len(d["warnings"]) == 1
     assert "TC guard" in q.stderr
+
+
+def _sinuous_mode(pos, L, H):
+    """Complex amplitude of the longest wave of the columns' mean y (analysis/waves.py):
+    for y_c(x) = a sin(2 pi x / L) it is -i a / 2."""
+    from analysis.waves import column_series
+
+    _, yc, _ = column_series([(0.0, pos)], L, H, ncol=32)
+    return np.fft.rfft(yc[0])[1] / 32
+
+
+def test_a_wave_start_places_an_s_shaped_plug():
+    from plugflow.placement import initial_state
+
+    L, H, N, A = 120.0, 60.0, 4000, 8.0
+    y = np.linspace(-H / 2, H / 2, 121)
+    profile = (y, np.where(np.abs(y) < H / 6, 0.85, 0.35), 1 + 0 * y, 1 + 0 * y)
+    straight, _ = initial_state(N, L, H, "rough", np.random.default_rng(3), profile=profile)
+    wavy, _ = initial_state(N, L, H, "rough", np.random.default_rng(3), profile=profile,
+                            wave_amplitude=A)
+    m0, m1 = _sinuous_mode(straight, L, H), _sinuous_mode(wavy, L, H)
+    # The columns' mean y moves with the band by A times the band's excess share of the disks
+    # (its share of them, 0.85/3 / (0.85/3 + 0.35 * 2/3) = 0.55, less its share of the area,
+    # 1/3): 0.21 A. The lattice placement follows n only as far as free sites allow (the band
+    # nearly fills its sites), so half to 1.5 times that is asked (measured: 0.75 times), with
+    # the phase of a sine (y_c = a sin: amplitude -i a / 2, a > 0)
+    share = 0.85 / 3 / (0.85 / 3 + 0.35 * 2 / 3) - 1 / 3
+    assert 0.5 * share * A < -2 * m1.imag < 1.5 * share * A
+    assert abs(m1.real) < 0.2 * abs(m1.imag)
+    # the straight start's meander is the placement's noise: 125 disks per column spread over
+    # ~H/sqrt(12) = 17 make each column's mean y uncertain by 1.5, the mode (a mean over 32
+    # columns) by 1.5 / sqrt(2 * 32) = 0.19; the S's 0.2 * 8 / 2 = 0.8 is 4 of those
+    assert abs(m0) < 0.4 and abs(m1) > 3 * 0.19
+
+
+def test_wave_amplitude_is_checked_and_belongs_to_the_wave_start():
+    from plugflow.scene import Scene
+
+    H = Scene(r=0.9, f=0.5, N=300, L_over_H=1.25).H
+    sc = load_scene(dict(SCENE, start="hydro-wave"))
+    assert sc["wave_amplitude"] == pytest.approx(0.1 * H)  # the default, H/10
+    assert "wave_amplitude" not in load_scene(SCENE)  # other scenes as they were
+    assert load_scene(dict(SCENE, start="hydro-wave", wave_amplitude=2))["wave_amplitude"] == 2.0
+    for bad, message in ((0.5 * H, "below H/2"), (-1.0, "below H/2"), (float("nan"), "below"),
+                         ("big", "must be a number")):
+        with pytest.raises(EDMDError, match=message):
+            load_scene(dict(SCENE, start="hydro-wave", wave_amplitude=bad))
+    with pytest.raises(EDMDError, match="for start: hydro-wave only"):
+        load_scene(dict(SCENE, wave_amplitude=2.0))
+    with pytest.raises(EDMDError, match="needs a hydro profile"):
+        run_scene(dict(SCENE, start="hydro-wave"), "/nonexistent/run.h5", progress=False)
