@@ -105,7 +105,8 @@ def register_cli(sub) -> None:
     r.add_argument("--json", action="store_true", help="print the summary as JSON")
     r.add_argument("--force", action="store_true", help="overwrite a completed trajectory")
     r.add_argument("--quiet", action="store_true", help="no progress lines")
-    r.add_argument("--profile", help="hydro.h5 to start from (scene key start: hydro or hydro-wave)")
+    r.add_argument("--profile",
+                   help="hydro.h5 to start from (scene key start: hydro or hydro-wave)")
     r.set_defaults(func=cmd_run)
     m = es.add_parser("make-scene", help="write a scene file (used by the pipeline)")
     for name, typ in (("--r", float), ("--f", float), ("--N", int), ("--t-end", float),
