@@ -139,6 +139,9 @@ static int reframe(edmd_t *s, double t);
 
 int edmd_run(edmd_t *s, double t_stop, int64_t max_events) {
     int64_t done = 0;
+#ifdef EDMD_TIMERS
+    double t0 = EDMD_STAMP();
+#endif
     while (max_events <= 0 || done < max_events) {
         int i = q_top(s);
         if (s->qerr) return s->qerr;
@@ -151,6 +154,7 @@ int edmd_run(edmd_t *s, double t_stop, int64_t max_events) {
         if (t > s->frame_next) { /* (every event up to frame_next is done) */
             int rc = reframe(s, s->frame_next);
             if (rc != EDMD_OK) return rc;
+            EDMD_TIME(s, TIM_REFRAME, t0);
             continue;
         }
         if (t > s->t)
@@ -158,6 +162,7 @@ int edmd_run(edmd_t *s, double t_stop, int64_t max_events) {
         else if (++s->same_t > 100 * (int64_t)s->n + 1000)
             return EDMD_ERR_STUCK; /* (before the event is taken: the state stays consistent) */
         q_consume(s);
+        EDMD_TIME(s, TIM_POP, t0);
         if (t > s->t) s->t = t; /* never go back in time (round-off) */
         done++;
         s->st.events += 1.0;
@@ -166,6 +171,7 @@ int edmd_run(edmd_t *s, double t_stop, int64_t max_events) {
             int rc = cross_cell(s, i, dir);
             if (rc != EDMD_OK) return rc;
             predict_after_crossing(s, i, dir);
+            EDMD_TIME(s, TIM_CROSS, t0);
             continue;
         }
         event_t e = s->q[i].ev;
@@ -174,23 +180,28 @@ int edmd_run(edmd_t *s, double t_stop, int64_t max_events) {
             if (s->d[e.partner].count != e.pcount) {
                 s->st.stale += 1.0;
                 predict(s, i);
+                EDMD_TIME(s, TIM_STALE, t0);
                 break;
             }
             if (s->qdeep) q_prefetch_around(s, s->d[e.partner].cell); /* for its prediction */
             collide_pair(s, i, e.partner);
             predict(s, i);
             predict(s, e.partner);
+            EDMD_TIME(s, TIM_PAIR, t0);
             break;
         case EV_WALLDISK:
             collide_walldisk(s, i, e.partner);
             predict(s, i);
+            EDMD_TIME(s, TIM_WALL, t0);
             break;
         case EV_BOUNCE:
             bounce(s, i);
             predict(s, i);
+            EDMD_TIME(s, TIM_WALL, t0);
             break;
         default:
             predict(s, i);
+            EDMD_TIME(s, TIM_OTHER, t0);
             break;
         }
         if (!isfinite(s->d[i].vx) || !isfinite(s->d[i].vy)) return EDMD_ERR_NAN;
@@ -199,3 +210,13 @@ int edmd_run(edmd_t *s, double t_stop, int64_t max_events) {
     return (max_events > 0 && done >= max_events) ? EDMD_MAX_EVENTS : EDMD_OK;
 }
 
+#ifdef EDMD_TIMERS
+/* timer build only: ticks (rdtsc, or ns elsewhere) and counts per kind, TIM_* order */
+int edmd_timers(const edmd_t *s, double *ticks, double *counts) {
+    for (int k = 0; k < EDMD_NTIMERS; k++) {
+        ticks[k] = s->tim[k];
+        counts[k] = s->ntim[k];
+    }
+    return EDMD_NTIMERS;
+}
+#endif

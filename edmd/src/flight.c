@@ -104,26 +104,6 @@ static inline kin_t kin_now(const edmd_t *s, int i) {
                    s->d[i].vx + s->g * dt, s->d[i].vy};
 }
 
-/* contact time from time s->t of a disk in state a (at s->t) with disk j (advanced lazily);
- * INFINITY if none, or if it cannot come before s->t + R: the root c / (-b + sqrt(disc)) is at
- * least c / (-2 b), so when c (1 - 1e-9) >= -2 b R the root, as computed in floating point
- * (within a few ulp), is >= R and the caller's test s->t + dt < s->t + R would fail anyway;
- * skipping the square root then changes no result, bit for bit. */
-static inline double pair_time(const edmd_t *s, kin_t a, int j, double R) {
-    kin_t b_ = kin_now(s, j);
-    double dx = wrap_dx(s, a.x - b_.x), dy = wrap_dy(s, a.y - b_.y);
-    double dvx = a.vx - b_.vx, dvy = a.vy - b_.vy;
-    double b = dx * dvx + dy * dvy;
-    if (b >= 0.0) return INFINITY; /* separating */
-    double v2 = dvx * dvx + dvy * dvy;
-    double c = dx * dx + dy * dy - 1.0;
-    if (c <= 0.0) return 0.0; /* round-off overlap while approaching: collide now */
-    if (c * (1.0 - 1e-9) >= -2.0 * b * R) return INFINITY;
-    double disc = b * b - v2 * c;
-    if (disc <= 0.0) return INFINITY;
-    return c / (-b + sqrt(disc)); /* smaller root, stable form */
-}
-
 /* real roots of t^3 + a t^2 + b t + c; returns how many, sorted */
 static int cubic_roots(double a, double b, double c, double *r) {
     double Q = (a * a - 3.0 * b) / 9.0, R = (2.0 * a * a * a - 9.0 * a * b + 27.0 * c) / 54.0;
@@ -246,13 +226,64 @@ static double cell_time(const edmd_t *s, int i, int *dir) {
     return best;
 }
 
-/* pair events of disk i with the disks of one cell */
-static inline void scan_cell(const edmd_t *s, int i, kin_t a, int cell, event_t *e) {
-    for (int j = s->head[cell]; j >= 0; j = s->d[j].next) {
+/* the earliest pair event found so far: absolute time and partner (-1: none) */
+typedef struct {
+    double t;
+    int j;
+} near_t;
+
+/* Pair events of disk i (state a at s->t) with the disks of one cell (each advanced lazily):
+ * the earliest contact before e.t, if any. sx: what minimum imaging adds to x_i - x_j for
+ * every disk of that cell (0 or -+L: the cell's column wrapped round the box), or NAN to
+ * image each pair by itself (boxes too narrow for a column to tell, see column_shift).
+ * A pair whose contact cannot come before e.t is skipped before the square root: the root
+ * c / (-b + sqrt(disc)) is at least c / (-2 b), so when c (1 - 1e-9) >= -2 b R (R = e.t - t)
+ * the root, as computed in floating point (within a few ulp), is >= R and the test
+ * t + dt < e.t would fail anyway; skipping it changes no result, bit for bit. */
+static inline near_t scan_cell(const edmd_t *s, int i, kin_t a, double sx, int cell, near_t e) {
+    const double t = s->t, U = s->U, hg = 0.5 * s->g, g = s->g;
+    const disk_t *d = s->d;
+    for (int j = s->head[cell]; j >= 0; j = d[j].next) {
         if (j == i) continue;
-        double dt = pair_time(s, a, j, e->t - s->t);
-        if (s->t + dt < e->t) *e = (event_t){s->t + dt, EV_PAIR, j, s->d[j].count};
+        double dtj = t - d[j].tl;
+        double bx = d[j].x + (d[j].vx - U + hg * dtj) * dtj, by = d[j].y + d[j].vy * dtj;
+        double dx = a.x - bx;
+        dx = (sx == sx) ? dx + sx : wrap_dx(s, dx);
+        double dy = wrap_dy(s, a.y - by);
+        double dvx = a.vx - (d[j].vx + g * dtj), dvy = a.vy - d[j].vy;
+        double b = dx * dvx + dy * dvy;
+        double c = dx * dx + dy * dy - 1.0, dt;
+        /* one branch for the two tests (approaching; cannot be later than the best so far),
+         * evaluated without short-circuit: each alone is a coin toss to the predictor */
+        if (!((b < 0.0) & (c * (1.0 - 1e-9) < -2.0 * b * (e.t - t)))) continue;
+        if (c <= 0.0) {
+            dt = 0.0; /* round-off overlap while approaching: collide now */
+        } else {
+            double v2 = dvx * dvx + dvy * dvy, disc = b * b - v2 * c;
+            if (disc <= 0.0) continue;
+            dt = c / (-b + sqrt(disc)); /* smaller root, stable form */
+        }
+        if (t + dt < e.t) e = (near_t){t + dt, j};
     }
+    return e;
+}
+
+/* What minimum imaging adds to x_i - x_j for a disk j in column col, i in column cx: -L if col
+ * is cx + 1 wrapped round the right edge, +L if cx - 1 round the left, else 0. Exact only when
+ * the box is at least 5 columns wide (then every pair of adjacent columns is less than L / 2
+ * apart unwrapped, more than L / 2 wrapped); NAN otherwise (scan_cell images each pair). */
+static inline double column_shift(const edmd_t *s, int cx, int col) {
+    if (s->nx < 5) return NAN;
+    if (col == cx) return 0.0;
+    if (cx == s->nx - 1 && col == 0) return -s->L;
+    if (cx == 0 && col == s->nx - 1) return s->L;
+    return 0.0;
+}
+
+/* the pair event found, as an event (EV_NONE if none) */
+static inline event_t pair_event(const edmd_t *s, near_t e) {
+    if (e.j < 0) return (event_t){e.t, EV_NONE, -1, 0};
+    return (event_t){e.t, EV_PAIR, e.j, s->d[e.j].count};
 }
 
 /* how far the lab frame is ahead of the moving frame at time t (not wrapped) */
@@ -327,9 +358,8 @@ static double next_crossing(edmd_t *s, int i) {
 /* full prediction: the earliest collision with every neighbour, and the next crossing */
 static void predict(edmd_t *s, int i) {
     advance(s, i, s->t);
-    event_t e = {INFINITY, EV_NONE, -1, 0};
     double tcell = next_crossing(s, i);
-    int cells[9], nc = neighbour_cells(s, s->d[i].cell, cells);
+    int cells[9], nc = neighbour_cells(s, s->d[i].cell, cells), cx = s->d[i].cell % s->nx;
     /* start every neighbour cell's first load at once: at large N each is a cache miss, and
      * walking the lists one after the other would wait for them in series */
     for (int k = 0; k < nc; k++) {
@@ -337,37 +367,47 @@ static void predict(edmd_t *s, int i) {
         if (j >= 0) PREFETCH(&s->d[j]);
     }
     kin_t a = kin_now(s, i);
-    for (int k = 0; k < nc; k++) scan_cell(s, i, a, cells[k], &e);
-    scan_walls(s, i, tcell, &e);
-    s->q[i].ev = e;
+    near_t e = {INFINITY, -1};
+    for (int k = 0; k < nc; k++)
+        e = scan_cell(s, i, a, column_shift(s, cx, cells[k] % s->nx), cells[k], e);
+    event_t ev = pair_event(s, e);
+    scan_walls(s, i, tcell, &ev);
+    s->q[i].ev = ev;
     set_key(s, i);
 }
 
 /* after a cell crossing: keep the collision already predicted (still exact unless its partner
  * collided since), add the cells that just came into the 3x3 neighbourhood, and the walls */
 static void predict_after_crossing(edmd_t *s, int i, int dir) {
-    event_t e = s->q[i].ev;
-    if (s->nx < 3 || s->ny < 3 || e.type == EV_WALLDISK ||
-        (e.type == EV_PAIR && s->d[e.partner].count != e.pcount)) {
+    event_t ev = s->q[i].ev;
+    if (s->nx < 3 || s->ny < 3 || ev.type == EV_WALLDISK ||
+        (ev.type == EV_PAIR && s->d[ev.partner].count != ev.pcount)) {
         predict(s, i);
         return;
     }
     double tcell = next_crossing(s, i);
     int c = s->d[i].cell, cx = c % s->nx, cy = c / s->nx;
     kin_t a = kin_now(s, i);
+    /* the pair event kept, if it is one (a kept flat-wall bounce stays unless a pair comes
+     * before it; rough-wall disks are scanned afresh below) */
+    near_t e = {ev.t, ev.type == EV_PAIR ? ev.partner : -1};
     if (dir == DIR_XP || dir == DIR_XM) {
         int col = (cx + (dir == DIR_XP ? 1 : -1) + s->nx) % s->nx;
+        double sx = column_shift(s, cx, col);
         for (int oy = -1; oy <= 1; oy++) {
             int ry = row_index(s, cy + oy);
-            if (ry >= 0) scan_cell(s, i, a, ry * s->nx + col, &e);
+            if (ry >= 0) e = scan_cell(s, i, a, sx, ry * s->nx + col, e);
         }
     } else {
         int ry = row_index(s, cy + (dir == DIR_YP ? 1 : -1));
         if (ry >= 0)
-            for (int ox = -1; ox <= 1; ox++) scan_cell(s, i, a, ry * s->nx + (cx + ox + s->nx) % s->nx, &e);
+            for (int ox = -1; ox <= 1; ox++) {
+                int col = (cx + ox + s->nx) % s->nx;
+                e = scan_cell(s, i, a, column_shift(s, cx, col), ry * s->nx + col, e);
+            }
     }
-    if (s->walls == EDMD_WALL_ROUGH) scan_walls(s, i, tcell, &e);
-    s->q[i].ev = e;
+    if (e.j != (ev.type == EV_PAIR ? ev.partner : -1) || e.t != ev.t) ev = pair_event(s, e);
+    if (s->walls == EDMD_WALL_ROUGH) scan_walls(s, i, tcell, &ev);
+    s->q[i].ev = ev;
     set_key(s, i);
 }
-

@@ -16,6 +16,36 @@
 #define EDMD_PI 3.14159265358979323846
 
 enum { EV_NONE = 0, EV_PAIR, EV_WALLDISK, EV_BOUNCE };
+
+/* Timer build only (-DEDMD_TIMERS; benchmarks/edmd_event_times.py compiles it, the package
+ * never does): time stamps around each event, summed per kind of work. The pop is the queue's
+ * (q_top, with its refills); each kind of event includes its predictions and their entry into
+ * the queue. */
+#ifdef EDMD_TIMERS
+enum { TIM_POP = 0, TIM_PAIR, TIM_STALE, TIM_CROSS, TIM_WALL, TIM_OTHER, TIM_REFRAME,
+       EDMD_NTIMERS };
+#if defined(__x86_64__) || defined(__i386__)
+#include <x86intrin.h>
+#define EDMD_STAMP() ((double)__rdtsc())
+#else
+#include <time.h>
+static inline double edmd_stamp_ns(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return 1e9 * (double)ts.tv_sec + (double)ts.tv_nsec;
+}
+#define EDMD_STAMP() edmd_stamp_ns()
+#endif
+#define EDMD_TIME(s, k, t0)                                                                       \
+    do {                                                                                          \
+        double now_ = EDMD_STAMP();                                                               \
+        (s)->tim[k] += now_ - (t0);                                                               \
+        (s)->ntim[k] += 1.0;                                                                      \
+        (t0) = now_;                                                                              \
+    } while (0)
+#else
+#define EDMD_TIME(s, k, t0) ((void)0)
+#endif
 /* cell-crossing directions */
 enum { DIR_XM = 0, DIR_XP, DIR_YM, DIR_YP };
 
@@ -111,6 +141,10 @@ struct edmd {
     int nw;
     double sw;
     edmd_stats_t st;
+#ifdef EDMD_TIMERS
+    double tim[EDMD_NTIMERS];  /* ticks spent per kind of work (benchmarks/edmd_event_times.py) */
+    double ntim[EDMD_NTIMERS]; /* how many of each */
+#endif
     /* per-bin accumulators across y (nbin = 0: off); see edmd_set_bins */
     int nbin;
     double *acc; /* nbin x EDMD_ACC_FIELDS */
