@@ -347,12 +347,16 @@ def cmd_plan(args) -> int:
     """Predicted CPU time and memory of a sweep, before any job runs (analysis/plan.py)."""
     from plugflow.config import REPO, load
 
-    from .plan import plan, plan_line
+    from .plan import calibrate, plan, plan_line
 
     base = None
     if Path(args.config).resolve() != (REPO / "config.yaml").resolve():
         base = REPO / "config.yaml"  # as Snakemake lays a --configfile over it
-    data = plan(load(args.config, base=base), cores=args.cores)
+    config = load(args.config, base=base)  # (a bad config fails before the timing runs)
+    cal = calibrate() if args.calibrate else None
+    data = plan(config, cores=args.cores, edmd_speed=cal["edmd_speed"] if cal else 1.0)
+    if cal:
+        data["calibration"] = cal
     if args.json:
         print_json(data)
     else:
@@ -367,6 +371,11 @@ def cmd_plan(args) -> int:
             print(f"r = {sc['r']:g}, f = {sc['f']:g}, N = {sc['N']}, L/H = {sc['L_over_H']:g}, "
                   f"{sc['walls']} walls: "
                   + "; ".join(parts))
+        if cal:
+            print(f"EDMD calibrated on this machine: {cal['edmd_rate_now'] / 1e6:.3g} M "
+                  f"collisions per CPU second, {cal['edmd_speed']:.3g} times the cost "
+                  "model's (analysis/plan.py); LAMMPS and the other jobs at their measured "
+                  "costs")
         print(f"total: {plan_line(data)}")
     if args.max_cpu_hours is not None and data["total_cpu_hours"] > args.max_cpu_hours:
         print(f"plugflow plan: the sweep needs about {data['total_cpu_hours']:.3g} CPU hours, "
@@ -683,6 +692,9 @@ def register_cli(sub) -> None:
     pl.add_argument("--cores", type=int, default=2, help="cores for the wall-time estimate")
     pl.add_argument("--max-cpu-hours", dest="max_cpu_hours", type=float,
                     help="refuse (exit 2) a sweep predicted to need more")
+    pl.add_argument("--calibrate", action="store_true",
+                    help="time the EDMD on this machine first (3 short runs, ~5 s) and scale "
+                         "its predictions by the speed found (JSON key calibration)")
     pl.add_argument("--json", action="store_true")
     pl.set_defaults(func=cmd_plan)
 

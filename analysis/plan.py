@@ -43,6 +43,14 @@ from plugflow.walls import WALLS
 #: EDMD pair collisions per CPU second against N (log-linear between the points)
 EDMD_RATE = ((1_000, 1.23e6), (6_480, 1.24e6), (30_000, 0.81e6), (100_000, 0.81e6),
              (300_000, 0.72e6), (1_000_000, 0.65e6))
+#: ``plugflow plan --calibrate``: the engine's rate on a short run made on the spot
+#: (:func:`edmd.bench.bench` at N = 1620, lattice start, 10^6 collisions after t = 2, 0.7 CPU s)
+#: over its production rate on the steady Fig. 1 channel, the two measured in alternation on
+#: 2026-12-19 (5 rounds: 0.88-0.97, median 0.907). The short run's rate now over this ratio is
+#: today's production rate; over EDMD_RATE at N = 6480, the speed the EDMD's predictions are
+#: divided by (the machine's speed of the day and the engine's since the rates were measured).
+EDMD_CALIBRATION_RATIO = 0.907
+EDMD_CALIBRATION_RUN = {"N": 1620, "state": "lattice", "collisions": 1_000_000}
 #: EDMD CPU seconds per trajectory frame (the observables, the HDF5 write: default plug scene,
 #: N = 1155, t = 200, frames every 2 against every 10, two A/B pairs on 2026-12-17: 0.023 and
 #: 0.036 s; taken as a cost per frame, since at N = 12960 a disk-proportional cost would
@@ -195,9 +203,32 @@ def run_settings(config: dict, scene, engine: str, state=None) -> dict:
     return out
 
 
-def plan(config: dict, cores: int = 2) -> dict:
+def calibrate(rounds: int = 3) -> dict:
+    """The EDMD's speed on this machine now, relative to :data:`EDMD_RATE`: the median of
+    ``rounds`` short runs (:data:`EDMD_CALIBRATION_RUN`, about 1 CPU s each) over
+    :data:`EDMD_CALIBRATION_RATIO` times the table's rate at N = 6480. Keys ``edmd_speed``,
+    ``edmd_rate_now`` (production collisions per CPU second), ``runs``, ``cpu_seconds``."""
+    import statistics
+
+    from edmd.bench import bench
+
+    rates, cpu = [], 0.0
+    for _ in range(rounds):
+        r = bench(**EDMD_CALIBRATION_RUN, progress=False)
+        rates.append(r["collisions_per_second"])
+        cpu += r["cpu_seconds"]
+    now = statistics.median(rates) / EDMD_CALIBRATION_RATIO
+    return {"edmd_speed": now / edmd_rate(6480), "edmd_rate_now": now, "runs": rates,
+            "cpu_seconds": cpu}
+
+
+def plan(config: dict, cores: int = 2, edmd_speed: float = 1.0) -> dict:
     """Per scene and engine: predicted CPU seconds, peak memory and relative errors
-    (analysis/errors.py); totals (the keys of ``plugflow plan --json``)."""
+    (analysis/errors.py); totals (the keys of ``plugflow plan --json``). ``edmd_speed``: the
+    engine's speed relative to :data:`EDMD_RATE` (:func:`calibrate`), dividing the EDMD runs'
+    predicted CPU time (not their fixed start-up second, nor the frames)."""
+    if not (edmd_speed > 0 and math.isfinite(edmd_speed)):
+        raise ValueError(f"edmd_speed = {edmd_speed} must be positive and finite")
     from lammps_inputs.generate import LammpsSettings, derived, wall_disks
     from plugflow.config import lammps_runs, scenes
 
@@ -217,7 +248,7 @@ def plan(config: dict, cores: int = 2) -> dict:
             else:
                 coll = collision_rate(st, sc.L) * rs["t_end"]
                 frames = rs["t_end"] / rs["frame_interval"]
-                row["edmd"] = {"cpu_seconds": coll / edmd_rate(sc.N) + 1.0
+                row["edmd"] = {"cpu_seconds": coll / (edmd_rate(sc.N) * edmd_speed) + 1.0
                                + EDMD_FRAME_SECONDS * frames,
                                "collisions": coll,
                                "memory_mb": EDMD_MEMORY[0] + EDMD_MEMORY[1] * sc.N / 1e6}
@@ -263,7 +294,8 @@ def plan(config: dict, cores: int = 2) -> dict:
     # wall time on the given cores: the jobs are independent; the longest bounds it below
     wall = max(total / max(cores, 1), max(jobs) if jobs else 0.0)
     return {"scenes": rows, "sweep_jobs": {"cpu_seconds": sweep},
-            "total_cpu_hours": total / 3600.0, "wall_hours": wall / 3600.0, "cores": cores}
+            "total_cpu_hours": total / 3600.0, "wall_hours": wall / 3600.0, "cores": cores,
+            "edmd_speed": edmd_speed}
 
 
 def _other_jobs(config: dict, scene, state, row: dict) -> float:

@@ -86,3 +86,35 @@ def test_plan_counts_the_plug_starts(tmp_path):
     extra = sum(b["edmd_plug"]["cpu_seconds"] for b in two["scenes"]) / 3600
     assert two["total_cpu_hours"] > one["total_cpu_hours"] + extra - 1e-12
     assert json.loads(json.dumps(two))["scenes"][0]["edmd_plug"]  # --json prints it
+
+
+@pytest.mark.slow
+def test_calibration_divides_the_edmd_runs_by_the_speed_found(cli):
+    from conftest import REPO
+
+    from analysis.plan import EDMD_FRAME_SECONDS, calibrate, plan
+    from plugflow.config import load
+
+    config = load(REPO / "config.yaml")
+    one, two = plan(config), plan(config, edmd_speed=2.0)
+    for a, b in zip(one["scenes"], two["scenes"], strict=True):
+        frames = a["edmd"]["settings"]["t_end"] / a["edmd"]["settings"]["frame_interval"]
+        fixed = 1.0 + EDMD_FRAME_SECONDS * frames  # start-up and frames: not the engine's rate
+        assert b["edmd"]["cpu_seconds"] - fixed == pytest.approx(
+            (a["edmd"]["cpu_seconds"] - fixed) / 2, rel=1e-12)
+        for eng in ("lammps", "other"):  # not calibrated
+            if eng in a:
+                assert b[eng]["cpu_seconds"] == a[eng]["cpu_seconds"]
+    with pytest.raises(ValueError, match="positive and finite"):
+        plan(config, edmd_speed=float("nan"))
+    # the speed found is this machine's now: the short runs' median over the ratio and the
+    # table; any machine that runs the engine at all gives a positive, finite speed, and one
+    # within a factor 20 of the table's (the table is this machine's over 12-13 ... 12-19,
+    # whose days differed by 4 times)
+    cal = calibrate(rounds=1)
+    assert 0.05 < cal["edmd_speed"] < 20 and len(cal["runs"]) == 1
+    p = cli("plan", REPO / "config.yaml", "--json", "--calibrate")
+    assert p.returncode == 0, p.stderr
+    d = json.loads(p.stdout)
+    assert set(d["calibration"]) == {"edmd_speed", "edmd_rate_now", "runs", "cpu_seconds"}
+    assert d["edmd_speed"] == d["calibration"]["edmd_speed"]
