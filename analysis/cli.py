@@ -114,7 +114,7 @@ def cmd_profiles(args) -> int:
     ny = max(2, int(round(traj.H / 4)))
     dens, ux, chi2 = density_map(traj, nx, ny, p.t_window[0])
     # travelling waves average out of the maps: the frame-by-frame test (analysis/waves.py)
-    from .waves import kymograph, wave_test
+    from .waves import kymograph, record_series, series_test, wave_test
 
     first = int((traj.times < p.t_window[0] - 1e-9).sum())
     frames, u_max = [], 0.0
@@ -123,16 +123,28 @@ def cmd_profiles(args) -> int:
         central = np.abs(pos[:, 1]) < traj.H / 8
         if central.any():  # the centre line's speed bounds what the flow carries
             u_max = max(u_max, abs(float(vel[central, 0].mean())))
-    waves = wave_test(frames, traj.L, traj.H, max_speed=u_max)
+    # the run's column record between frames where it has one (it resolves a carried
+    # wave's speed, which frames 10 time units apart alias), else the frames themselves
+    record = traj.column_record(p.t_window[0])
+    if record is not None:
+        record = tuple(a[record[0] <= p.t_window[1] + 1e-9] for a in record)
+    if record is not None and len(record[0]) > 2:
+        waves = series_test(record_series(record, 32), traj.L, max_speed=u_max)
+        fine = record_series(record, 64)
+    else:
+        waves = wave_test(frames, traj.L, traj.H, max_speed=u_max)
+        fine = None
     p, info = _profile_info(args, p, filled_width(traj.H, traj.walls), traj.frame_interval,
                             traj.engine, chi2, t0, grid.label,
                             waves={k: {x: waves[k][x] for x in ("k", "wavelength",
                                                                 "power_ratio", "detected",
                                                                 "speed", "speed_resolved",
                                                                 "amplitude")}
-                                   for k in ("sinuous", "varicose")})
+                                   for k in ("sinuous", "varicose")}
+                            | {"source": "column record" if fine else "frames",
+                               "interval": waves["interval"]})
     if args.kymograph:
-        kymograph(frames, traj.L, traj.H, args.kymograph,
+        kymograph(frames, traj.L, traj.H, args.kymograph, series=fine,
                   title=f"{traj.engine}: centre line and central density along x "
                         f"(sinuous mode k = {waves['sinuous']['k']}: "
                         f"{waves['sinuous']['power_ratio']:.1f} x noise)")

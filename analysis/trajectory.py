@@ -106,6 +106,34 @@ class Trajectory:
     def in_memory(self) -> bool:
         return self._memory is not None
 
+    def column_record(self, t_min: float = -np.inf):
+        """The run's column sums between frames from ``t_min`` on (plugflow.columns; the
+        EDMD records them every ``column_interval``): (times, count, ysum, central), each
+        array frames x columns, or None where the file has none (LAMMPS, other writers, an
+        EDMD run begun before the record existed) or its record does not reach back to
+        ``t_min`` (a run resumed across that change)."""
+        if self.engine != "edmd":
+            return None
+        try:
+            with h5py.File(self.path, "r") as h5:
+                obs = h5.get("observables")
+                if obs is None or "columns_count" not in obs:
+                    return None
+                t = obs["columns_count/time"][()]
+                keep = t >= t_min - 1e-9
+                if not keep.any() or t[keep][0] > max(t_min, 0.0) + float(
+                        obs.attrs.get("column_interval", np.inf)) + 1e-9:
+                    return None
+                sums = [obs[f"columns_{k}/value"][()][keep] for k in
+                        ("count", "ysum", "central")]
+        except (OSError, KeyError) as exc:
+            raise TrajectoryError(f"{self.path}: its column record is unreadable ({exc})"
+                                  ) from None
+        if any(len(s) != int(keep.sum()) for s in sums):
+            raise TrajectoryError(f"{self.path}: its column record is damaged (series of "
+                                  "different lengths)")
+        return (t[keep],) + tuple(sums)
+
     def __len__(self):
         return len(self.times)
 

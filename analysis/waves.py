@@ -27,6 +27,12 @@ carried by the flow between sparse frames aliases; only when the interval [-U, U
 than L / (k dt) does one speed in it fit the steps (without U a carried wave can be reported
 at an alias: the Fig. 4 channels with frames 10 time units apart, docs/fig4.md).
 
+The series comes from the frames (:func:`wave_test`, any trajectory) or, better, from the
+column sums an EDMD run records between its frames, every 0.25 time units by default
+(:func:`record_series`, :func:`series_test`; ``plugflow profiles`` uses that record where the
+file has one): a wave carried at 89-140 sqrt(gd) along a wavelength of 240 d turns its phase by
+0.6 rad per sample there, so its speed is resolved, where frames 10 apart alias it.
+
 What a detection means: the noise floor is that of independent disks. A sheared granular fluid
 also has long-wave fluctuations of its own, stronger than white noise, and a dense core carried
 by the flow keeps a long-wave shape for a while: the test finds long-wave structure, and
@@ -52,22 +58,40 @@ import math
 
 import numpy as np
 
+from plugflow.columns import coarsen, column_sums
+
 #: power over the noise floor above which a mode counts as a wave (tests/test_analysis_waves.py)
 THRESHOLD = 8.0
 
 
+def series_from_sums(count, ysum, central):
+    """(y_c, n_c) (frames x columns) from the column sums of plugflow.columns: the mean y of
+    each column's disks (0 in an empty one), and its central count over the frame's mean."""
+    count, ysum, central = (np.atleast_2d(np.asarray(a, dtype=float))
+                            for a in (count, ysum, central))
+    yc = np.where(count > 0, ysum / np.maximum(count, 1), 0.0)
+    nc = central / np.maximum(central.mean(axis=1, keepdims=True), 1e-300) - 1.0
+    return yc, nc
+
+
 def column_series(frames, L: float, H: float, ncol: int = 32):
     """(times, y_c (frames x ncol), n_c (frames x ncol, relative)) from (t, positions) frames."""
-    ts, yc, nc = [], [], []
+    ts, sums = [], []
     for t, pos in frames:
-        ix = np.clip((np.mod(pos[:, 0], L) / L * ncol).astype(int), 0, ncol - 1)
-        cnt = np.bincount(ix, minlength=ncol).astype(float)
-        ysum = np.bincount(ix, pos[:, 1], minlength=ncol)
-        central = np.bincount(ix, (np.abs(pos[:, 1]) < H / 4).astype(float), minlength=ncol)
         ts.append(t)
-        yc.append(np.where(cnt > 0, ysum / np.maximum(cnt, 1), 0.0))
-        nc.append(central / max(central.mean(), 1e-300) - 1.0)
-    return np.array(ts), np.array(yc), np.array(nc)
+        sums.append(column_sums(pos, L, H, ncol))
+    if not sums:
+        return np.array([]), np.zeros((0, ncol)), np.zeros((0, ncol))
+    yc, nc = series_from_sums(*(np.array([s[i] for s in sums]) for i in range(3)))
+    return np.array(ts), yc, nc
+
+
+def record_series(record, ncol: int = 32):
+    """(times, y_c, n_c) with ``ncol`` columns from a run's column record (times, count,
+    ysum, central: :meth:`analysis.trajectory.Trajectory.column_record`)."""
+    times, *sums = record
+    yc, nc = series_from_sums(*coarsen(sums, ncol))
+    return np.asarray(times, dtype=float), yc, nc
 
 
 def _modes(series):
@@ -118,20 +142,31 @@ def wave_test(frames, L: float, H: float, ncol: int = 32,
     which bounds how fast it can carry a structure; without it the speed is reported whenever
     the phase steps are small and steady, which an aliased wave's can be too.
     """
-    times, yc, nc = column_series(frames, L, H, ncol)
+    return series_test(column_series(frames, L, H, ncol), L, threshold, max_speed)
+
+
+def series_test(series, L: float, threshold: float = THRESHOLD,
+                max_speed: float | None = None) -> dict:
+    """:func:`wave_test` of a (times, y_c, n_c) series: from frames (:func:`column_series`) or
+    from a run's column record between frames (:func:`record_series`), whose short interval
+    resolves the speed of a wave the flow carries."""
+    times, yc, nc = series
     return {"sinuous": _analyse(_modes(yc), times, L, threshold, max_speed),
             "varicose": _analyse(_modes(nc), times, L, threshold, max_speed),
-            "ncol": ncol, "frames": len(times), "threshold": threshold}
+            "ncol": yc.shape[1], "frames": len(times), "threshold": threshold,
+            "interval": float(np.median(np.diff(times))) if len(times) > 1 else None}
 
 
-def kymograph(frames, L: float, H: float, path, ncol: int = 64, title: str = "") -> None:
-    """Space-time plot of the centre line y_c(x, t) (colour) and of n_c(x, t)."""
+def kymograph(frames, L: float, H: float, path, ncol: int = 64, title: str = "",
+              series=None) -> None:
+    """Space-time plot of the centre line y_c(x, t) (colour) and of n_c(x, t); from the
+    frames, or from a (times, y_c, n_c) ``series`` (:func:`record_series`) when given."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    times, yc, nc = column_series(frames, L, H, ncol)
+    times, yc, nc = series if series is not None else column_series(frames, L, H, ncol)
     fig, axs = plt.subplots(1, 2, figsize=(10, 4.2), sharey=True)
     ext = [0, L, times[0], times[-1]]
     lim = max(float(np.max(np.abs(yc))), 1e-9)

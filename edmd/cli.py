@@ -53,7 +53,7 @@ def cmd_make_scene(args) -> int:
              "gravity": args.gravity, "walls": args.walls, "t_end": args.t_end,
              "sample_interval": args.sample_interval, "seed": args.seed, "tc": args.tc,
              "checkpoint_interval": args.checkpoint_interval, "start": args.start,
-             "wave_amplitude": args.wave_amplitude}
+             "wave_amplitude": args.wave_amplitude, "column_interval": args.column_interval}
     scene = load_scene(scene)  # named errors before anything runs
     with atomic_path(args.out) as tmp:
         tmp.write_text(yaml.safe_dump(scene, sort_keys=True))
@@ -124,6 +124,9 @@ def register_cli(sub) -> None:
                    "S-shaped plug")
     m.add_argument("--wave-amplitude", dest="wave_amplitude", type=float, default=None,
                    help="A of --start hydro-wave, in d (default H/10)")
+    m.add_argument("--column-interval", dest="column_interval", type=float, default=None,
+                   help="time between the column sums of the wave tests recorded between "
+                        "frames (default 0.25, at most --sample-interval)")
     m.add_argument("--run-settings", dest="run_settings",
                    help="JSON of plugflow settings: its t_end and frame_interval replace "
                         "--t-end and --sample-interval")

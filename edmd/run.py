@@ -6,14 +6,20 @@ Scene file keys (YAML): ``N``, ``f``, ``L_over_H``, ``r``, ``gravity``, ``walls`
 ``hydro-wave``: then ``run_scene(..., profile=...)`` gives the initial density, velocity and
 temperature profiles; ``hydro-wave`` displaces them across the channel by
 ``wave_amplitude`` sin(2 pi x / L), an S-shaped plug, key ``wave_amplitude`` in d, default
-H/10, only with that start).
+H/10, only with that start), ``column_interval`` (time between the column sums of the wave
+tests in a channel, default :data:`COLUMN_INTERVAL` or ``sample_interval`` if shorter; the key
+stays out of a scene that does not set it).
 
 Output ``RUN.h5`` is H5MD 1.1 (MDAnalysis reads it with ``convert_units=False``):
 ``/particles/all/{position,velocity}`` (frames, N, 3) with z = 0, ``box/edges`` = (L, H, 1);
 positions are box coordinates: x in [0, L), y + H/2 in [0, H] (so y = 0 is the lower wall
 line). ``/observables/*`` hold time series over each sample interval: temperature,
-pressure, pair and wall collisions, events per second, mean velocity. ``/parameters`` holds
-the scene, and the summary (``summary`` attribute, JSON) is written when the run completes.
+pressure, pair and wall collisions, events per second, mean velocity; in a channel also
+``columns_count``, ``columns_ysum``, ``columns_central`` (``plugflow.columns``: per column of
+L/64 along x the disks, the sum of their y from the centre and those with |y| < H/4), every
+``column_interval``: the waves' record between frames, a few kB per time unit.
+``/parameters`` holds the scene, and the summary (``summary`` attribute, JSON) is written
+when the run completes.
 
 While running, the trajectory is ``RUN.h5.part`` and the state is checkpointed to
 ``RUN.ckpt.h5`` every ``checkpoint_interval``; a rerun of the same command resumes from the
@@ -37,6 +43,7 @@ import numpy as np
 import yaml
 
 from plugflow import __version__
+from plugflow.columns import NCOL, column_sums
 from plugflow.io import DiskFullError, disk_full_errno
 from plugflow.scene import Scene, SceneError
 from plugflow.walls import names as wall_names
@@ -45,7 +52,15 @@ from .sim import EDMDError, Simulation, kinetic_temperature, load_checkpoint, sa
 
 REQUIRED = ("N", "f", "L_over_H", "r", "gravity", "walls", "t_end", "sample_interval", "seed",
             "tc")
-OPTIONAL = {"checkpoint_interval": None, "start": "random", "wave_amplitude": None}
+OPTIONAL = {"checkpoint_interval": None, "start": "random", "wave_amplitude": None,
+            "column_interval": None}
+#: default time between the column sums of a channel run: a wave carried at the plug speed
+#: of the Fig. 4 channels (89-140 sqrt(gd), wavelength 240 d) moves its phase by 0.6 rad per
+#: sample, under the pi/4 the wave test needs to resolve its speed (analysis/waves.py); the
+#: cost is one state read per sample (about 1 % of a default scene's run, docs/fig4.md)
+COLUMN_INTERVAL = 0.25
+#: column sums recorded per sample (the time series of the wave tests)
+COLUMN_OBSERVABLES = ("columns_count", "columns_ysum", "columns_central")
 #: starts that need a hydro profile (``plugflow edmd run --profile``)
 PROFILE_STARTS = ("hydro", "hydro-wave")
 #: a run whose TC guard made more than this fraction of its pair collisions elastic says so
@@ -144,7 +159,27 @@ def _checked_scene(scene) -> dict:
     elif amp is not None:
         raise EDMDError(f"wave_amplitude = {amp!r} is for start: hydro-wave only "
                         f"(start = {out['start']!r})")
+    ci = out.pop("column_interval")  # kept only where set (other scenes stay as they were)
+    if ci is not None:
+        try:
+            ci = float(ci)
+        except (TypeError, ValueError):
+            raise EDMDError(f"column_interval = {ci!r} must be a number") from None
+        if not (math.isfinite(ci) and 0 < ci <= out["sample_interval"]):
+            raise EDMDError(f"column_interval = {ci} must be positive and at most "
+                            f"sample_interval = {out['sample_interval']:g}")
+        if out["walls"] == "periodic":
+            raise EDMDError("column_interval is for channels (walls = periodic has no "
+                            "column sums)")
+        out["column_interval"] = ci
     return out
+
+
+def column_interval(scene: dict) -> float | None:
+    """The time between column sums of a run (None in a periodic box)."""
+    if scene["walls"] == "periodic":
+        return None
+    return scene.get("column_interval") or min(COLUMN_INTERVAL, scene["sample_interval"])
 
 
 def geometry(scene: dict) -> Scene:
@@ -193,6 +228,20 @@ def _create_h5md(path, scene, L, H, N):
             g.create_dataset("value", shape=shape, maxshape=(None,) + shape[1:], dtype="f8")
             g.create_dataset("step", shape=(0,), maxshape=(None,), dtype="i8")
             g.create_dataset("time", shape=(0,), maxshape=(None,), dtype="f8")
+        if column_interval(scene):
+            for name in COLUMN_OBSERVABLES:
+                g = obs.create_group(name)
+                g.create_dataset("value", shape=(0, NCOL), maxshape=(None, NCOL), dtype="f8",
+                                 chunks=(32, NCOL))
+                g.create_dataset("step", shape=(0,), maxshape=(None,), dtype="i8",
+                                 chunks=(256,))
+                g.create_dataset("time", shape=(0,), maxshape=(None,), dtype="f8",
+                                 chunks=(256,))
+            obs.attrs["columns"] = NCOL
+            obs.attrs["columns_note"] = ("columns_*: per column of L/ncol along x, the disks, "
+                                         "the sum of their y from the centre, those with "
+                                         "|y| < H/4 (plugflow.columns), every column_interval")
+            obs.attrs["column_interval"] = column_interval(scene)
         if nbin:
             obs.attrs["bins"] = nbin
             obs.attrs["bins_note"] = ("bins_*: sums since t = 0 over nbin slabs of [-H/2, H/2]; "
@@ -357,14 +406,22 @@ def _run_scene(scene, out, part, ckpt, progress, resume, force, profile,
     prev_t, prev_wall = sim.report_time, time.perf_counter()
     t_start_wall, last_print, ck_done = time.perf_counter(), 0.0, 0
     h5 = h5py.File(part, "a")
+    # the column sums between frames (a trajectory begun before they existed goes on without)
+    cols = _Columns(h5, sim, L, H, column_interval(scene)) if (
+        COLUMN_OBSERVABLES[0] in h5["observables"]) else None
+    advance = cols.advance if cols else (lambda t: sim.run(t_end=t))
     try:
         while k < n_samples:
             t_sample = (k + 1) * dt_s
             while next_ck < t_sample - 1e-12:  # checkpoints between samples
-                sim.run(t_end=next_ck)
+                advance(next_ck)
+                if cols:
+                    cols.write()
                 _checkpoint(sim, ckpt, key, base_stats, h5, base_bins)
                 next_ck += dt_c
-            sim.run(t_end=t_sample)
+            advance(t_sample)
+            if cols:
+                cols.write()
             k += 1
             now = time.perf_counter()
             cur = sim.stats()
@@ -457,6 +514,45 @@ def _disk_full_is_one_error(part: Path, ckpt: Path):
                                   f"{kept}") from None
     finally:
         sys.unraisablehook, sys.excepthook = unraisable_hook, excepthook
+
+
+class _Columns:
+    """The column sums of a run at every multiple of ``interval``, held until :meth:`write`
+    (at each frame and before each checkpoint, so a resumed run's record has no gap)."""
+
+    def __init__(self, h5, sim, L, H, interval):
+        self.h5, self.sim, self.L, self.H, self.interval = h5, sim, L, H, interval
+        self.j = int(math.floor(sim.report_time / interval + 1e-9))
+        self.rows = []
+
+    def advance(self, t):
+        """Run to t, taking the sums at each sample time on the way (the stops do not change
+        the trajectory: a stop only reports the state, tests/test_edmd_run.py)."""
+        while True:
+            ts = (self.j + 1) * self.interval
+            if ts > t + 1e-9 * max(1.0, t):
+                break
+            ts = min(ts, t)
+            self.sim.run(t_end=ts)
+            self.j += 1
+            pos, _ = self.sim.state()
+            self.rows.append((self.j, ts, column_sums(pos, self.L, self.H)))
+        self.sim.run(t_end=t)
+
+    def write(self):
+        if not self.rows:
+            return
+        obs = self.h5["observables"]
+        steps = np.array([r[0] for r in self.rows])
+        times = np.array([r[1] for r in self.rows])
+        for i, name in enumerate(COLUMN_OBSERVABLES):
+            g = obs[name]
+            n, m = g["time"].shape[0], len(self.rows)
+            for ds, v in (("value", np.array([r[2][i] for r in self.rows])), ("step", steps),
+                          ("time", times)):
+                g[ds].resize(n + m, axis=0)
+                g[ds][n:] = v
+        self.rows = []
 
 
 def _write_frame(h5, sim, step, t, pos=None, vel=None):

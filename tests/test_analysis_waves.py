@@ -78,3 +78,32 @@ def test_a_wave_carried_faster_than_the_frames_resolve_is_not_given_a_speed():
     assert r["detected"] and r["speed_resolved"] is False and r["speed"] is None
     slow = wave_test(synthetic(rng, sinuous=2.0, speed=0.5), L, H, max_speed=1.0)["sinuous"]
     assert slow["speed_resolved"] and slow["speed"] == pytest.approx(0.5, rel=0.1)
+
+
+def test_the_column_record_between_frames_resolves_what_the_frames_alias():
+    """The EDMD's column record (plugflow.columns, every 0.1 here) against frames every 1 of
+    the same channel: a wave carried at 0.8 L per time unit turns its phase by 5.0 rad per
+    frame, which no frame series tells from its aliases (given U = L, 2 U dt > L); the record
+    turns it by 0.5 rad per sample, under the test's pi/4, and gives the speed."""
+    from analysis.waves import record_series, series_test
+    from plugflow.columns import NCOL, column_sums
+
+    rng = np.random.default_rng(5)
+    c, dt = 0.8 * L, 0.1
+    times = dt * np.arange(1, 201)
+    sums = []
+    for t in times:
+        x = rng.uniform(0, L, N)
+        y = np.clip(rng.uniform(-H / 2, H / 2, N) + 2.0 * np.sin(2 * math.pi * (x - c * t) / L),
+                    -H / 2, H / 2)
+        sums.append(column_sums(np.column_stack([x, y]), L, H))
+    record = (times,) + tuple(np.array([s[i] for s in sums]) for i in range(3))
+    assert record[1].shape == (200, NCOL)
+    every = slice(9, None, 10)  # the samples at t = 1, 2, ...: the frames
+    frames = series_test(record_series(tuple(a[every] for a in record)), L, max_speed=L)
+    assert frames["sinuous"]["detected"] and frames["sinuous"]["speed"] is None
+    fine = series_test(record_series(record), L, max_speed=L)
+    assert fine["interval"] == pytest.approx(dt) and fine["ncol"] == 32
+    # the phase slope over 200 samples of a mode ~30 times its noise: good to ~1 %; 5 %
+    assert fine["sinuous"]["speed_resolved"]
+    assert fine["sinuous"]["speed"] == pytest.approx(c, rel=0.05)

@@ -44,6 +44,14 @@ def test_resume_after_crash_is_bit_identical(tmp_path):
             a, b = fa["observables"][name]["value"][()], fb["observables"][name]["value"][()]
             assert a.shape == (9, 20) and np.abs(a).max() > 0
             np.testing.assert_allclose(b, a, rtol=1e-12, atol=1e-12 * np.abs(a).max())
+        # the column sums between frames: the resumed record is the uninterrupted one, no gap
+        # at the checkpoint and none repeated (every 0.25 time units: the default interval)
+        for name in ("columns_count", "columns_ysum", "columns_central"):
+            ga, gb = fa["observables"][name], fb["observables"][name]
+            assert np.array_equal(ga["time"][()], gb["time"][()])
+            assert np.array_equal(ga["value"][()], gb["value"][()])
+        np.testing.assert_allclose(fa["observables/columns_count/time"][()],
+                                   0.25 * np.arange(1, 33), rtol=0, atol=1e-12)
 
 
 def test_h5md_readable_by_mdanalysis(tmp_path):
@@ -330,3 +338,53 @@ def test_wave_amplitude_is_checked_and_belongs_to_the_wave_start():
         load_scene(dict(SCENE, wave_amplitude=2.0))
     with pytest.raises(EDMDError, match="needs a hydro profile"):
         run_scene(dict(SCENE, start="hydro-wave"), "/nonexistent/run.h5", progress=False)
+
+
+def test_column_sums_between_frames_are_the_frames_own_and_change_no_trajectory(tmp_path):
+    """The wave tests' record (``columns_*``, plugflow.columns) taken every 0.125 time units
+    between frames 1 apart: the extra stops leave the trajectory bit for bit as a run that
+    stops only at its frames, and at each frame time the record is the frame's own sums."""
+    from plugflow.columns import NCOL, column_sums
+
+    sparse, dense = tmp_path / "sparse.h5", tmp_path / "dense.h5"
+    run_scene(dict(SCENE, column_interval=1.0), sparse, progress=False)
+    run_scene(dict(SCENE, column_interval=0.125), dense, progress=False)
+    pa, va, ta = frames(sparse)
+    pb, vb, tb = frames(dense)
+    assert np.array_equal(pa, pb) and np.array_equal(va, vb) and np.array_equal(ta, tb)
+    with h5py.File(dense, "r") as h5:
+        obs, H, L = h5["observables"], h5["parameters"].attrs["H"], h5["parameters"].attrs["L"]
+        t = obs["columns_count/time"][()]
+        assert obs.attrs["columns"] == NCOL and obs.attrs["column_interval"] == 0.125
+        np.testing.assert_allclose(t, 0.125 * np.arange(1, 65), rtol=0, atol=1e-12)
+        count, ysum, central = (obs[f"columns_{k}/value"][()] for k in
+                                ("count", "ysum", "central"))
+    assert count.shape == (64, NCOL) and np.all(count.sum(axis=1) == SCENE["N"])
+    assert tb[0] == 0.0 and len(tb) == 9  # the record starts after the first frame
+    for j, tf in enumerate(tb[1:], start=1):
+        row = int(np.argmin(np.abs(t - tf)))
+        assert abs(t[row] - tf) < 1e-12
+        pos = pb[j][:, :2] - np.array([0.0, 0.5 * H])  # box y back to y from the centre
+        c, ys, ce = column_sums(pos, L, H)
+        assert np.array_equal(count[row], c) and np.array_equal(central[row], ce)
+        np.testing.assert_allclose(ysum[row], ys, rtol=0, atol=1e-9)  # y + H/2 - H/2
+    # and between frames the record moves: the disks are not frozen between samples
+    assert np.abs(ysum[1:] - ysum[:-1]).max() > 1.0
+
+
+def test_column_interval_is_checked_and_kept_only_where_set(cli, tmp_path):
+    assert "column_interval" not in load_scene(SCENE)  # other scenes as they were
+    args = ("edmd", "make-scene", "--r", 0.9, "--f", 0.5, "--N", 300, "--L-over-H", 1.25,
+            "--t-end", 8, "--sample-interval", 1, "--seed", 4, "--tc", 1e-4)
+    assert cli(*args, "--column-interval", 0.5, "--out", tmp_path / "a.yaml").returncode == 0
+    assert yaml.safe_load((tmp_path / "a.yaml").read_text())["column_interval"] == 0.5
+    r = cli(*args, "--column-interval", 2, "--out", tmp_path / "b.yaml")
+    assert r.returncode == 2 and "column_interval = 2.0" in r.stderr
+    assert not (tmp_path / "b.yaml").exists()
+    assert load_scene(dict(SCENE, column_interval=0.5))["column_interval"] == 0.5
+    for bad, message in ((2.0, "at most sample_interval"), (0.0, "positive"),
+                         (float("inf"), "positive"), ("often", "must be a number")):
+        with pytest.raises(EDMDError, match=message):
+            load_scene(dict(SCENE, column_interval=bad))
+    with pytest.raises(EDMDError, match="for channels"):
+        load_scene(dict(SCENE, walls="periodic", column_interval=0.5))
