@@ -29,8 +29,11 @@ def _wave(md: dict) -> str:
     w = (md.get("waves") or {}).get("sinuous")
     if not w:
         return "-"
-    return (f"{w['power_ratio']:.3g} (k = {w['k']}, amplitude {w['amplitude']:.2g} d)"
-            if w["detected"] else f"{w['power_ratio']:.3g} (none)")
+    if not w["detected"]:
+        return f"{w['power_ratio']:.3g} (none)"
+    speed = (f", speed {w['speed']:.3g} (gd)^1/2" if w.get("speed_resolved") and
+             w.get("speed") is not None else "")
+    return f"{w['power_ratio']:.3g} (k = {w['k']}, amplitude {w['amplitude']:.2g} d{speed})"
 
 
 def _fitted_rows(fitted) -> dict:

@@ -107,3 +107,15 @@ def test_the_column_record_between_frames_resolves_what_the_frames_alias():
     # the phase slope over 200 samples of a mode ~30 times its noise: good to ~1 %; 5 %
     assert fine["sinuous"]["speed_resolved"]
     assert fine["sinuous"]["speed"] == pytest.approx(c, rel=0.05)
+
+
+def test_the_summary_states_a_resolved_speed_only():
+    from analysis.summary import _wave
+
+    w = {"power_ratio": 2040.0, "k": 1, "amplitude": 10.6, "detected": True, "speed": 89.2,
+         "speed_resolved": True}
+    assert (_wave({"waves": {"sinuous": w}})
+            == "2.04e+03 (k = 1, amplitude 11 d, speed 89.2 (gd)^1/2)")
+    alias = w | {"speed": None, "speed_resolved": False}
+    assert _wave({"waves": {"sinuous": alias}}) == "2.04e+03 (k = 1, amplitude 11 d)"
+    assert _wave({"waves": {"sinuous": w | {"detected": False}}}) == "2.04e+03 (none)"
