@@ -347,3 +347,8 @@ def test_the_largest_md_run_of_a_sweep_starts_first(tmp_path):
     assert sorted(edmd) == [400, 800, 1600] and sorted(lammps) == [400, 800, 1600]
     assert edmd[1600] > edmd[800] > edmd[400] > 0
     assert min(lammps.values()) > max(edmd.values())
+    # and the jobs they wait for carry the same priority (Snakemake does not pass one
+    # upstream: the fig4 preset made its N = 19440 scene file first and started that run,
+    # then N = 6480's, before the N = 25920 one)
+    assert _job_priorities(p.stdout, "edmd_scene") == edmd
+    assert set(_job_priorities(p.stdout, "scene").values()) == {max(lammps.values())}

@@ -44,6 +44,8 @@ rule scene:
         RESULTS + "/" + SCENE + "/scene.json",
     params:
         args=scene_args,
+    # the LAMMPS run's priority (it waits for this file; a priority is not passed upstream)
+    priority: 10
     resources:
         **res("scene"),
     log:

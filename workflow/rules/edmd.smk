@@ -19,6 +19,9 @@ rule edmd_scene:
         args=scene_args,
         e=EDMD,
         settings=lambda w, input: f"--run-settings {input.settings}" if input.settings else "",
+    # the run's own priority: Snakemake does not pass a job's priority to the jobs it waits
+    # for, so without it the largest run's scene file could be made after smaller runs began
+    priority: md_priority
     resources:
         **res("edmd_scene"),
     log:
@@ -114,6 +117,9 @@ rule edmd_plug_scene:
         args=scene_args,
         e=dict(EDMD, start="hydro"),  # the same settings, started from the plug
         settings=lambda w, input: f"--run-settings {input.settings}" if input.settings else "",
+    # the run's own priority: Snakemake does not pass a job's priority to the jobs it waits
+    # for, so without it the largest run's scene file could be made after smaller runs began
+    priority: md_priority
     resources:
         **res("edmd_scene"),
     log:
