@@ -144,10 +144,14 @@ def cmd_profiles(args) -> int:
                             | {"source": "column record" if fine else "frames",
                                "interval": waves["interval"]})
     if args.kymograph:
+        w = waves["sinuous"] if waves["sinuous"]["detected"] else waves["varicose"]
         kymograph(frames, traj.L, traj.H, args.kymograph, series=fine,
+                  speed=w["speed"] if w["detected"] and w["speed_resolved"] else None,
                   title=f"{traj.engine}: centre line and central density along x "
                         f"(sinuous mode k = {waves['sinuous']['k']}: "
-                        f"{waves['sinuous']['power_ratio']:.1f} x noise)")
+                        f"{waves['sinuous']['power_ratio']:.1f} x noise"
+                        + (f", wavelength {w['wavelength']:.3g} d, speed {w['speed']:.3g} "
+                           "(gd)^1/2)" if w["detected"] and w["speed_resolved"] else ")"))
     prov = {"engine": traj.engine, "trajectory": str(args.trajectory), "scene": traj.scene}
     _write_profiles(args, p, prov, info)
     if args.snapshot:
@@ -365,8 +369,13 @@ def cmd_plan(args) -> int:
     if Path(args.config).resolve() != (REPO / "config.yaml").resolve():
         base = REPO / "config.yaml"  # as Snakemake lays a --configfile over it
     config = load(args.config, base=base)  # (a bad config fails before the timing runs)
-    cal = calibrate() if args.calibrate else None
-    data = plan(config, cores=args.cores, edmd_speed=cal["edmd_speed"] if cal else 1.0)
+    cal = None
+    if args.calibrate:  # LAMMPS timed only where the sweep runs it
+        from plugflow.config import lammps_runs
+
+        cal = calibrate(lammps=any(lammps_runs(config)))
+    data = plan(config, cores=args.cores, edmd_speed=cal["edmd_speed"] if cal else 1.0,
+                lammps_speed=cal.get("lammps_speed", 1.0) if cal else 1.0)
     if cal:
         data["calibration"] = cal
     if args.json:
@@ -384,10 +393,12 @@ def cmd_plan(args) -> int:
                   f"{sc['walls']} walls: "
                   + "; ".join(parts))
         if cal:
-            print(f"EDMD calibrated on this machine: {cal['edmd_rate_now'] / 1e6:.3g} M "
+            lmp = (f"; LAMMPS {cal['lammps_rate_now']:.3g} particle-steps per CPU second, "
+                   f"{cal['lammps_speed']:.3g} times the model's" if "lammps_speed" in cal
+                   else "; LAMMPS not run by this sweep")
+            print(f"calibrated on this machine: EDMD {cal['edmd_rate_now'] / 1e6:.3g} M "
                   f"collisions per CPU second, {cal['edmd_speed']:.3g} times the cost "
-                  "model's (analysis/plan.py); LAMMPS and the other jobs at their measured "
-                  "costs")
+                  f"model's (analysis/plan.py){lmp}; the other jobs at their measured costs")
         print(f"total: {plan_line(data)}")
     if args.max_cpu_hours is not None and data["total_cpu_hours"] > args.max_cpu_hours:
         print(f"plugflow plan: the sweep needs about {data['total_cpu_hours']:.3g} CPU hours, "
@@ -705,8 +716,9 @@ def register_cli(sub) -> None:
     pl.add_argument("--max-cpu-hours", dest="max_cpu_hours", type=float,
                     help="refuse (exit 2) a sweep predicted to need more")
     pl.add_argument("--calibrate", action="store_true",
-                    help="time the EDMD on this machine first (3 short runs, ~5 s) and scale "
-                         "its predictions by the speed found (JSON key calibration)")
+                    help="time the EDMD on this machine first (3 short runs, ~5 s), and "
+                         "LAMMPS where the sweep runs it (2 short runs, ~6 s), and scale "
+                         "their predictions by the speeds found (JSON key calibration)")
     pl.add_argument("--json", action="store_true")
     pl.set_defaults(func=cmd_plan)
 

@@ -157,29 +157,55 @@ def series_test(series, L: float, threshold: float = THRESHOLD,
             "interval": float(np.median(np.diff(times))) if len(times) > 1 else None}
 
 
+def _panel(fig, ax, times, values, L, cmap, label):
+    lim = max(float(np.max(np.abs(values))), 1e-9)
+    im = ax.imshow(values, aspect="auto", origin="lower", extent=[0, L, times[0], times[-1]],
+                   cmap=cmap, vmin=-lim, vmax=lim, interpolation="nearest")
+    fig.colorbar(im, ax=ax, label=label)
+    ax.set_xlabel("$x/d$ (gravity along +x)")
+
+
 def kymograph(frames, L: float, H: float, path, ncol: int = 64, title: str = "",
-              series=None) -> None:
-    """Space-time plot of the centre line y_c(x, t) (colour) and of n_c(x, t); from the
-    frames, or from a (times, y_c, n_c) ``series`` (:func:`record_series`) when given."""
+              series=None, speed: float | None = None) -> None:
+    """Space-time plot of the centre line y_c(x, t) (colour) and of n_c(x, t) from the frames.
+
+    With a (times, y_c, n_c) ``series`` (:func:`record_series`, the run's column record) a
+    third and fourth panel show the record's last stretch, where a carried wave's stripes are
+    resolved: four wave periods L/|speed| when the wave's ``speed`` is known (drawn as a
+    dashed line x = speed t, modulo L, over the centre line), else the last 40 time units."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    times, yc, nc = series if series is not None else column_series(frames, L, H, ncol)
-    fig, axs = plt.subplots(1, 2, figsize=(10, 4.2), sharey=True)
-    ext = [0, L, times[0], times[-1]]
-    lim = max(float(np.max(np.abs(yc))), 1e-9)
-    im = axs[0].imshow(yc, aspect="auto", origin="lower", extent=ext, cmap="RdBu_r",
-                       vmin=-lim, vmax=lim)
-    fig.colorbar(im, ax=axs[0], label="centre line $y_c/d$")
-    lim2 = max(float(np.max(np.abs(nc))), 1e-9)
-    im2 = axs[1].imshow(nc, aspect="auto", origin="lower", extent=ext, cmap="PuOr_r",
-                        vmin=-lim2, vmax=lim2)
-    fig.colorbar(im2, ax=axs[1], label="central density, relative")
-    for ax in axs:
-        ax.set_xlabel("$x/d$ (gravity along +x)")
+    times, yc, nc = column_series(frames, L, H, ncol)
+    rows = 1 if series is None else 2
+    fig, axs = plt.subplots(rows, 2, figsize=(10, 4.2 * rows), squeeze=False)
+    axs = axs.ravel()  # frames above, the record's last stretch below
+    _panel(fig, axs[0], times, yc, L, "RdBu_r", "centre line $y_c/d$")
+    _panel(fig, axs[1], times, nc, L, "PuOr_r", "central density, relative")
     axs[0].set_ylabel("$t$ $(d/g)^{1/2}$")
+    axs[0].set_title("frames", fontsize=9)
+    axs[1].set_title("frames", fontsize=9)
+    if series is not None:
+        ts, ycs, ncs = series
+        span = 4 * L / abs(speed) if speed else 40.0
+        keep = ts >= ts[-1] - span - 1e-9
+        ts, ycs, ncs = ts[keep], ycs[keep], ncs[keep]
+        _panel(fig, axs[2], ts, ycs, L, "RdBu_r", "centre line $y_c/d$")
+        _panel(fig, axs[3], ts, ncs, L, "PuOr_r", "central density, relative")
+        dt = float(np.median(np.diff(ts))) if len(ts) > 1 else 0.0
+        for ax in axs[2:]:
+            ax.set_title(f"column record, every {dt:g}: the last {ts[-1] - ts[0]:.3g}",
+                         fontsize=9)
+        axs[2].set_ylabel("$t$ $(d/g)^{1/2}$")
+        if speed:
+            t = np.linspace(ts[0], ts[-1], 2000)
+            x = np.mod(speed * (t - ts[0]), L)
+            x[1:][np.abs(np.diff(x)) > L / 2] = np.nan  # no line across the wrap
+            axs[2].plot(x, t, "k--", lw=0.8, label=f"x = {speed:.3g} t (mod L)")
+            axs[2].legend(loc="upper right", fontsize=7)
+            axs[2].set_xlim(0, L)
     fig.suptitle(title, fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=120)

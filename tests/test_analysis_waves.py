@@ -80,7 +80,7 @@ def test_a_wave_carried_faster_than_the_frames_resolve_is_not_given_a_speed():
     assert slow["speed_resolved"] and slow["speed"] == pytest.approx(0.5, rel=0.1)
 
 
-def test_the_column_record_between_frames_resolves_what_the_frames_alias():
+def test_the_column_record_between_frames_resolves_what_the_frames_alias(tmp_path):
     """The EDMD's column record (plugflow.columns, every 0.1 here) against frames every 1 of
     the same channel: a wave carried at 0.8 L per time unit turns its phase by 5.0 rad per
     frame, which no frame series tells from its aliases (given U = L, 2 U dt > L); the record
@@ -91,12 +91,13 @@ def test_the_column_record_between_frames_resolves_what_the_frames_alias():
     rng = np.random.default_rng(5)
     c, dt = 0.8 * L, 0.1
     times = dt * np.arange(1, 201)
-    sums = []
+    sums, positions = [], []
     for t in times:
         x = rng.uniform(0, L, N)
         y = np.clip(rng.uniform(-H / 2, H / 2, N) + 2.0 * np.sin(2 * math.pi * (x - c * t) / L),
                     -H / 2, H / 2)
-        sums.append(column_sums(np.column_stack([x, y]), L, H))
+        positions.append(np.column_stack([x, y]))
+        sums.append(column_sums(positions[-1], L, H))
     record = (times,) + tuple(np.array([s[i] for s in sums]) for i in range(3))
     assert record[1].shape == (200, NCOL)
     every = slice(9, None, 10)  # the samples at t = 1, 2, ...: the frames
@@ -107,6 +108,13 @@ def test_the_column_record_between_frames_resolves_what_the_frames_alias():
     # the phase slope over 200 samples of a mode ~30 times its noise: good to ~1 %; 5 %
     assert fine["sinuous"]["speed_resolved"]
     assert fine["sinuous"]["speed"] == pytest.approx(c, rel=0.05)
+    # the kymograph of frames and record, with the speed's line (it draws, and says where)
+    from analysis.waves import kymograph
+
+    out = tmp_path / "k.png"
+    kymograph([(t, positions[j]) for j, t in enumerate(times) if j % 10 == 9], L, H, out,
+              series=record_series(record, 64), speed=fine["sinuous"]["speed"])
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
 def test_the_summary_states_a_resolved_speed_only():
