@@ -55,7 +55,8 @@ def fig4_row(scene_dir: Path) -> tuple[float, str, float]:
     run = yaml.safe_load((scene_dir / "edmd" / "scene.yaml").read_text())
     w, pw = s["waves"]["sinuous"], s["plug_width"]
     amp = f"{w['amplitude']:.1f}" if w["detected"] else "-"
-    speed = f"{w['speed']:.1f}" if w.get("speed_resolved") else "not resolved"
+    speed = ("- (no wave)" if not w.get("detected") else f"{w['speed']:.1f}"
+             if w.get("speed_resolved") else "not resolved")
     win = s["averaging_window"]
     return sc["L_over_H"], (
         f"| {sc['L_over_H']:g} | {sc['N']} | {run['t_end']:g} | {s['x_dependence_chi2']:.2f} | "
