@@ -34,6 +34,7 @@ defaults they were measured at.
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 
@@ -60,6 +61,15 @@ EDMD_FRAME_SECONDS = 0.03
 #: the median of the eight default-scene runs of benchmarks/plan_runs.json, 0.91e7-4.0e7 (the
 #: same run cost 279 CPU s alone on 2026-12-15 and 604-869 in the pipelines of 2026-12-16/17)
 LAMMPS_RATE = 1.5e7
+#: ``plugflow plan --calibrate`` on a sweep with LAMMPS runs: a short LAMMPS run made on the spot
+#: (the default plug scene from its random start to t = 1, default stiffness and step, about
+#: 3 CPU s; particle-steps over the LAMMPS process's own CPU time) over a production run's rate
+#: (the same scene to t = 200 as the pipeline runs it), the two measured in alternation
+#: (benchmarks/lammps_calibration.py, 2 rounds on 2026-12-22: 1.041 and 1.108, the production
+#: runs 362-369 CPU s; docs/plan.md). Today's production rate is the short run's over this
+#: ratio; over :data:`LAMMPS_RATE`, the speed the LAMMPS predictions are divided by.
+LAMMPS_CALIBRATION_RATIO = 1.074
+LAMMPS_CALIBRATION_RUN = {"r": 0.9, "f": 0.6, "N": 1155, "L_over_H": 1.25, "t_end": 1.0}
 #: peak memory: MB base + bytes per disk (EDMD: 117 MB at 6480; LAMMPS: 161 MB at 1250 atoms)
 EDMD_MEMORY = (100.0, 2500.0)
 LAMMPS_MEMORY = (150.0, 9000.0)
@@ -203,11 +213,46 @@ def run_settings(config: dict, scene, engine: str, state=None) -> dict:
     return out
 
 
-def calibrate(rounds: int = 3) -> dict:
+def lammps_short_run(t_end: float | None = None) -> dict:
+    """One run of :data:`LAMMPS_CALIBRATION_RUN` (or to ``t_end``) in a temporary directory:
+    ``particle_steps_per_second`` over the LAMMPS process's CPU time (user + sys, so other
+    jobs on the machine do not count), ``cpu_seconds``, ``steps``, ``atoms``."""
+    import resource
+    import shutil
+    import tempfile
+
+    from lammps_inputs.generate import LammpsSettings, derived, wall_disks, write_inputs
+    from lammps_inputs.run import run_lammps
+    from plugflow.scene import Scene
+
+    c = LAMMPS_CALIBRATION_RUN
+    sc = Scene(r=c["r"], f=c["f"], N=c["N"], L_over_H=c["L_over_H"], walls="rough")
+    t = float(t_end if t_end is not None else c["t_end"])
+    s = LammpsSettings(t_end=t, dump_interval=min(10.0, t / 2))
+    d = derived(sc, s)
+    atoms = sc.N + len(wall_disks(sc.L, sc.H))
+    work = Path(tempfile.mkdtemp(prefix="plugflow-calibrate-"))
+    try:
+        write_inputs(sc, s, work)
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
+        run_lammps(work)
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    cpu = (after.ru_utime + after.ru_stime) - (before.ru_utime + before.ru_stime)
+    return {"particle_steps_per_second": d["steps"] * atoms / max(cpu, 1e-9),
+            "cpu_seconds": cpu, "steps": d["steps"], "atoms": atoms}
+
+
+def calibrate(rounds: int = 3, lammps: bool = False, lammps_rounds: int = 2) -> dict:
     """The EDMD's speed on this machine now, relative to :data:`EDMD_RATE`: the median of
     ``rounds`` short runs (:data:`EDMD_CALIBRATION_RUN`, about 1 CPU s each) over
     :data:`EDMD_CALIBRATION_RATIO` times the table's rate at N = 6480. Keys ``edmd_speed``,
-    ``edmd_rate_now`` (production collisions per CPU second), ``runs``, ``cpu_seconds``."""
+    ``edmd_rate_now`` (production collisions per CPU second), ``runs``, ``cpu_seconds`` (of
+    all the timing runs). With ``lammps``, LAMMPS' too: the median of ``lammps_rounds`` short
+    runs (:func:`lammps_short_run`, about 3 CPU s each) over
+    :data:`LAMMPS_CALIBRATION_RATIO` and :data:`LAMMPS_RATE`: keys ``lammps_speed``,
+    ``lammps_rate_now`` (production particle-steps per CPU second), ``lammps_runs``."""
     import statistics
 
     from edmd.bench import bench
@@ -218,17 +263,30 @@ def calibrate(rounds: int = 3) -> dict:
         rates.append(r["collisions_per_second"])
         cpu += r["cpu_seconds"]
     now = statistics.median(rates) / EDMD_CALIBRATION_RATIO
-    return {"edmd_speed": now / edmd_rate(6480), "edmd_rate_now": now, "runs": rates,
-            "cpu_seconds": cpu}
+    out = {"edmd_speed": now / edmd_rate(6480), "edmd_rate_now": now, "runs": rates}
+    if lammps:
+        lrates = []
+        for _ in range(lammps_rounds):
+            r = lammps_short_run()
+            lrates.append(r["particle_steps_per_second"])
+            cpu += r["cpu_seconds"]
+        lnow = statistics.median(lrates) / LAMMPS_CALIBRATION_RATIO
+        out.update({"lammps_speed": lnow / LAMMPS_RATE, "lammps_rate_now": lnow,
+                    "lammps_runs": lrates})
+    out["cpu_seconds"] = cpu
+    return out
 
 
-def plan(config: dict, cores: int = 2, edmd_speed: float = 1.0) -> dict:
+def plan(config: dict, cores: int = 2, edmd_speed: float = 1.0,
+         lammps_speed: float = 1.0) -> dict:
     """Per scene and engine: predicted CPU seconds, peak memory and relative errors
     (analysis/errors.py); totals (the keys of ``plugflow plan --json``). ``edmd_speed``: the
     engine's speed relative to :data:`EDMD_RATE` (:func:`calibrate`), dividing the EDMD runs'
-    predicted CPU time (not their fixed start-up second, nor the frames)."""
-    if not (edmd_speed > 0 and math.isfinite(edmd_speed)):
-        raise ValueError(f"edmd_speed = {edmd_speed} must be positive and finite")
+    predicted CPU time (not their fixed start-up second, nor the frames); ``lammps_speed``
+    likewise relative to :data:`LAMMPS_RATE`, dividing the LAMMPS runs'."""
+    for name, v in (("edmd_speed", edmd_speed), ("lammps_speed", lammps_speed)):
+        if not (v > 0 and math.isfinite(v)):
+            raise ValueError(f"{name} = {v} must be positive and finite")
     from lammps_inputs.generate import LammpsSettings, derived, wall_disks
     from plugflow.config import lammps_runs, scenes
 
@@ -265,7 +323,7 @@ def plan(config: dict, cores: int = 2, edmd_speed: float = 1.0) -> dict:
             d = derived(sc, s)
             atoms = sc.N + (len(wall_disks(sc.L, sc.H)) if s.walls == "rough" else 0)
             ranks = int(lmp.get("ranks", 1))
-            row["lammps"] = {"cpu_seconds": d["steps"] * atoms / LAMMPS_RATE,
+            row["lammps"] = {"cpu_seconds": d["steps"] * atoms / (LAMMPS_RATE * lammps_speed),
                              "steps": d["steps"], "atoms": atoms,
                              "memory_mb": ranks * (LAMMPS_MEMORY[0]
                                                    + LAMMPS_MEMORY[1] * atoms / 1e6),
@@ -295,7 +353,7 @@ def plan(config: dict, cores: int = 2, edmd_speed: float = 1.0) -> dict:
     wall = max(total / max(cores, 1), max(jobs) if jobs else 0.0)
     return {"scenes": rows, "sweep_jobs": {"cpu_seconds": sweep},
             "total_cpu_hours": total / 3600.0, "wall_hours": wall / 3600.0, "cores": cores,
-            "edmd_speed": edmd_speed}
+            "edmd_speed": edmd_speed, "lammps_speed": lammps_speed}
 
 
 def _other_jobs(config: dict, scene, state, row: dict) -> float:

@@ -97,24 +97,39 @@ def test_calibration_divides_the_edmd_runs_by_the_speed_found(cli):
 
     config = load(REPO / "config.yaml")
     one, two = plan(config), plan(config, edmd_speed=2.0)
-    for a, b in zip(one["scenes"], two["scenes"], strict=True):
+    three = plan(config, lammps_speed=4.0)
+    assert any("lammps" in a for a in one["scenes"])  # the default sweep has a LAMMPS run
+    for a, b, c in zip(one["scenes"], two["scenes"], three["scenes"], strict=True):
         frames = a["edmd"]["settings"]["t_end"] / a["edmd"]["settings"]["frame_interval"]
         fixed = 1.0 + EDMD_FRAME_SECONDS * frames  # start-up and frames: not the engine's rate
         assert b["edmd"]["cpu_seconds"] - fixed == pytest.approx(
             (a["edmd"]["cpu_seconds"] - fixed) / 2, rel=1e-12)
-        for eng in ("lammps", "other"):  # not calibrated
-            if eng in a:
-                assert b[eng]["cpu_seconds"] == a[eng]["cpu_seconds"]
-    with pytest.raises(ValueError, match="positive and finite"):
-        plan(config, edmd_speed=float("nan"))
+        assert c["edmd"]["cpu_seconds"] == a["edmd"]["cpu_seconds"]
+        assert c["other"]["cpu_seconds"] == b["other"]["cpu_seconds"] == a["other"]["cpu_seconds"]
+        if "lammps" in a:  # each engine by its own speed only
+            assert b["lammps"]["cpu_seconds"] == a["lammps"]["cpu_seconds"]
+            assert c["lammps"]["cpu_seconds"] == pytest.approx(a["lammps"]["cpu_seconds"] / 4,
+                                                               rel=1e-12)
+    for bad in ({"edmd_speed": float("nan")}, {"lammps_speed": 0.0}):
+        with pytest.raises(ValueError, match="positive and finite"):
+            plan(config, **bad)
     # the speed found is this machine's now: the short runs' median over the ratio and the
     # table; any machine that runs the engine at all gives a positive, finite speed, and one
     # within a factor 20 of the table's (the table is this machine's over 12-13 ... 12-19,
     # whose days differed by 4 times)
     cal = calibrate(rounds=1)
     assert 0.05 < cal["edmd_speed"] < 20 and len(cal["runs"]) == 1
+    assert "lammps_speed" not in cal
+    # LAMMPS likewise (its table's rate spread 4 times over the days of plan_runs.json)
+    cal = calibrate(rounds=1, lammps=True, lammps_rounds=1)
+    assert 0.05 < cal["lammps_speed"] < 20 and len(cal["lammps_runs"]) == 1
     p = cli("plan", REPO / "config.yaml", "--json", "--calibrate")
     assert p.returncode == 0, p.stderr
     d = json.loads(p.stdout)
-    assert set(d["calibration"]) == {"edmd_speed", "edmd_rate_now", "runs", "cpu_seconds"}
+    assert set(d["calibration"]) == {"edmd_speed", "edmd_rate_now", "runs", "cpu_seconds",
+                                     "lammps_speed", "lammps_rate_now", "lammps_runs"}
     assert d["edmd_speed"] == d["calibration"]["edmd_speed"]
+    assert d["lammps_speed"] == d["calibration"]["lammps_speed"]
+    lmp = [r["lammps"]["cpu_seconds"] for r in d["scenes"] if "lammps" in r]
+    assert lmp == pytest.approx([r["lammps"]["cpu_seconds"] / d["lammps_speed"]
+                                 for r in one["scenes"] if "lammps" in r], rel=1e-9)
