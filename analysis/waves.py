@@ -28,10 +28,11 @@ than L / (k dt) does one speed in it fit the steps (without U a carried wave can
 at an alias: the Fig. 4 channels with frames 10 time units apart, docs/fig4.md).
 
 The series comes from the frames (:func:`wave_test`, any trajectory) or, better, from the
-column sums an EDMD run records between its frames, every 0.25 time units by default
+column sums an EDMD run records between its frames, every 0.125 time units by default
 (:func:`record_series`, :func:`series_test`; ``plugflow profiles`` uses that record where the
-file has one): a wave carried at 89-140 sqrt(gd) along a wavelength of 240 d turns its phase by
-0.6 rad per sample there, so its speed is resolved, where frames 10 apart alias it.
+file has one): the S of the Fig. 4 channels, carried at 78-102 sqrt(gd) along wavelengths of
+184-355 d, turns its phase by 0.2-0.45 rad per sample there, so its speed is resolved, where
+frames 10 apart alias it.
 
 What a detection means: the noise floor is that of independent disks. A sheared granular fluid
 also has long-wave fluctuations of its own, stronger than white noise, and a dense core carried

@@ -126,7 +126,7 @@ def register_cli(sub) -> None:
                    help="A of --start hydro-wave, in d (default H/10)")
     m.add_argument("--column-interval", dest="column_interval", type=float, default=None,
                    help="time between the column sums of the wave tests recorded between "
-                        "frames (default 0.25, at most --sample-interval)")
+                        "frames (default 0.125, at most --sample-interval)")
     m.add_argument("--run-settings", dest="run_settings",
                    help="JSON of plugflow settings: its t_end and frame_interval replace "
                         "--t-end and --sample-interval")

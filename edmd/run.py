@@ -54,11 +54,12 @@ REQUIRED = ("N", "f", "L_over_H", "r", "gravity", "walls", "t_end", "sample_inte
             "tc")
 OPTIONAL = {"checkpoint_interval": None, "start": "random", "wave_amplitude": None,
             "column_interval": None}
-#: default time between the column sums of a channel run: a wave carried at the plug speed
-#: of the Fig. 4 channels (89-140 sqrt(gd), wavelength 240 d) moves its phase by 0.6 rad per
-#: sample, under the pi/4 the wave test needs to resolve its speed (analysis/waves.py); the
-#: cost is one state read per sample (about 1 % of a default scene's run, docs/fig4.md)
-COLUMN_INTERVAL = 0.25
+#: default time between the column sums of a channel run: the S of the shortest wavy Fig. 4
+#: channel (L/H = 1.9375, wavelength L = 184 d) travels at 102 sqrt(gd) and turns its phase
+#: by 0.87 rad per 0.25 time units (measured), above the pi/4 the wave test asks for to resolve
+#: its speed (analysis/waves.py); at 0.125 it is 0.44 rad (0.3 rad at the 240 d of L/H = 2.5).
+#: The cost is one state read per sample (benchmarks/README.md, "column record")
+COLUMN_INTERVAL = 0.125
 #: column sums recorded per sample (the time series of the wave tests)
 COLUMN_OBSERVABLES = ("columns_count", "columns_ysum", "columns_central")
 #: starts that need a hydro profile (``plugflow edmd run --profile``)

@@ -54,9 +54,9 @@ def test_mdanalysis_h5md_gives_the_same_profiles(runs, cli):
     np.testing.assert_allclose(pb.T, pa.T, rtol=1e-6)
     ja, jb = json.loads(a.stdout), json.loads(b.stdout)
     assert jb["averaging_window"] == ja["averaging_window"]
-    # the wave test reads the EDMD's column record (every 0.25) where the file has one, and
+    # the wave test reads the EDMD's column record (every 0.125) where the file has one, and
     # the frames (every 2) of a file from another writer
-    assert (ja["waves"]["source"], ja["waves"]["interval"]) == ("column record", 0.25)
+    assert (ja["waves"]["source"], ja["waves"]["interval"]) == ("column record", 0.125)
     assert (jb["waves"]["source"], jb["waves"]["interval"]) == ("frames", 2.0)
 
 
@@ -65,8 +65,8 @@ def test_the_column_record_from_a_time_on(runs):
 
     traj = open_trajectory(runs / "run.h5")
     t, count, ysum, central = traj.column_record(10.0)
-    assert t[0] == pytest.approx(10.0) and t[-1] == pytest.approx(60.0) and len(t) == 201
-    assert count.shape == ysum.shape == central.shape == (201, 64)
+    assert t[0] == pytest.approx(10.0) and t[-1] == pytest.approx(60.0) and len(t) == 401
+    assert count.shape == ysum.shape == central.shape == (401, 64)
     assert np.all(count.sum(axis=1) == 300)
     assert open_trajectory(runs / "mda.h5md", scene=json.loads(
         (runs / "scene.json").read_text())).column_record() is None

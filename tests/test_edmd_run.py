@@ -45,13 +45,13 @@ def test_resume_after_crash_is_bit_identical(tmp_path):
             assert a.shape == (9, 20) and np.abs(a).max() > 0
             np.testing.assert_allclose(b, a, rtol=1e-12, atol=1e-12 * np.abs(a).max())
         # the column sums between frames: the resumed record is the uninterrupted one, no gap
-        # at the checkpoint and none repeated (every 0.25 time units: the default interval)
+        # at the checkpoint and none repeated (every 0.125 time units: the default interval)
         for name in ("columns_count", "columns_ysum", "columns_central"):
             ga, gb = fa["observables"][name], fb["observables"][name]
             assert np.array_equal(ga["time"][()], gb["time"][()])
             assert np.array_equal(ga["value"][()], gb["value"][()])
         np.testing.assert_allclose(fa["observables/columns_count/time"][()],
-                                   0.25 * np.arange(1, 33), rtol=0, atol=1e-12)
+                                   0.125 * np.arange(1, 65), rtol=0, atol=1e-12)
 
 
 def test_h5md_readable_by_mdanalysis(tmp_path):
