@@ -108,20 +108,26 @@ def collision_rate(hyd: dict, L: float) -> float:
 
 #: CPU seconds of the pipeline's other jobs at the default settings: medians of four fresh-clone
 #: pipelines of the default sweep (2026-12-16, their Snakemake benchmark files): the scene's
-#: hydro solve (with the variants and wall positions), its linear stability (a plug state:
-#: 159-217 s; one-phase: 9-15), a phase border (per channel geometry, at the default 11
-#: densities of hydro.border_f), a branch (per geometry and density), coarse-graining one MD
-#: run (6-10 s at 61 frames of 1155 disks; scaled with frames x disks), the closures' periodic
+#: hydro solve (with the variants and wall positions), its linear stability (one-phase: 9-15 s;
+#: a plug state: 73.2-74.2 s over the six plug scenes of the default sweep and the fig4 preset
+#: on 2026-12-22, since the job's shift-invert speed-up; 159-217 s before), a phase border (per
+#: channel geometry, at the default 11 densities of hydro.border_f), a branch (per geometry and
+#: density), coarse-graining one MD run (:data:`PROFILES_SECONDS`), the closures' periodic
 #: boxes, and about 3 s (Python start, imports) for each small job: scene, EDMD scene, compare,
-#: closures, summary, figures. The fitted closure's hydro jobs (fresh-clone pipeline of
+#: closures, summary, figures. On 2026-12-22, a fast day, the borders, branches, closure states
+#: and boxes took 0.4-0.6 of these (the default sweep's fresh-clone pipeline). The fitted closure's hydro jobs (fresh-clone pipeline of
 #: 2026-12-17, their benchmark files' CPU time): a scene's closure states, 38.3 s with both
 #: wall conditions (rough walls) and 18.8 s with one (bounce-back); a closure's phase border at
 #: the 7 densities of its figure, 2.7-4.6 s
-JOB_SECONDS = {"hydro_scene": 14.8, "stability_plug": 185.0, "stability_one_phase": 11.0,
-               "border": 12.0, "branch": 11.0, "profiles": 8.0, "box": 7.0, "small": 3.0,
+JOB_SECONDS = {"hydro_scene": 14.8, "stability_plug": 74.0, "stability_one_phase": 11.0,
+               "border": 12.0, "branch": 11.0, "box": 7.0, "small": 3.0,
                "closure_states_two_walls": 38.3, "closure_states_one_wall": 18.8,
                "closure_border": 3.4}
-PROFILES_REF = 61 * 1155  # frames x disks of the profiles figure above
+#: coarse-graining one MD run: (fixed, per disk and frame) CPU seconds, the least-squares line
+#: through eight jobs of 2026-12-22 (the default sweep's three EDMD runs and its LAMMPS dump,
+#: 2.4e4-7.0e4 disk-frames, 3.39-3.54 s; the fig4 preset's four, 0.78-3.1e6, 3.41-4.99 s;
+#: residuals within 0.4 s): mostly the start-up, the frames read once into memory
+PROFILES_SECONDS = (3.4, 5.0e-7)
 BORDER_F_REF = 11
 
 #: solve_bvp tolerance of the plan's hydro states: the collision rate it needs moves by 0.05 %
@@ -369,7 +375,7 @@ def _other_jobs(config: dict, scene, state, row: dict) -> float:
     for e in md:
         st = row[e].get("settings") or {}
         frames = st.get("t_end", 0.0) / max(st.get("frame_interval", 10.0), 1e-9)
-        t += JOB_SECONDS["profiles"] * max(frames * scene.N / PROFILES_REF, 0.5)
+        t += PROFILES_SECONDS[0] + PROFILES_SECONDS[1] * (frames + 1) * scene.N
         t += 2 * JOB_SECONDS["small"]  # its scene file or settings, and the comparison
     if "edmd" in row:
         t += JOB_SECONDS["small"]  # the closures measured from the run

@@ -51,8 +51,8 @@ def test_plan_json_keys_and_budget(cli, tmp_path):
         for eng in engines:
             assert row[eng]["cpu_seconds"] > 0 and row[eng]["memory_mb"] > 0
         # the scene's other jobs: its hydro solve and linear stability at least (a plug
-        # state's stability costs about 12 times a one-phase one's)
-        assert row["other"]["cpu_seconds"] > (150 if sc["f"] == 0.6 else 20)
+        # state's stability, 74 s, costs about 7 times a one-phase one's, 11 s)
+        assert row["other"]["cpu_seconds"] > (14.8 + 74 if sc["f"] == 0.6 else 14.8 + 11)
     # the total is the sum of the jobs; 2 cores at most halve it
     total = (sum(r[e]["cpu_seconds"] for r in d["scenes"] for e in ("edmd", "lammps", "other")
                  if e in r) + d["sweep_jobs"]["cpu_seconds"]) / 3600
