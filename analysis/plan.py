@@ -115,10 +115,10 @@ def collision_rate(hyd: dict, L: float) -> float:
 #: density), coarse-graining one MD run (:data:`PROFILES_SECONDS`), the closures' periodic
 #: boxes, and about 3 s (Python start, imports) for each small job: scene, EDMD scene, compare,
 #: closures, summary, figures. On 2026-12-22, a fast day, the borders, branches, closure states
-#: and boxes took 0.4-0.6 of these (the default sweep's fresh-clone pipeline). The fitted closure's hydro jobs (fresh-clone pipeline of
-#: 2026-12-17, their benchmark files' CPU time): a scene's closure states, 38.3 s with both
-#: wall conditions (rough walls) and 18.8 s with one (bounce-back); a closure's phase border at
-#: the 7 densities of its figure, 2.7-4.6 s
+#: and boxes took 0.4-0.6 of these (the default sweep's fresh-clone pipeline). The fitted
+#: closure's hydro jobs (fresh-clone pipeline of 2026-12-17, their benchmark files' CPU time):
+#: a scene's closure states, 38.3 s with both wall conditions (rough walls) and 18.8 s with one
+#: (bounce-back); a closure's phase border at the 7 densities of its figure, 2.7-4.6 s
 JOB_SECONDS = {"hydro_scene": 14.8, "stability_plug": 74.0, "stability_one_phase": 11.0,
                "border": 12.0, "branch": 11.0, "box": 7.0, "small": 3.0,
                "closure_states_two_walls": 38.3, "closure_states_one_wall": 18.8,
