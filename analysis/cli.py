@@ -128,12 +128,11 @@ def cmd_profiles(args) -> int:
     record = traj.column_record(p.t_window[0])
     if record is not None:
         record = tuple(a[record[0] <= p.t_window[1] + 1e-9] for a in record)
-    if record is not None and len(record[0]) > 2:
+    from_record = record is not None and len(record[0]) > 2
+    if from_record:
         waves = series_test(record_series(record, 32), traj.L, max_speed=u_max)
-        fine = record_series(record, 64)
     else:
         waves = wave_test(frames, traj.L, traj.H, max_speed=u_max)
-        fine = None
     p, info = _profile_info(args, p, filled_width(traj.H, traj.walls), traj.frame_interval,
                             traj.engine, chi2, t0, grid.label,
                             waves={k: {x: waves[k][x] for x in ("k", "wavelength",
@@ -141,17 +140,18 @@ def cmd_profiles(args) -> int:
                                                                 "speed", "speed_resolved",
                                                                 "amplitude")}
                                    for k in ("sinuous", "varicose")}
-                            | {"source": "column record" if fine else "frames",
+                            | {"source": "column record" if from_record else "frames",
                                "interval": waves["interval"]})
     if args.kymograph:
         w = waves["sinuous"] if waves["sinuous"]["detected"] else waves["varicose"]
-        kymograph(frames, traj.L, traj.H, args.kymograph, series=fine,
-                  speed=w["speed"] if w["detected"] and w["speed_resolved"] else None,
+        speed = w["speed"] if w["detected"] and w["speed_resolved"] else None
+        kymograph(frames, traj.L, traj.H, args.kymograph,
+                  series=record_series(record, 64) if from_record else None, speed=speed,
                   title=f"{traj.engine}: centre line and central density along x "
                         f"(sinuous mode k = {waves['sinuous']['k']}: "
                         f"{waves['sinuous']['power_ratio']:.1f} x noise"
-                        + (f", wavelength {w['wavelength']:.3g} d, speed {w['speed']:.3g} "
-                           "(gd)^1/2)" if w["detected"] and w["speed_resolved"] else ")"))
+                        + (f", wavelength {w['wavelength']:.3g} d, speed {speed:.3g} "
+                           "(gd)^1/2)" if speed is not None else ")"))
     prov = {"engine": traj.engine, "trajectory": str(args.trajectory), "scene": traj.scene}
     _write_profiles(args, p, prov, info)
     if args.snapshot:

@@ -261,11 +261,16 @@ def n_bins(scene, H) -> int:
 
 
 def _append(group, step, t, value):
-    n = group["value"].shape[0]
-    for name, v in (("value", value), ("step", step), ("time", t)):
+    _append_rows(group, [step], [t], np.asarray(value)[None])
+
+
+def _append_rows(group, steps, times, values):
+    """Append rows to an H5MD time series (its ``value``, ``step`` and ``time``)."""
+    n, m = group["value"].shape[0], len(steps)
+    for name, v in (("value", values), ("step", steps), ("time", times)):
         ds = group[name]
-        ds.resize(n + 1, axis=0)
-        ds[n] = v
+        ds.resize(n + m, axis=0)
+        ds[n:] = v
 
 
 def _truncate(path, t_max):
@@ -543,16 +548,11 @@ class _Columns:
     def write(self):
         if not self.rows:
             return
-        obs = self.h5["observables"]
-        steps = np.array([r[0] for r in self.rows])
-        times = np.array([r[1] for r in self.rows])
+        steps = [r[0] for r in self.rows]
+        times = [r[1] for r in self.rows]
         for i, name in enumerate(COLUMN_OBSERVABLES):
-            g = obs[name]
-            n, m = g["time"].shape[0], len(self.rows)
-            for ds, v in (("value", np.array([r[2][i] for r in self.rows])), ("step", steps),
-                          ("time", times)):
-                g[ds].resize(n + m, axis=0)
-                g[ds][n:] = v
+            _append_rows(self.h5["observables"][name], steps, times,
+                         np.array([r[2][i] for r in self.rows]))
         self.rows = []
 
 
