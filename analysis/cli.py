@@ -389,6 +389,8 @@ def cmd_plan(args) -> int:
             if "edmd_plug" in r and r["edmd_plug"]["cpu_seconds"] is not None:
                 parts.insert(1, f"edmd from a plug {r['edmd_plug']['cpu_seconds'] / 60:.3g} "
                                 "CPU min more")
+            parts += [f"({e}: {r[e]['note']})" for e in ("edmd", "lammps")
+                      if e in r and r[e].get("note")]
             print(f"r = {sc['r']:g}, f = {sc['f']:g}, N = {sc['N']}, L/H = {sc['L_over_H']:g}, "
                   f"{sc['walls']} walls: "
                   + "; ".join(parts))

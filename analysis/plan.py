@@ -57,10 +57,19 @@ EDMD_CALIBRATION_RUN = {"N": 1620, "state": "lattice", "collisions": 1_000_000}
 #: 0.036 s; taken as a cost per frame, since at N = 12960 a disk-proportional cost would
 #: overpredict the run with frames every time unit by 1.8)
 EDMD_FRAME_SECONDS = 0.03
-#: LAMMPS particle-steps per CPU second on one rank (default sweep, gran/hooke, rough walls):
-#: the median of the eight default-scene runs of benchmarks/plan_runs.json, 0.91e7-4.0e7 (the
-#: same run cost 279 CPU s alone on 2026-12-15 and 604-869 in the pipelines of 2026-12-16/17)
-LAMMPS_RATE = 1.5e7
+#: EDMD CPU seconds per sample of the column record a channel keeps between frames (every
+#: edmd.run.COLUMN_INTERVAL = 0.125 by default): 0.15 ms at N = 6480 and 0.22 ms at N = 1155
+#: (benchmarks/column_record_cost.py, A/B against no record, 2026-12-22); 9600 samples in a
+#: run to t = 1200, 2 CPU s, a tenth of a run of 1155 disks
+EDMD_COLUMN_SECONDS = 2.0e-4
+#: the record's default interval (edmd.run.COLUMN_INTERVAL, not imported: edmd.run loads h5py)
+COLUMN_INTERVAL = 0.125
+#: LAMMPS particle-steps per CPU second on one rank at the default plug scene (f = 0.6,
+#: rough walls; other states by lammps_cost_factor): the median of the eight default-scene
+#: runs of benchmarks/plan_runs.json (f = 0.3 and 0.6, each converted to the f = 0.6 scene by
+#: lammps_cost_factor), 0.91e7-2.84e7 (the same run cost 279 CPU s alone on 2026-12-15 and
+#: 604-869 in the pipelines of 2026-12-16/17); 1.5e7 over the eight unconverted before
+LAMMPS_RATE = 1.25e7
 #: ``plugflow plan --calibrate`` on a sweep with LAMMPS runs: a short LAMMPS run made on the spot
 #: (the default plug scene from its random start to t = 1, default stiffness and step, about
 #: 3 CPU s; particle-steps over the LAMMPS process's own CPU time) over a production run's rate
@@ -69,6 +78,19 @@ LAMMPS_RATE = 1.5e7
 #: runs 362-369 CPU s; docs/plan.md). Today's production rate is the short run's over this
 #: ratio; over :data:`LAMMPS_RATE`, the speed the LAMMPS predictions are divided by.
 LAMMPS_CALIBRATION_RATIO = 1.074
+#: the pair forces' and neighbour builds' share of a LAMMPS particle-step on the dense
+#: channel (Pair 60 % and Neigh 5 % of the run, N = 1155 serial, bench_lammps.py 2026-12-16):
+#: that share scales with the neighbours a disk has, the rest (integration, gravity, output)
+#: does not. Checked: the default f = 0.3 scene costs 0.65-0.70 of the f = 0.6 one per
+#: particle-step in three pipelines (ratios predicted/measured 2.694 / 1.897, 1.294 / 0.876,
+#: 1.121 / 0.735 with one rate for both), and this share with lammps_neighbours gives 0.676
+LAMMPS_PAIR_SHARE = 0.65
+#: the neighbour list's reach: the contact distance d plus the skin 0.3 d of the inputs
+LAMMPS_NEIGHBOUR_CUTOFF = 1.3
+#: lammps_neighbours of the default plug scene (r = 0.9, f = 0.6, N = 1155, L/H = 1.25,
+#: rough walls; its enskog hydro state at PLAN_TOL), the state LAMMPS_RATE and the calibration
+#: refer to
+LAMMPS_REF_NEIGHBOURS = 3.45
 LAMMPS_CALIBRATION_RUN = {"r": 0.9, "f": 0.6, "N": 1155, "L_over_H": 1.25, "t_end": 1.0}
 #: peak memory: MB base + bytes per disk (EDMD: 117 MB at 6480; LAMMPS: 161 MB at 1250 atoms)
 EDMD_MEMORY = (100.0, 2500.0)
@@ -93,17 +115,145 @@ def _chi_solid(rel):
     return (2.0 / (1.0 - np.asarray(rel)) - 1.0) / (2.0 * nu)
 
 
-def collision_rate(hyd: dict, L: float) -> float:
-    """Pair collisions per unit time of the steady state ``hyd`` (MD units, load_hydro)."""
+def _chi_cost(n):
+    """The contact value the collision count uses: ``enskog``'s, above the freezing area
+    fraction 0.70 the crystal's free-volume value where that is lower."""
     from hydro.closures import get
 
-    n, T = np.asarray(hyd["n"]), np.maximum(np.asarray(hyd["T"]), 0.0)
-    rel = np.minimum(n / N_MAX, 0.999)
+    rel = np.minimum(np.asarray(n) / N_MAX, 0.999)
     chi = get("enskog").chi(rel)
-    # above the freezing area fraction 0.70 the crystal's free-volume value where it is lower
-    chi = np.where(NU_MAX * rel > 0.70, np.minimum(chi, _chi_solid(rel)), chi)
-    omega = 2.0 * math.sqrt(math.pi) * n * chi * np.sqrt(T)
+    return np.where(NU_MAX * rel > 0.70, np.minimum(chi, _chi_solid(rel)), chi)
+
+
+def collision_rate(hyd: dict, L: float) -> float:
+    """Pair collisions per unit time of the steady state ``hyd`` (MD units, load_hydro)."""
+    n, T = np.asarray(hyd["n"]), np.maximum(np.asarray(hyd["T"]), 0.0)
+    omega = 2.0 * math.sqrt(math.pi) * n * _chi_cost(n) * np.sqrt(T)
     return 0.5 * L * float(np.trapezoid(n * omega, hyd["y"]))
+
+
+#: EDMD cost of the other events, each relative to a pair collision's (the collision, its two
+#: predictions, its share of pops and of stale events): from the event timers on the steady
+#: Fig. 1 state (benchmarks/README.md, 2026-12-19): a cell crossing 198 ns (142 + its pop 56)
+#: against 583 ns per pair collision (438 + 56 + 0.304 stale events of 237 + 56), a rough-wall
+#: collision 552 ns (497 + 56); a flat-wall bounce is one prediction and a pop, as a stale
+#: event is (293 ns; not timed apart)
+EDMD_EVENT_WEIGHTS = {"cross": 0.340, "rough": 0.947, "bounce-back": 0.502}
+#: events per pair collision of the state EDMD_RATE was measured on (the steady Fig. 1
+#: channel, `plugflow edmd bench --json`): its rate per collision already counts these
+EDMD_REF_EVENTS = {"cross": 0.230, "wall": 0.0009, "neighbours": 8.66}
+#: the pair tests' share of a pair collision's cost at the reference state: perf puts 42 % of
+#: the run in the scan, i.e. 264 of the 629 ns per collision, of the 583 ns a pair collision
+#: costs with its predictions (the reference's 8.66 disks per prediction: event_rates on the
+#: steady Fig. 1 state's hydro, as the README's ~8.6 of the 3 x 3 cells)
+EDMD_SCAN_SHARE = 0.45
+#: below this restitution the MD's plug is a denser, colder crystal than the hydro state's and
+#: collides more than the plan counts (measured: 0.59 of the collisions at r = 0.85, 0.28-0.35
+#: at r = 0.8; 0.85-1.05 at r = 0.9-0.99, docs/plan.md): the EDMD estimate says so (``note``)
+INELASTIC_R = 0.9
+#: from a random start (at rest) the collision rate grows as 1 - exp(-t / tau), tau = this
+#: times u_bar / g: the two random starts at L/H = 1.9375 (N = 10044, docs/fig4.md) made by
+#: t = 300-600 (t - D) times their late rate with D = 82-87, i.e. 0.68-0.72 u_bar / g
+#: (u_bar = 121, the hydro's)
+TRANSIENT_TAU = 0.7
+
+
+def _mean_abs_normal(mu, var):
+    """E|mu + sqrt(var) Z| for a standard normal Z (the folded normal's mean)."""
+    from scipy.special import erf
+
+    sig = np.sqrt(np.maximum(var, 1e-300))
+    return (sig * math.sqrt(2.0 / math.pi) * np.exp(-0.5 * (mu / sig) ** 2)
+            + mu * erf(mu / (sig * math.sqrt(2.0))))
+
+
+def event_rates(hyd: dict, L: float, H: float) -> dict:
+    r"""Events per unit time of the steady state ``hyd`` (MD units): ``pair`` collisions
+    (:func:`collision_rate`), ``cross`` (cell crossings) and ``wall`` (disk-wall collisions).
+
+    Cell crossings by Rice's formula (crossings of a line = the density at it times the mean
+    |velocity| across it, for any motion, caged or free): cells of side L / floor(L) along x
+    that move with the median velocity U of the disks (edmd_set_frame), rows of side about 1
+    across y,
+
+        Gamma_x = (L / c_x) int n E|u - U + xi| dy,   Gamma_y = (L / c_y) int n sqrt(2 T / pi) dy,
+
+    with xi ~ N(0, T). Wall collisions: the flux of centres onto each wall, L n_c sqrt(T / 2 pi),
+    with the contact density n_c = n (1 + 2 nu chi) of the wall theorem (p = n_c T).
+    """
+    from hydro.closures import get
+
+    y, n = np.asarray(hyd["y"]), np.asarray(hyd["n"])
+    u, T = np.asarray(hyd["u"]), np.maximum(np.asarray(hyd["T"]), 0.0)
+    # the frame: the median of the disks' mean velocities (weighted by the density)
+    order = np.argsort(u)
+    # each point's share of the disks (its trapezoid weight n dy)
+    share = n * np.gradient(y)
+    cum = np.cumsum(share[order])
+    U = float(u[order][np.searchsorted(cum, 0.5 * cum[-1])]) if cum[-1] > 0 else 0.0
+    cx = L / max(math.floor(L), 1)
+    cy = H / max(math.floor(H), 1)
+    gx = L / cx * float(np.trapezoid(n * _mean_abs_normal(u - U, T), y))
+    gy = L / cy * float(np.trapezoid(n * np.sqrt(2.0 * T / math.pi), y))
+    rel = np.minimum(n[[0, -1]] / N_MAX, 0.999)
+    chi = get("enskog").chi(rel)
+    nc = n[[0, -1]] * (1.0 + 2.0 * NU_MAX * rel * chi)
+    gw = L * float(np.sum(nc * np.sqrt(T[[0, -1]] / (2.0 * math.pi))))
+    # the disks a prediction tests: the others in the 3 x 3 cells, where the collisions are
+    dens = n * n * _chi_cost(n) * np.sqrt(T)
+    m = (float(np.trapezoid(dens * (9.0 * cx * cy * n - 1.0), y))
+         / max(float(np.trapezoid(dens, y)), 1e-300))
+    return {"pair": collision_rate(hyd, L), "cross": gx + gy, "cross_x": gx, "cross_y": gy,
+            "wall": gw, "frame_velocity": U, "neighbours": m}
+
+
+def edmd_cost_factor(ev: dict, walls: str) -> float:
+    """CPU time per pair collision of a state with events ``ev`` (:func:`event_rates`) over that
+    of the state EDMD_RATE was measured on: its crossings and wall collisions per pair
+    collision at their :data:`EDMD_EVENT_WEIGHTS`, and the pair tests of each prediction, a
+    share :data:`EDMD_SCAN_SHARE` of a pair collision's cost, in proportion to the disks
+    tested (:data:`EDMD_REF_EVENTS` ``neighbours`` at the reference)."""
+    pc = max(ev["pair"], 1e-300)
+    ref = EDMD_REF_EVENTS
+    ww = EDMD_EVENT_WEIGHTS.get(walls, EDMD_EVENT_WEIGHTS["rough"])
+    this = (1.0 - EDMD_SCAN_SHARE + EDMD_SCAN_SHARE * ev["neighbours"] / ref["neighbours"]
+            + EDMD_EVENT_WEIGHTS["cross"] * ev["cross"] / pc + ww * ev["wall"] / pc)
+    return this / (1.0 + EDMD_EVENT_WEIGHTS["cross"] * ref["cross"]
+                   + EDMD_EVENT_WEIGHTS["rough"] * ref["wall"])
+
+
+def lammps_neighbours(hyd: dict, cutoff: float = LAMMPS_NEIGHBOUR_CUTOFF) -> float:
+    """The mean number of other disks within ``cutoff`` of a disk (the neighbour list's reach),
+    weighted by the disks: int n (pi cutoff^2 n - 1) dy / int n dy."""
+    n, y = np.asarray(hyd["n"]), np.asarray(hyd["y"])
+    return float(np.trapezoid(n * (math.pi * cutoff ** 2 * n - 1.0), y) / np.trapezoid(n, y))
+
+
+def lammps_cost_factor(hyd: dict | None) -> float:
+    """CPU time per particle-step of the state ``hyd`` over that of the default plug scene
+    (LAMMPS_RATE's): the pair forces and neighbour builds, a share :data:`LAMMPS_PAIR_SHARE`,
+    in proportion to the neighbours (:func:`lammps_neighbours`), the rest per particle;
+    1 without a state."""
+    if hyd is None:
+        return 1.0
+    m = lammps_neighbours(hyd)
+    return 1.0 - LAMMPS_PAIR_SHARE + LAMMPS_PAIR_SHARE * m / LAMMPS_REF_NEIGHBOURS
+
+
+def mean_velocity(hyd: dict) -> float:
+    """The state's mean velocity u_bar (density-weighted), sqrt(g d)."""
+    n, y = np.asarray(hyd["n"]), np.asarray(hyd["y"])
+    return float(np.trapezoid(n * np.asarray(hyd["u"]), y) / np.trapezoid(n, y))
+
+
+def collisions_by(rate: float, t_end: float, u_bar: float, start: str = "random") -> float:
+    """Pair collisions of a run to ``t_end`` at the steady ``rate``: from a random start (at
+    rest) the rate grows as 1 - exp(-t / tau), tau = :data:`TRANSIENT_TAU` u_bar / g, so the
+    run makes rate (t_end - tau (1 - exp(-t_end / tau))); from a hydro start, rate t_end."""
+    if start != "random" or not u_bar > 0:
+        return rate * t_end
+    tau = TRANSIENT_TAU * u_bar
+    return rate * (t_end - tau * (1.0 - math.exp(-t_end / tau)))
 
 
 #: CPU seconds of the pipeline's other jobs at the default settings: medians of four fresh-clone
@@ -298,6 +448,7 @@ def plan(config: dict, cores: int = 2, edmd_speed: float = 1.0,
 
     engines = config.get("engines", {})
     lmp = config.get("lammps", {})
+    edmd_cfg = config.get("edmd") or {}
     hyd_cfg = config.get("hydro", {})
     rows = []
     for sc, with_lammps in zip(scenes(config), lammps_runs(config), strict=True):
@@ -310,12 +461,25 @@ def plan(config: dict, cores: int = 2, edmd_speed: float = 1.0,
                 row["edmd"] = {"cpu_seconds": None, "memory_mb": None,
                                "note": "no hydro state to predict the collisions from"}
             else:
-                coll = collision_rate(st, sc.L) * rs["t_end"]
+                ev = event_rates(st, sc.L, sc.H)
+                coll = collisions_by(ev["pair"], rs["t_end"], mean_velocity(st),
+                                     edmd_cfg.get("start", "random"))
                 frames = rs["t_end"] / rs["frame_interval"]
-                row["edmd"] = {"cpu_seconds": coll / (edmd_rate(sc.N) * edmd_speed) + 1.0
-                               + EDMD_FRAME_SECONDS * frames,
+                samples = rs["t_end"] / (float(edmd_cfg.get("column_interval") or 0.0)
+                                         or min(COLUMN_INTERVAL, rs["frame_interval"]))
+                per = edmd_cost_factor(ev, sc.walls) / (edmd_rate(sc.N) * edmd_speed)
+                row["edmd"] = {"cpu_seconds": coll * per + 1.0 + EDMD_FRAME_SECONDS * frames
+                               + EDMD_COLUMN_SECONDS * samples,
                                "collisions": coll,
+                               "events_per_collision": {
+                                   "cell_crossing": ev["cross"] / ev["pair"],
+                                   "wall": ev["wall"] / ev["pair"]},
                                "memory_mb": EDMD_MEMORY[0] + EDMD_MEMORY[1] * sc.N / 1e6}
+                if sc.r < INELASTIC_R:
+                    row["edmd"]["note"] = (
+                        f"r = {sc.r:g} < {INELASTIC_R:g}: the hydro state's collisions are "
+                        "fewer than the run's (0.59 of them at r = 0.85, 0.28-0.35 at r = 0.8, "
+                        "docs/plan.md): a lower bound")
             row["edmd"].update({"error": rs["errors"], "settings": rs})
             if (config.get("hysteresis") or {}).get("plug_from_r") is not None:
                 # the second run from a plug: the same scene, settings and length
@@ -329,7 +493,8 @@ def plan(config: dict, cores: int = 2, edmd_speed: float = 1.0,
             d = derived(sc, s)
             atoms = sc.N + (len(wall_disks(sc.L, sc.H)) if s.walls == "rough" else 0)
             ranks = int(lmp.get("ranks", 1))
-            row["lammps"] = {"cpu_seconds": d["steps"] * atoms / (LAMMPS_RATE * lammps_speed),
+            per = lammps_cost_factor(st) / (LAMMPS_RATE * lammps_speed)
+            row["lammps"] = {"cpu_seconds": d["steps"] * atoms * per,
                              "steps": d["steps"], "atoms": atoms,
                              "memory_mb": ranks * (LAMMPS_MEMORY[0]
                                                    + LAMMPS_MEMORY[1] * atoms / 1e6),

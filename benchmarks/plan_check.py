@@ -2,6 +2,8 @@
 
 Usage: .venv/bin/python benchmarks/plan_check.py [benchmarks/plan_runs.json]
 Prints, per run, the predicted and the measured CPU seconds and their ratio, then the spread.
+A run recorded with a ``speed`` (benchmarks/plan_batch.py: `plugflow plan --calibrate`'s
+measurement just before it) is predicted at that speed, the others uncalibrated (speed 1).
 """
 
 import json
@@ -23,7 +25,11 @@ def main(path):
                "engines": {"hydro": True, "edmd": r["engine"] == "edmd",
                            "lammps": r["engine"] == "lammps"},
                r["engine"]: r["settings"]}
-        pred = plan(cfg)["scenes"][0][r["engine"]]["cpu_seconds"]
+        # a run measured with the day's calibration (benchmarks/plan_batch.py) is predicted
+        # with it; the others at speed 1
+        speed = r.get("speed", 1.0)
+        pred = plan(cfg, edmd_speed=speed, lammps_speed=speed)["scenes"][0][r["engine"]][
+            "cpu_seconds"]
         ratio = pred / r["cpu_seconds"]
         ratios.append(ratio)
         print(f"| {r['name']} | {r['engine']} | {sc['N']} | {pred:.4g} | {r['cpu_seconds']:.4g} "

@@ -96,16 +96,14 @@ def bench(N=6480, f=0.5, L_over_H=1.25, r=0.95, walls="rough", tc=1e-4, collisio
     sim.run_collisions(collisions)
     dt = time.process_time() - t0
     st = sim.stats()
-    pc = max(st["pair_collisions"], 1.0)
-    kinds = {"pair": 1.0, "wall": st["wall_collisions"] / pc,
-             "cell_crossing": st["cell_crossings"] / pc,
-             "cell_crossing_x": (st["cell_crossings"] - st["cell_crossings_y"]) / pc,
-             "cell_crossing_y": st["cell_crossings_y"] / pc, "stale": st["stale"] / pc,
-             "all": st["events"] / pc}
+    from .sim import events_per_collision
+
+    kinds = events_per_collision(st)
     return {"collisions_per_second": st["pair_collisions"] / dt,
             "events_per_second": st["events"] / dt, "N": N, "f": f, "L_over_H": L_over_H,
             "r": r, "walls": walls, "collisions": int(st["pair_collisions"]),
             "cpu_seconds": dt, "events_per_collision": kinds,
-            "tc_elastic_fraction": st["tc_elastic"] / pc, "state": state,
+            "tc_elastic_fraction": st["tc_elastic"] / max(st["pair_collisions"], 1.0),
+            "state": state,
             "state_time": since, "state_detail": label,
             "frame_interval": sim.frame_interval, "frame_velocity": sim.frame_velocity}

@@ -48,7 +48,14 @@ from plugflow.io import DiskFullError, disk_full_errno
 from plugflow.scene import Scene, SceneError
 from plugflow.walls import names as wall_names
 
-from .sim import EDMDError, Simulation, kinetic_temperature, load_checkpoint, save_checkpoint
+from .sim import (
+    EDMDError,
+    Simulation,
+    events_per_collision,
+    kinetic_temperature,
+    load_checkpoint,
+    save_checkpoint,
+)
 
 REQUIRED = ("N", "f", "L_over_H", "r", "gravity", "walls", "t_end", "sample_interval", "seed",
             "tc")
@@ -316,7 +323,8 @@ def run_scene(scene, out, progress: bool = True, resume: bool = True, force: boo
 
 
 #: interval counters a run starts from (a resumed one adds its checkpoint's)
-NO_STATS = {"pair_collisions": 0.0, "wall_collisions": 0.0, "events": 0.0, "tc_elastic": 0.0}
+NO_STATS = {"pair_collisions": 0.0, "wall_collisions": 0.0, "events": 0.0, "tc_elastic": 0.0,
+            "cell_crossings": 0.0, "cell_crossings_y": 0.0, "stale": 0.0}
 
 
 def _frame_observables(pos, vel, H, walls) -> dict:
@@ -588,6 +596,7 @@ def _summary(h5, sim, scene, geo, base_stats) -> dict:
     total_pairs = base_stats["pair_collisions"] + st["pair_collisions"]
     total_events = base_stats["events"] + st["events"]
     tc_frac = float((base_stats["tc_elastic"] + st["tc_elastic"]) / max(total_pairs, 1))
+    whole = {k: base_stats[k] + st[k] for k in NO_STATS}
     warnings = []
     if tc_frac > TC_WARN_FRACTION:
         warnings.append(f"{100 * tc_frac:.3g} % of the collisions were made elastic by the TC "
@@ -603,6 +612,7 @@ def _summary(h5, sim, scene, geo, base_stats) -> dict:
         "events_per_second": float(total_events / max(sim.cpu_time, 1e-12)),
         "tc": scene["tc"],
         "tc_elastic_fraction": tc_frac,
+        "events_per_collision": events_per_collision(whole),
         "min_gap": float(sim.min_gap()),
         "t_end": scene["t_end"],
         "cpu_seconds": float(sim.cpu_time),

@@ -43,6 +43,18 @@ class EDMDError(RuntimeError):
     """The engine refused a configuration or stopped with an error."""
 
 
+def events_per_collision(st: dict) -> dict:
+    """Events of each kind per pair collision from counters like :meth:`Simulation.stats`:
+    ``pair`` (1), ``wall``, ``cell_crossing`` (= ``cell_crossing_x + cell_crossing_y``, along
+    and across the flow), ``stale``, ``all``."""
+    pc = max(st["pair_collisions"], 1.0)
+    return {"pair": 1.0, "wall": st["wall_collisions"] / pc,
+            "cell_crossing": st["cell_crossings"] / pc,
+            "cell_crossing_x": (st["cell_crossings"] - st["cell_crossings_y"]) / pc,
+            "cell_crossing_y": st["cell_crossings_y"] / pc, "stale": st["stale"] / pc,
+            "all": st["events"] / pc}
+
+
 class Simulation:
     """A running event-driven simulation (wraps the C core).
 

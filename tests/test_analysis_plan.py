@@ -6,7 +6,7 @@ import math
 
 import pytest
 
-from analysis.plan import collision_rate
+from analysis.plan import collision_rate, collisions_by, edmd_cost_factor, event_rates
 
 
 def test_enskog_collision_frequency_against_the_engine():
@@ -30,6 +30,82 @@ def test_enskog_collision_frequency_against_the_engine():
     y = np.linspace(-L / 2, L / 2, 11)
     hyd = {"y": y, "n": np.full_like(y, N / L**2), "T": np.full_like(y, T)}
     assert collision_rate(hyd, L) == pytest.approx(rate, rel=0.03)
+
+
+def test_cell_crossings_and_wall_collisions_against_the_engine():
+    # Rice's formula for the crossings of the cell lines (density at the line times the mean
+    # |velocity| across it) and the wall theorem's contact density for the wall collisions,
+    # against the engine's own counters. (1) An elastic periodic box at area fraction 0.3,
+    # its disks at rest on average: crossings = N (E|v_x| / c_x + E|v_y| / c_y); 3 % for the
+    # noise of 10 time units of 1000 disks (~1 %) and the box's median velocity, which the
+    # moving cells follow (the formula takes it as the mean, 0). (2) The same disks between
+    # flat bounce-back walls without gravity, over 50 time units: collisions with the two
+    # walls per unit time against 2 L n (1 + 2 nu chi) sqrt(T / 2 pi); 8 %: ~1700 wall hits
+    # (2.4 % noise, so 3 sigma 7 %) and the bulk density a little below N / area, which the
+    # uniform n ignores. Without the contact factor (1 + 2 nu chi = 1.9) it is 47 % low
+    import numpy as np
+
+    from edmd import Simulation
+
+    N, nu = 1000, 0.3
+    L = math.sqrt(N * math.pi / 4 / nu)
+    for walls, key in (("periodic", "cross"), ("bounce-back", "wall")):
+        s = Simulation.random(N, L, L, 1.0, 0.0, walls, 0.0, seed=3)
+        s.run(duration=5.0)
+        s.reset_stats()
+        t0 = s.report_time
+        s.run(duration=10.0 if key == "cross" else 50.0)
+        st = s.stats()
+        measured = (st["cell_crossings"] if key == "cross" else st["wall_collisions"])
+        measured /= s.report_time - t0
+        T = s.kinetic_energy() / N
+        H = L  # a square box; between the walls the centres reach -+(H - 1) / 2
+        y = np.linspace(-H / 2, H / 2, 11)
+        area = L * (H - 1.0) if walls == "bounce-back" else L * H
+        hyd = {"y": y, "n": np.full_like(y, N / area), "u": np.zeros_like(y),
+               "T": np.full_like(y, T)}
+        ev = event_rates(hyd, L, H)
+        assert ev[key] == pytest.approx(measured, rel=0.03 if key == "cross" else 0.08), walls
+
+
+def test_edmd_cost_per_collision_and_transient():
+    # the reference state costs one reference collision each; a state with more crossings,
+    # wall hits or neighbours per collision costs more, by their weights
+    from analysis.plan import EDMD_EVENT_WEIGHTS, EDMD_REF_EVENTS
+
+    ref = {"pair": 1e6, "cross": EDMD_REF_EVENTS["cross"] * 1e6,
+           "wall": EDMD_REF_EVENTS["wall"] * 1e6, "neighbours": EDMD_REF_EVENTS["neighbours"]}
+    assert edmd_cost_factor(ref, "rough") == pytest.approx(1.0, rel=1e-12)
+    more = dict(ref, cross=ref["cross"] + 1e6)
+    base = 1.0 + EDMD_EVENT_WEIGHTS["cross"] * ref["cross"] / 1e6 + (
+        EDMD_EVENT_WEIGHTS["rough"] * ref["wall"] / 1e6)
+    assert edmd_cost_factor(more, "rough") == pytest.approx(
+        1.0 + EDMD_EVENT_WEIGHTS["cross"] / base, rel=1e-12)
+    assert edmd_cost_factor(dict(ref, neighbours=2.0), "rough") < 1.0
+    # from a random start the run makes the steady rate's collisions less a deficit that
+    # tends to the relaxation time tau; short runs make about rate t^2 / (2 tau); a hydro
+    # start makes the steady rate's from the first
+    from analysis.plan import TRANSIENT_TAU
+
+    tau = TRANSIENT_TAU * 100.0
+    assert collisions_by(10.0, 1e5, 100.0) == pytest.approx(10.0 * (1e5 - tau), rel=1e-9)
+    assert collisions_by(10.0, 1e-3 * tau, 100.0) == pytest.approx(
+        10.0 * (1e-3 * tau) ** 2 / (2 * tau), rel=1e-3)
+    assert collisions_by(10.0, 50.0, 100.0, start="hydro") == 500.0
+
+
+def test_plan_says_where_its_collision_count_is_low():
+    # below r = 0.9 the MD's plug is a denser crystal than the hydro's (docs/plan.md: 0.55-0.59
+    # of the collisions counted at r = 0.8-0.85): the estimate carries a note; at 0.9 none
+    from analysis.plan import plan
+
+    rows = plan({"scenes": [{"r": r, "f": 0.5, "N": 1155, "L_over_H": 1.25} for r in
+                            (0.85, 0.9)], "walls": "rough",
+                 "engines": {"hydro": True, "edmd": True, "lammps": False}})["scenes"]
+    assert "lower bound" in rows[0]["edmd"]["note"] and "note" not in rows[1]["edmd"]
+    for row in rows:  # the events the cost counts, the hydro state's
+        ev = row["edmd"]["events_per_collision"]
+        assert ev["cell_crossing"] > 0 and 0 < ev["wall"] < 0.1
 
 
 @pytest.mark.slow
@@ -92,7 +168,16 @@ def test_plan_counts_the_plug_starts(tmp_path):
 def test_calibration_divides_the_edmd_runs_by_the_speed_found(cli):
     from conftest import REPO
 
-    from analysis.plan import EDMD_FRAME_SECONDS, calibrate, plan
+    from analysis.plan import (
+        COLUMN_INTERVAL,
+        EDMD_COLUMN_SECONDS,
+        EDMD_FRAME_SECONDS,
+        calibrate,
+        plan,
+    )
+    from edmd.run import COLUMN_INTERVAL as RUN_COLUMN_INTERVAL
+
+    assert COLUMN_INTERVAL == RUN_COLUMN_INTERVAL  # the plan counts the runs' own record
     from plugflow.config import load
 
     config = load(REPO / "config.yaml")
@@ -101,7 +186,10 @@ def test_calibration_divides_the_edmd_runs_by_the_speed_found(cli):
     assert any("lammps" in a for a in one["scenes"])  # the default sweep has a LAMMPS run
     for a, b, c in zip(one["scenes"], two["scenes"], three["scenes"], strict=True):
         frames = a["edmd"]["settings"]["t_end"] / a["edmd"]["settings"]["frame_interval"]
-        fixed = 1.0 + EDMD_FRAME_SECONDS * frames  # start-up and frames: not the engine's rate
+        samples = a["edmd"]["settings"]["t_end"] / min(
+            COLUMN_INTERVAL, a["edmd"]["settings"]["frame_interval"])
+        # start-up, frames and the column record: not the engine's rate
+        fixed = 1.0 + EDMD_FRAME_SECONDS * frames + EDMD_COLUMN_SECONDS * samples
         assert b["edmd"]["cpu_seconds"] - fixed == pytest.approx(
             (a["edmd"]["cpu_seconds"] - fixed) / 2, rel=1e-12)
         assert c["edmd"]["cpu_seconds"] == a["edmd"]["cpu_seconds"]

@@ -37,6 +37,9 @@ def test_resume_after_crash_is_bit_identical(tmp_path):
     assert np.array_equal(pa, pb) and np.array_equal(va, vb)  # bit for bit
     ref_summary = json.loads(h5py.File(ref, "r")["parameters"].attrs["summary"])
     assert summary["collisions"] == ref_summary["collisions"]
+    # the events of both segments are counted: the resumed run's are the uninterrupted one's
+    ea, eb = ref_summary["events_per_collision"], summary["events_per_collision"]
+    assert eb == ea and ea["cell_crossing"] > 0 and ea["wall"] > 0
     # per-bin accumulators: the resumed sums are split at the checkpoint, so they agree to
     # round-off of the summation order, not bit for bit
     with h5py.File(ref, "r") as fa, h5py.File(out, "r") as fb:
@@ -102,8 +105,11 @@ def test_cli_run_json(cli, tmp_path):
     assert p.returncode == 0, p.stderr
     d = json.loads(p.stdout)
     for key in ("pressure", "temperature", "number_density", "collisions",
-                "collisions_per_second"):
+                "collisions_per_second", "events_per_collision"):
         assert key in d
+    ev = d["events_per_collision"]
+    assert ev["pair"] == 1.0 and ev["cell_crossing"] > 0 and ev["all"] > 1.0
+    assert ev["cell_crossing"] == pytest.approx(ev["cell_crossing_x"] + ev["cell_crossing_y"])
     assert d["collisions"] > 0 and d["pressure"] > 0 and d["temperature"] > 0
     assert "edmd: t =" in p.stderr  # progress lines
 

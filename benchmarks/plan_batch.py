@@ -1,0 +1,148 @@
+"""The cost model of `plugflow plan` with the day's calibration, against a batch of runs of
+scenes the model was not built on, each run alone on the machine.
+
+Usage: .venv/bin/python benchmarks/plan_batch.py [--out batch.json] [--only NAME ...]
+
+For each run of :data:`BATCH` (EDMD and LAMMPS, N = 800-10044, f = 0.2-0.7, r = 0.8-0.99,
+both wall kinds for the EDMD, L/H = 1-3): `plugflow plan --calibrate`'s measurement
+(analysis.plan.calibrate, EDMD and LAMMPS) just before it, the run itself (EDMD: `plugflow
+edmd make-scene` and `plugflow edmd run` as subprocesses; LAMMPS: the inputs the pipeline
+writes, run by lammps_inputs.run), its CPU time as the children's user + sys (getrusage, so
+other work on the machine does not count), and the plan's prediction at that calibration; for
+the EDMD also the run's collisions, its events per collision and its collision count against
+time. Prints a table and the spread of predicted/measured, and writes the rows (with each
+run's calibration) as JSON, in the form of benchmarks/plan_runs.json's runs plus ``speed``.
+Run it with nothing else on the machine: the calibration measures the machine as the run will
+find it only if the load stays the same.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import resource
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import h5py
+
+from analysis.plan import calibrate, plan
+
+ROOT = Path(__file__).resolve().parents[1]
+PLUGFLOW = str(Path(sys.executable).with_name("plugflow"))
+
+#: name, engine, r, f, N, L/H, walls, t_end: scenes away from the Fig. 1 channel the EDMD rates
+#: were measured on and from the default plug scene the LAMMPS rate was taken from
+ROWS = [
+    ("dilute wide", "edmd", 0.9, 0.2, 1500, 2.0, "rough", 2000.0),
+    ("f = 0.3 bounce-back L/H = 2.5", "edmd", 0.9, 0.3, 2310, 2.5, "bounce-back", 1500.0),
+    ("narrow r = 0.85", "edmd", 0.85, 0.4, 2000, 1.0, "rough", 600.0),
+    ("r = 0.95 f = 0.5 small", "edmd", 0.95, 0.5, 1155, 1.25, "rough", 1200.0),
+    ("f = 0.45 N = 6480", "edmd", 0.9, 0.45, 6480, 1.25, "rough", 100.0),
+    ("f = 0.55 bounce-back L/H = 3", "edmd", 0.95, 0.55, 4000, 3.0, "bounce-back", 600.0),
+    ("nearly elastic f = 0.6", "edmd", 0.99, 0.6, 3000, 1.25, "rough", 400.0),
+    ("dense bounce-back f = 0.7", "edmd", 0.95, 0.7, 1155, 1.25, "bounce-back", 1200.0),
+    ("r = 0.97 Fig. 3 width, L/H = 1.9375", "edmd", 0.97, 0.5, 10044, 1.9375, "rough", 100.0),
+    ("strongly inelastic r = 0.8", "edmd", 0.8, 0.6, 1155, 1.25, "rough", 900.0),
+    ("LAMMPS f = 0.45", "lammps", 0.9, 0.45, 1155, 1.25, "rough", 40.0),
+    ("LAMMPS f = 0.3 L/H = 2", "lammps", 0.95, 0.3, 800, 2.0, "rough", 40.0),
+]
+#: the same as (name, engine, scene, settings)
+BATCH = [(name, engine, {"r": r, "f": f, "N": N, "L_over_H": lh, "walls": walls},
+          {"t_end": t_end}) for name, engine, r, f, N, lh, walls, t_end in ROWS]
+
+
+def children_cpu() -> float:
+    ru = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return ru.ru_utime + ru.ru_stime
+
+
+def run_edmd(scene: dict, settings: dict, work: Path) -> float:
+    cmd = [PLUGFLOW, "edmd", "make-scene", "--r", str(scene["r"]), "--f", str(scene["f"]),
+           "--N", str(scene["N"]), "--L-over-H", str(scene["L_over_H"]),
+           "--walls", scene["walls"], "--t-end", str(settings["t_end"]),
+           "--sample-interval", str(settings.get("sample_interval", 10.0)), "--seed", "1",
+           "--tc", "1e-4", "--out", str(work / "scene.json")]
+    subprocess.run(cmd, check=True, capture_output=True)
+    before = children_cpu()
+    out = subprocess.run([PLUGFLOW, "edmd", "run", str(work / "scene.json"), "--out",
+                          str(work / "traj.h5"), "--quiet", "--json"], check=True,
+                         capture_output=True, text=True)
+    cpu = children_cpu() - before
+    summary = json.loads(out.stdout)
+    with h5py.File(work / "traj.h5", "r") as h5:
+        obs = h5["observables/pair_collisions"]
+        series = [[float(t), float(c)] for t, c in zip(obs["time"][()], obs["value"][()],
+                                                          strict=True)]
+    return cpu, {"collisions": summary["collisions"],
+                 "events_per_collision": summary["events_per_collision"],
+                 "collision_series": series}
+
+
+def run_lammps_scene(scene: dict, settings: dict, work: Path) -> float:
+    from lammps_inputs.generate import LammpsSettings, write_inputs
+    from lammps_inputs.run import run_lammps
+    from plugflow.scene import Scene
+
+    sc = Scene(**{k: scene[k] for k in ("r", "f", "N", "L_over_H")}, walls=scene["walls"])
+    write_inputs(sc, LammpsSettings(t_end=settings["t_end"],
+                                    walls="rough"), work)
+    before = children_cpu()
+    run_lammps(work)
+    return children_cpu() - before, {}
+
+
+def predicted(name, engine, scene, settings, cal) -> float:
+    cfg = {"scenes": [{k: scene[k] for k in ("r", "f", "N", "L_over_H")}],
+           "walls": scene["walls"],
+           "engines": {"hydro": True, "edmd": engine == "edmd", "lammps": engine == "lammps"},
+           engine: settings}
+    p = plan(cfg, edmd_speed=cal["edmd_speed"], lammps_speed=cal.get("lammps_speed", 1.0))
+    return p["scenes"][0][engine]["cpu_seconds"]
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", type=Path, default=Path("plan_batch.json"))
+    ap.add_argument("--only", nargs="*", help="run only the named rows")
+    a = ap.parse_args(argv)
+    rows = []
+    print("| run | engine | N | speed | predicted CPU s | measured CPU s | ratio |")
+    print("|---|---|---|---|---|---|---|")
+    for name, engine, scene, settings in BATCH:
+        if a.only and name not in a.only:
+            continue
+        cal = calibrate(lammps=engine == "lammps")
+        speed = cal["edmd_speed"] if engine == "edmd" else cal["lammps_speed"]
+        work = Path(tempfile.mkdtemp(prefix="plan-batch-"))
+        try:
+            t0 = time.time()
+            cpu, measured = (run_edmd if engine == "edmd" else run_lammps_scene)(scene, settings,
+                                                                                 work)
+            wall = time.time() - t0
+        finally:
+            shutil.rmtree(work, ignore_errors=True)
+        pred = predicted(name, engine, scene, settings, cal)
+        rows.append({"name": f"batch: {name}", "engine": engine, "scene": scene,
+                     "settings": settings, "cpu_seconds": round(cpu, 2), "speed": speed,
+                     "wall_seconds": round(wall, 1), **measured,
+                     "measured_by": "getrusage (children's user + sys), "
+                                    f"benchmarks/plan_batch.py, {time.strftime('%Y-%m-%d')}, "
+                                    "alone, after plugflow plan --calibrate's measurement"})
+        print(f"| {name} | {engine} | {scene['N']} | {speed:.3f} | {pred:.4g} | {cpu:.4g} "
+              f"| {pred / cpu:.3f} |", flush=True)
+        a.out.write_text(json.dumps({"runs": rows}, indent=1) + "\n")
+    ratios = sorted(predicted(r["name"], r["engine"], r["scene"], r["settings"],
+                              {"edmd_speed": r["speed"], "lammps_speed": r["speed"]})
+                    / r["cpu_seconds"] for r in rows)
+    if ratios:
+        print(f"\n{len(ratios)} runs: ratio {ratios[0]:.3f} ... {ratios[-1]:.3f}, "
+              f"median {ratios[len(ratios) // 2]:.3f}")
+
+
+if __name__ == "__main__":
+    main()
