@@ -461,29 +461,15 @@ def plan(config: dict, cores: int = 2, edmd_speed: float = 1.0,
                 row["edmd"] = {"cpu_seconds": None, "memory_mb": None,
                                "note": "no hydro state to predict the collisions from"}
             else:
-                ev = event_rates(st, sc.L, sc.H)
-                coll = collisions_by(ev["pair"], rs["t_end"], mean_velocity(st),
-                                     edmd_cfg.get("start", "random"))
-                frames = rs["t_end"] / rs["frame_interval"]
-                samples = rs["t_end"] / (float(edmd_cfg.get("column_interval") or 0.0)
-                                         or min(COLUMN_INTERVAL, rs["frame_interval"]))
-                per = edmd_cost_factor(ev, sc.walls) / (edmd_rate(sc.N) * edmd_speed)
-                row["edmd"] = {"cpu_seconds": coll * per + 1.0 + EDMD_FRAME_SECONDS * frames
-                               + EDMD_COLUMN_SECONDS * samples,
-                               "collisions": coll,
-                               "events_per_collision": {
-                                   "cell_crossing": ev["cross"] / ev["pair"],
-                                   "wall": ev["wall"] / ev["pair"]},
-                               "memory_mb": EDMD_MEMORY[0] + EDMD_MEMORY[1] * sc.N / 1e6}
-                if sc.r < INELASTIC_R:
-                    row["edmd"]["note"] = (
-                        f"r = {sc.r:g} < {INELASTIC_R:g}: the hydro state's collisions are "
-                        "fewer than the run's (0.59 of them at r = 0.85, 0.28-0.35 at r = 0.8, "
-                        "docs/plan.md): a lower bound")
+                row["edmd"] = _edmd_run(sc, st, rs, edmd_cfg, edmd_speed,
+                                        edmd_cfg.get("start", "random"))
             row["edmd"].update({"error": rs["errors"], "settings": rs})
             if (config.get("hysteresis") or {}).get("plug_from_r") is not None:
-                # the second run from a plug: the same scene, settings and length
+                # the second run from a plug: the same scene, settings and length, started
+                # moving (no start deficit)
                 row["edmd_plug"] = dict(row["edmd"])
+                if st is not None:
+                    row["edmd_plug"].update(_edmd_run(sc, st, rs, edmd_cfg, edmd_speed, "hydro"))
         if with_lammps:  # not between bounce-back walls, nor where a scene switches it off
             rs = run_settings(config, sc, "lammps", state=st)
             s = LammpsSettings(**({k: lmp[k] for k in ("v_ref", "dt_factor", "walls", "seed")
@@ -525,6 +511,29 @@ def plan(config: dict, cores: int = 2, edmd_speed: float = 1.0,
     return {"scenes": rows, "sweep_jobs": {"cpu_seconds": sweep},
             "total_cpu_hours": total / 3600.0, "wall_hours": wall / 3600.0, "cores": cores,
             "edmd_speed": edmd_speed, "lammps_speed": lammps_speed}
+
+
+def _edmd_run(sc, st: dict, rs: dict, edmd_cfg: dict, speed: float, start: str) -> dict:
+    """One EDMD run's predicted cost (the module's docstring): its collisions from the state
+    ``st`` over ``rs["t_end"]`` from ``start``, each at the state's cost per collision, plus
+    its start-up, frames and column record; ``note`` below :data:`INELASTIC_R`."""
+    ev = event_rates(st, sc.L, sc.H)
+    coll = collisions_by(ev["pair"], rs["t_end"], mean_velocity(st), start)
+    frames = rs["t_end"] / rs["frame_interval"]
+    samples = rs["t_end"] / (float(edmd_cfg.get("column_interval") or 0.0)
+                             or min(COLUMN_INTERVAL, rs["frame_interval"]))
+    per = edmd_cost_factor(ev, sc.walls) / (edmd_rate(sc.N) * speed)
+    out = {"cpu_seconds": coll * per + 1.0 + EDMD_FRAME_SECONDS * frames
+           + EDMD_COLUMN_SECONDS * samples,
+           "collisions": coll,
+           "events_per_collision": {"cell_crossing": ev["cross"] / ev["pair"],
+                                    "wall": ev["wall"] / ev["pair"]},
+           "memory_mb": EDMD_MEMORY[0] + EDMD_MEMORY[1] * sc.N / 1e6}
+    if sc.r < INELASTIC_R:
+        out["note"] = (f"r = {sc.r:g} < {INELASTIC_R:g}: the hydro state's collisions are "
+                       "fewer than the run's (0.59 of them at r = 0.85, 0.28-0.35 at r = 0.8, "
+                       "docs/plan.md): a lower bound")
+    return out
 
 
 def _other_jobs(config: dict, scene, state, row: dict) -> float:

@@ -141,13 +141,15 @@ def test_plan_json_keys_and_budget(cli, tmp_path):
 @pytest.mark.slow
 def test_plan_counts_the_plug_starts(tmp_path):
     # hysteresis.plug_from_r runs every scene twice: the plan charges the second EDMD run at
-    # the cost of the first, its profiles and comparison, and the plug's own hydro solve
+    # the cost of the first without the random start's deficit (it starts moving), its
+    # profiles and comparison, and the plug's own hydro solve
     import copy
 
     from conftest import REPO
 
-    from analysis.plan import plan
+    from analysis.plan import hydro_state, mean_velocity, plan
     from plugflow.config import load
+    from plugflow.scene import Scene
 
     base = load(REPO / "config.yaml")
     base["engines"] = {"hydro": True, "edmd": True, "lammps": False}
@@ -157,7 +159,12 @@ def test_plan_counts_the_plug_starts(tmp_path):
     two = plan(cfg)
     for a, b in zip(one["scenes"], two["scenes"], strict=True):
         assert "edmd_plug" not in a
-        assert b["edmd_plug"]["cpu_seconds"] == a["edmd"]["cpu_seconds"] > 0
+        assert b["edmd_plug"]["cpu_seconds"] > a["edmd"]["cpu_seconds"] > 0
+        st = hydro_state(Scene(**a["scene"]), base.get("closure", "enskog"),
+                         base.get("hydro", {}).get("boundary", "auto"))
+        assert b["edmd_plug"]["collisions"] == pytest.approx(
+            a["edmd"]["collisions"] * collisions_by(1.0, 600.0, 0.0)
+            / collisions_by(1.0, 600.0, mean_velocity(st)), rel=1e-9)
         assert b["other"]["cpu_seconds"] > a["other"]["cpu_seconds"]
     extra = sum(b["edmd_plug"]["cpu_seconds"] for b in two["scenes"]) / 3600
     assert two["total_cpu_hours"] > one["total_cpu_hours"] + extra - 1e-12
