@@ -9,15 +9,20 @@ the scene's wall conditions): per unit time
 the Enskog collision frequency of 2D hard disks (checked against elastic EDMD boxes within
 0.5-2.5 % at area fractions 0.1-0.65), with chi `enskog`'s, and above the freezing area
 fraction 0.70 the smaller of it and the hard-disk crystal's free-volume value
-(:func:`_chi_solid`), times ``edmd.t_end``. The rate, collisions per CPU
-second, is :data:`EDMD_RATE`: the engine's equal-state channel benchmark (benchmarks/README.md)
-at each N, times 0.9, the ratio of a steady channel's production rate to that benchmark
-(1.19-1.26 M/s against 1.38 M/s at N = 6480, measured on the Fig. 3 and Fig. 1 runs), plus
-the frames written (:data:`EDMD_FRAME_SECONDS` each).
+(:func:`_chi_solid`), over the run less a random start's deficit (:func:`collisions_by`).
+The rate, collisions per CPU second, is :data:`EDMD_RATE`: the engine's equal-state channel
+benchmark (benchmarks/README.md) at each N, times 0.9, the ratio of a steady channel's
+production rate to that benchmark (1.19-1.26 M/s against 1.38 M/s at N = 6480, measured on the
+Fig. 3 and Fig. 1 runs), for the events per collision of the steady Fig. 1 channel; a state
+with more cell crossings, wall collisions or neighbours per collision (:func:`event_rates`:
+Rice's formula, the wall theorem) costs more per collision (:func:`edmd_cost_factor`). Plus the
+frames written (:data:`EDMD_FRAME_SECONDS` each) and the column record
+(:data:`EDMD_COLUMN_SECONDS` per sample).
 
 **LAMMPS.** Steps = t_end / dt (dt from the stiffness and ``dt_factor``, as the inputs are
 written), times the atoms (flowing disks and wall disks), over :data:`LAMMPS_RATE`
-particle-steps per CPU second (the median of eight default-scene runs; one rank).
+particle-steps per CPU second (the median of eight default-scene runs at the f = 0.6 scene;
+one rank), times :func:`lammps_cost_factor` (the pair forces' share scaled by the neighbours).
 
 **Other jobs.** The hydro solve, linear stability, borders, branches, coarse-graining and the
 small jobs at their measured costs (:data:`JOB_SECONDS`).
