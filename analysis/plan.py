@@ -43,6 +43,7 @@ from pathlib import Path
 
 import numpy as np
 
+from plugflow.columns import column_interval
 from plugflow.scene import N_MAX, NU_MAX
 from plugflow.walls import WALLS
 
@@ -63,12 +64,10 @@ EDMD_CALIBRATION_RUN = {"N": 1620, "state": "lattice", "collisions": 1_000_000}
 #: overpredict the run with frames every time unit by 1.8)
 EDMD_FRAME_SECONDS = 0.03
 #: EDMD CPU seconds per sample of the column record a channel keeps between frames (every
-#: edmd.run.COLUMN_INTERVAL = 0.125 by default): 0.15 ms at N = 6480 and 0.22 ms at N = 1155
-#: (benchmarks/column_record_cost.py, A/B against no record, 2026-12-22); 9600 samples in a
-#: run to t = 1200, 2 CPU s, a tenth of a run of 1155 disks
+#: plugflow.columns.COLUMN_INTERVAL = 0.125 by default): 0.15 ms at N = 6480 and 0.22 ms at
+#: N = 1155 (benchmarks/column_record_cost.py, A/B against no record, 2026-12-22); 9600
+#: samples in a run to t = 1200, 2 CPU s, a tenth of a run of 1155 disks
 EDMD_COLUMN_SECONDS = 2.0e-4
-#: the record's default interval (edmd.run.COLUMN_INTERVAL, not imported: edmd.run loads h5py)
-COLUMN_INTERVAL = 0.125
 #: LAMMPS particle-steps per CPU second on one rank at the default plug scene (f = 0.6,
 #: rough walls; other states by lammps_cost_factor): the median of the eight default-scene
 #: runs of benchmarks/plan_runs.json (f = 0.3 and 0.6, each converted to the f = 0.6 scene by
@@ -525,8 +524,9 @@ def _edmd_run(sc, st: dict, rs: dict, edmd_cfg: dict, speed: float, start: str) 
     ev = event_rates(st, sc.L, sc.H)
     coll = collisions_by(ev["pair"], rs["t_end"], mean_velocity(st), start)
     frames = rs["t_end"] / rs["frame_interval"]
-    samples = rs["t_end"] / (float(edmd_cfg.get("column_interval") or 0.0)
-                             or min(COLUMN_INTERVAL, rs["frame_interval"]))
+    samples = rs["t_end"] / column_interval({"walls": sc.walls,
+                                             "sample_interval": rs["frame_interval"],
+                                             "column_interval": edmd_cfg.get("column_interval")})
     per = edmd_cost_factor(ev, sc.walls) / (edmd_rate(sc.N) * speed)
     out = {"cpu_seconds": coll * per + 1.0 + EDMD_FRAME_SECONDS * frames
            + EDMD_COLUMN_SECONDS * samples,

@@ -7,8 +7,8 @@ Scene file keys (YAML): ``N``, ``f``, ``L_over_H``, ``r``, ``gravity``, ``walls`
 temperature profiles; ``hydro-wave`` displaces them across the channel by
 ``wave_amplitude`` sin(2 pi x / L), an S-shaped plug, key ``wave_amplitude`` in d, default
 H/10, only with that start), ``column_interval`` (time between the column sums of the wave
-tests in a channel, default :data:`COLUMN_INTERVAL` or ``sample_interval`` if shorter; the key
-stays out of a scene that does not set it).
+tests in a channel, default :data:`plugflow.columns.COLUMN_INTERVAL` or ``sample_interval``
+if shorter; the key stays out of a scene that does not set it).
 
 Output ``RUN.h5`` is H5MD 1.1 (MDAnalysis reads it with ``convert_units=False``):
 ``/particles/all/{position,velocity}`` (frames, N, 3) with z = 0, ``box/edges`` = (L, H, 1);
@@ -43,7 +43,7 @@ import numpy as np
 import yaml
 
 from plugflow import __version__
-from plugflow.columns import NCOL, column_sums
+from plugflow.columns import NCOL, column_interval, column_sums
 from plugflow.io import DiskFullError, disk_full_errno
 from plugflow.scene import Scene, SceneError
 from plugflow.walls import names as wall_names
@@ -61,12 +61,6 @@ REQUIRED = ("N", "f", "L_over_H", "r", "gravity", "walls", "t_end", "sample_inte
             "tc")
 OPTIONAL = {"checkpoint_interval": None, "start": "random", "wave_amplitude": None,
             "column_interval": None}
-#: default time between the column sums of a channel run: the S of the shortest wavy Fig. 4
-#: channel (L/H = 1.9375, wavelength L = 184 d) travels at 102 sqrt(gd) and turns its phase
-#: by 0.87 rad per 0.25 time units (measured), above the pi/4 the wave test asks for to resolve
-#: its speed (analysis/waves.py); at 0.125 it is 0.44 rad (0.3 rad at the 240 d of L/H = 2.5).
-#: The cost is one state read per sample (benchmarks/README.md, "column record")
-COLUMN_INTERVAL = 0.125
 #: column sums recorded per sample (the time series of the wave tests)
 COLUMN_OBSERVABLES = ("columns_count", "columns_ysum", "columns_central")
 #: starts that need a hydro profile (``plugflow edmd run --profile``)
@@ -181,13 +175,6 @@ def _checked_scene(scene) -> dict:
                             "column sums)")
         out["column_interval"] = ci
     return out
-
-
-def column_interval(scene: dict) -> float | None:
-    """The time between column sums of a run (None in a periodic box)."""
-    if scene["walls"] == "periodic":
-        return None
-    return scene.get("column_interval") or min(COLUMN_INTERVAL, scene["sample_interval"])
 
 
 def geometry(scene: dict) -> Scene:

@@ -23,6 +23,21 @@ import numpy as np
 
 #: columns the EDMD records (a multiple of the 32 of the wave test and the 64 of the kymograph)
 NCOL = 64
+#: default time between the column sums of a channel run: the S of the shortest wavy Fig. 4
+#: channel (L/H = 1.9375, wavelength L = 184 d) travels at 102 sqrt(gd) and turns its phase
+#: by 0.87 rad per 0.25 time units (measured), above the pi/4 the wave test asks for to resolve
+#: its speed (analysis/waves.py); at 0.125 it is 0.44 rad (0.3 rad at the 240 d of L/H = 2.5).
+#: The cost is one state read per sample (benchmarks/README.md, "column record")
+COLUMN_INTERVAL = 0.125
+
+
+def column_interval(scene: dict) -> float | None:
+    """The time between column sums of a run of ``scene`` (keys ``walls``,
+    ``sample_interval``, optional ``column_interval``): the scene's, else
+    :data:`COLUMN_INTERVAL` or the frame interval if shorter; None in a periodic box."""
+    if scene["walls"] == "periodic":
+        return None
+    return scene.get("column_interval") or min(COLUMN_INTERVAL, scene["sample_interval"])
 
 
 def column_sums(pos, L: float, H: float, ncol: int = NCOL):

@@ -175,16 +175,8 @@ def test_plan_counts_the_plug_starts(tmp_path):
 def test_calibration_divides_the_edmd_runs_by_the_speed_found(cli):
     from conftest import REPO
 
-    from analysis.plan import (
-        COLUMN_INTERVAL,
-        EDMD_COLUMN_SECONDS,
-        EDMD_FRAME_SECONDS,
-        calibrate,
-        plan,
-    )
-    from edmd.run import COLUMN_INTERVAL as RUN_COLUMN_INTERVAL
-
-    assert COLUMN_INTERVAL == RUN_COLUMN_INTERVAL  # the plan counts the runs' own record
+    from analysis.plan import EDMD_COLUMN_SECONDS, EDMD_FRAME_SECONDS, calibrate, plan
+    from plugflow.columns import COLUMN_INTERVAL  # the runs' record, which the plan counts
     from plugflow.config import load
 
     config = load(REPO / "config.yaml")
