@@ -78,6 +78,13 @@ def _slabs(state: dict, H: float):
     return n, u, T, n * (edges[1] - edges[0]) * folds
 
 
+def mean_velocity(state: dict) -> float:
+    """u_bar of a hydro state (MD units: y, n, u): the density-weighted mean velocity,
+    int n u dy / int n dy, sqrt(g d)."""
+    n, y = np.asarray(state["n"], float), np.asarray(state["y"], float)
+    return float(np.trapezoid(n * np.asarray(state["u"], float), y) / np.trapezoid(n, y))
+
+
 def error_times(state: dict, N: int, L: float, H: float) -> dict:
     """{X: (K_X, V_X)} of a scene's hydro state (MD units: y, n, u, T of
     :func:`analysis.plan.hydro_state`); relative errors (module docstring)."""
@@ -86,7 +93,7 @@ def error_times(state: dict, N: int, L: float, H: float) -> dict:
     y = np.asarray(state["y"], float)
     n_all, u_all = np.asarray(state["n"], float), np.asarray(state["u"], float)
     mass = float(np.trapezoid(n_all, y))
-    u_bar = float(np.trapezoid(n_all * u_all, y)) / mass
+    u_bar = mean_velocity(state)
     T_bar = float(np.trapezoid(n_all * np.maximum(state["T"], 0.0), y)) / mass
     n, u, T, per_len = _slabs(state, H)
     Nj = np.maximum(per_len * L, 1e-12)  # disks of each symmetrised slab

@@ -47,6 +47,8 @@ from plugflow.columns import column_interval
 from plugflow.scene import N_MAX, NU_MAX
 from plugflow.walls import WALLS
 
+from .errors import mean_velocity
+
 #: EDMD pair collisions per CPU second against N (log-linear between the points)
 EDMD_RATE = ((1_000, 1.23e6), (6_480, 1.24e6), (30_000, 0.81e6), (100_000, 0.81e6),
              (300_000, 0.72e6), (1_000_000, 0.65e6))
@@ -242,12 +244,6 @@ def lammps_cost_factor(hyd: dict | None) -> float:
         return 1.0
     m = lammps_neighbours(hyd)
     return 1.0 - LAMMPS_PAIR_SHARE + LAMMPS_PAIR_SHARE * m / LAMMPS_REF_NEIGHBOURS
-
-
-def mean_velocity(hyd: dict) -> float:
-    """The state's mean velocity u_bar (density-weighted), sqrt(g d)."""
-    n, y = np.asarray(hyd["n"]), np.asarray(hyd["y"])
-    return float(np.trapezoid(n * np.asarray(hyd["u"]), y) / np.trapezoid(n, y))
 
 
 def collisions_by(rate: float, t_end: float, u_bar: float, start: str = "random") -> float:
