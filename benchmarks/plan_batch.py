@@ -96,7 +96,7 @@ def run_lammps_scene(scene: dict, settings: dict, work: Path) -> float:
     return children_cpu() - before, {}
 
 
-def predicted(name, engine, scene, settings, cal) -> float:
+def predicted(engine, scene, settings, cal) -> float:
     cfg = {"scenes": [{k: scene[k] for k in ("r", "f", "N", "L_over_H")}],
            "walls": scene["walls"],
            "engines": {"hydro": True, "edmd": engine == "edmd", "lammps": engine == "lammps"},
@@ -110,7 +110,7 @@ def main(argv=None):
     ap.add_argument("--out", type=Path, default=Path("plan_batch.json"))
     ap.add_argument("--only", nargs="*", help="run only the named rows")
     a = ap.parse_args(argv)
-    rows = []
+    rows, ratios = [], []
     print("| run | engine | N | speed | predicted CPU s | measured CPU s | ratio |")
     print("|---|---|---|---|---|---|---|")
     for name, engine, scene, settings in BATCH:
@@ -126,7 +126,8 @@ def main(argv=None):
             wall = time.time() - t0
         finally:
             shutil.rmtree(work, ignore_errors=True)
-        pred = predicted(name, engine, scene, settings, cal)
+        pred = predicted(engine, scene, settings, cal)
+        ratios.append(pred / cpu)
         rows.append({"name": f"batch: {name}", "engine": engine, "scene": scene,
                      "settings": settings, "cpu_seconds": round(cpu, 2), "speed": speed,
                      "wall_seconds": round(wall, 1), **measured,
@@ -136,9 +137,7 @@ def main(argv=None):
         print(f"| {name} | {engine} | {scene['N']} | {speed:.3f} | {pred:.4g} | {cpu:.4g} "
               f"| {pred / cpu:.3f} |", flush=True)
         a.out.write_text(json.dumps({"runs": rows}, indent=1) + "\n")
-    ratios = sorted(predicted(r["name"], r["engine"], r["scene"], r["settings"],
-                              {"edmd_speed": r["speed"], "lammps_speed": r["speed"]})
-                    / r["cpu_seconds"] for r in rows)
+    ratios.sort()
     if ratios:
         print(f"\n{len(ratios)} runs: ratio {ratios[0]:.3f} ... {ratios[-1]:.3f}, "
               f"median {ratios[len(ratios) // 2]:.3f}")
