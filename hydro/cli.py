@@ -305,8 +305,14 @@ def cmd_stability(args) -> int:
                              "eps: inertia against viscosity; eps = sqrt(3)/(4 sqrt(pi)) d/H)")
         args.boundary = args.boundary or "no-slip"
         wall = _wall(args)
+    if args.rigid_plug and args.regularise is not None:
+        raise ValueError("--rigid-plug and --regularise are two models of the plug: give one")
+    if args.rigid_plug and any(k == 0 for k in args.k):
+        raise ValueError("--rigid-plug needs k > 0 (at k = 0 the rigid plug may translate "
+                         "along x, a problem not set up here)")
     res = analyse(args.R, args.f, args.eps, args.k, args.closure, wall, count=args.modes,
-                  points=args.points, tol=args.tol, regularise=args.regularise,
+                  points=_points(args, 64), tol=args.tol, regularise=args.regularise,
+                  rigid=args.rigid_plug,
                   progress=None if args.json else (lambda m: print(m, file=sys.stderr)))
     data = _clean(res)
     if args.out:
@@ -336,15 +342,29 @@ def cmd_stability(args) -> int:
     return 1 if res["status"] == "refused" and not args.record_refusal else 0
 
 
+def _points(args, fluid: int) -> int:
+    """--points, or its default: ``fluid`` for fluid states, hydro.rigid_plug.POINTS for a
+    rigid plug (finer meshes bring its interface continuum into the discrete modes)."""
+    if args.points is not None:
+        return args.points
+    if args.rigid_plug:
+        from .rigid_plug import POINTS
+
+        return POINTS
+    return fluid
+
+
 def cmd_stability_map(args) -> int:
     """Stable / unstable / plug over a grid of (f, R) at one L/H (hydro/stability.py)."""
     from .stability import stability_map
 
+    if args.rigid_plug and args.regularise is not None:
+        raise ValueError("--rigid-plug and --regularise are two models of the plug: give one")
     res = _clean(stability_map(args.r, args.f, args.R, args.L_over_H, args.boundary,
-                               args.closure, args.harmonics, args.points,
+                               args.closure, args.harmonics, _points(args, 48),
                                progress=None if args.json else
                                (lambda m: print(m, file=sys.stderr)),
-                               regularise=args.regularise))
+                               regularise=args.regularise, rigid=args.rigid_plug))
     if args.out:
         write_json(args.out, res)
     if args.plot:
@@ -476,12 +496,16 @@ def register_cli(sub) -> None:
     st.add_argument("--scene", help="take R, f, eps and the walls (boundary auto) from a "
                                     "scene.json of the pipeline instead")
     st.add_argument("--modes", type=A.count, default=6, help="least stable modes kept per k")
-    st.add_argument("--points", type=A.count, default=64,
-                    help="Chebyshev intervals across the channel (checked at 3/2 of it)")
+    st.add_argument("--points", type=A.count, default=None,
+                    help="Chebyshev intervals across the channel (checked at 3/2 of it); "
+                         "default 64, with --rigid-plug 40 per domain")
     st.add_argument("--regularise", type=A.positive, default=None, metavar="DELTA",
                     help="give the plug a finite viscosity (fluidity floored at DELTA, "
                          "MODEL.md section 2b), so that plug states can be analysed; "
                          "docs/stability.md shows how the result depends on DELTA")
+    st.add_argument("--rigid-plug", dest="rigid_plug", action="store_true",
+                    help="analyse a plug state with the plug a rigid solid and its phase "
+                         "boundary (MODEL.md section 2b; k > 0)")
     st.add_argument("--out", help="write the JSON here")
     st.add_argument("--plot", help="dispersion relation and leading eigenfunctions (PNG)")
     st.add_argument("--record-refusal", dest="record_refusal", action="store_true",
@@ -498,12 +522,15 @@ def register_cli(sub) -> None:
     sm.add_argument("--L-over-H", dest="L_over_H", type=A.positive, required=True,
                     help="channel aspect ratio: k = 2 pi j / (L/H), j = 1 .. --harmonics")
     sm.add_argument("--harmonics", type=A.count, default=4)
-    sm.add_argument("--points", type=A.count, default=48)
+    sm.add_argument("--points", type=A.count, default=None,
+                    help="Chebyshev intervals (default 48, with --rigid-plug 40 per domain)")
     sm.add_argument("--boundary", choices=("no-slip", "kinetic"), default="kinetic",
                     help="wall conditions (kinetic: touching wall disks)")
     sm.add_argument("--closure", default="enskog", type=_closure_arg)
     sm.add_argument("--regularise", type=A.positive, default=None, metavar="DELTA",
                     help="analyse plug points too, the plug's fluidity floored at DELTA")
+    sm.add_argument("--rigid-plug", dest="rigid_plug", action="store_true",
+                    help="analyse plug points too, the plug a rigid solid")
     sm.add_argument("--out", help="write the JSON here")
     sm.add_argument("--plot", help="the map (PNG)")
     sm.add_argument("--json", action="store_true")

@@ -34,12 +34,13 @@ below ``TAIL`` of the largest (each field measured in the base state's own scale
 same eigenvalue (relative difference below ``RESOLVED``) is found at 3/2 of the resolution.
 Unresolved modes are reported as such, never as the leading mode.
 
-**Plug states.** The sharp plug (a solid with a perturbed, curved phase boundary) is not
-analysed: the model does not define its dynamics (MODEL.md section 2b), and such states are
-refused (:class:`PlugState`). With ``regularise`` = delta they are analysed as a fluid whose
-plug has a finite viscosity (:class:`hydro.closures.Regularised`), on three Chebyshev domains
-split at the plug's edges (:func:`domains`). States at the phase border (n = n_eta at the
-centre, where the viscosity diverges) are refused too.
+**Plug states.** The steady model does not define the plug's dynamics (MODEL.md section 2b),
+so a plug state is refused (:class:`PlugState`) unless one of two closed choices is made:
+``rigid`` (the sharp model's plug as a rigid solid with its phase boundary,
+:mod:`hydro.rigid_plug`) or ``regularise`` = delta (the plug a fluid of finite viscosity,
+:class:`hydro.closures.Regularised`, on three Chebyshev domains split at the plug's edges,
+:func:`domains`). States at the phase border (n = n_eta at the centre, where the viscosity
+diverges) are refused.
 
 Example
 -------
@@ -68,10 +69,15 @@ from .walls import NO_SLIP, Wall
 #: Chebyshev points (N + 1 with N = POINTS) of the default resolution; the convergence study in
 #: docs/stability.md shows the leading eigenvalues fixed to 6 digits there on the default scenes.
 POINTS = 64
-#: Relative agreement of an eigenvalue between the two resolutions for it to count as resolved.
-RESOLVED = 1e-4
+#: Relative agreement of an eigenvalue between the two resolutions for it to count as resolved
+#: (of |s|, or of NEUTRAL for |s| < NEUTRAL): the one-phase modes agree to 1e-6 or better, the
+#: regularised and rigid plugs' to 1e-5 to 2e-4 (docs/stability.md).
+RESOLVED = 1e-3
 #: Largest relative size of an eigenfunction's last three Chebyshev coefficients (resolved).
 TAIL = 1e-2
+#: The |s| below which a mode's resolution error is measured absolutely (in sqrt(g/H)): a
+#: neutral mode has |s| ~ 0, so its relative error would be meaningless.
+NEUTRAL = 1e-3
 #: Largest |s| kept (the singular rows of B give |s| -> infinity).
 S_MAX = 1e10
 
@@ -116,14 +122,34 @@ def domains(N: int, y_i: float):
     """
     if not (0.0 < y_i < 0.5):
         raise StabilityError(f"interface at y = {y_i} is outside (0, 1/2)")
-    y0, D0 = chebyshev(N)  # on [-1/2, 1/2], exactly antisymmetric
-    parts, Ds, blocks = [], [], []
-    for d, (lo, hi) in enumerate(((-0.5, -y_i), (-y_i, y_i), (y_i, 0.5))):
+    return mesh([y_i], [N, N])
+
+
+def mesh(cuts, sizes):
+    """Chebyshev domains split at +-cuts (ascending, in (0, 1/2)), symmetric about y = 0:
+    ``sizes`` gives the intervals of each domain from the wall inwards, the last one the
+    middle domain's ([N_wall, ..., N_middle], one more than ``cuts``). Returns (y, D, blocks)
+    as :func:`domains`; the points are exactly antisymmetric."""
+    cuts = [float(c) for c in cuts]
+    if len(sizes) != len(cuts) + 1:
+        raise StabilityError(f"{len(cuts)} cut(s) need {len(cuts) + 1} domain sizes")
+    if not all(a < b for a, b in zip([0.0, *cuts], [*cuts, 0.5], strict=True)):
+        raise StabilityError(f"cuts {cuts} are not ascending inside (0, 1/2)")
+    edges = [-0.5, *(-c for c in cuts[::-1]), *cuts, 0.5]
+    Ns = [*sizes, *sizes[-2::-1]]
+    parts, Ds, blocks, start = [], [], [], 0
+    for d, N in enumerate(Ns):
+        y0, D0 = chebyshev(N)
+        lo, hi = edges[d], edges[d + 1]
         parts.append(0.5 * (lo + hi) + (hi - lo) * y0)
         Ds.append(D0 / (hi - lo))
-        blocks.append((slice(d * (N + 1), (d + 1) * (N + 1)), 2.0 * y0))
+        blocks.append((slice(start, start + N + 1), 2.0 * y0))
+        start += N + 1
     y = np.concatenate(parts)
-    y[: N + 1] = -y[::-1][: N + 1]  # mirror the outer domains exactly
+    half = len(y) // 2
+    y[:half] = -y[::-1][:half]  # mirror the lower half exactly
+    if len(y) % 2:
+        y[half] = 0.0
     return y, sla.block_diag(*Ds), blocks
 
 
@@ -156,6 +182,10 @@ class BaseState:
     periodic: bool = False
     #: several Chebyshev domains (:func:`domains`): per domain (slice, Chebyshev coordinate)
     blocks: list | None = None
+    #: the base shear stress eta u' (kept where it is finite and eta is not: the rigid plug)
+    stress: np.ndarray | None = None
+    #: points of a rigid plug (:mod:`hydro.rigid_plug`), a boolean mask; None: all fluid
+    plug: np.ndarray | None = None
 
     @property
     def H(self) -> float:
@@ -271,14 +301,19 @@ def coefficients(b: BaseState) -> _Coefficients:
     """
     c, n, T, eps = b.closure, b.n, b.T, b.eps
     st = np.sqrt(T)
+    with np.errstate(divide="ignore", invalid="ignore"):  # n = n_eta at a rigid plug's edge
+        return _coefficients(c, n, T, eps, b.R, st)
+
+
+def _coefficients(c, n, T, eps, R, st) -> _Coefficients:
     eta = eps * st * c.F_eta(n)
     kap = 4.0 * eps * st * c.F_k(n)
-    gam = 4.0 * eps * b.R * n * n * c.G(n) * T * st
+    gam = 4.0 * eps * R * n * n * c.G(n) * T * st
     return _Coefficients(
         eta=eta, zeta=eps * st * c.F_zeta(n), kap=kap,
         eta_n=eps * st * _derivative(c.F_eta, n), eta_T=eta / (2.0 * T),
         kap_n=4.0 * eps * st * _derivative(c.F_k, n), kap_T=kap / (2.0 * T),
-        gam_n=4.0 * eps * b.R * T * st * _derivative(lambda x: x * x * c.G(x), n),
+        gam_n=4.0 * eps * R * T * st * _derivative(lambda x: x * x * c.G(x), n),
         gam_T=1.5 * gam / T, p_n=T * c.dh(n), p_T=n * c.Z(n))
 
 
@@ -287,7 +322,12 @@ def operator(b: BaseState, k: float, gravity: float = 1.0):
 
     ``gravity`` is g in units of the scaling (1 in the channel; 0 for the quiescent gas of the
     validation tests). Rows 0 and -1 of the n1, u1 and T1 blocks hold the wall conditions.
+    A state with a rigid plug (``b.plug``) has its own operator (:func:`hydro.rigid_plug.operator`).
     """
+    if b.plug is not None:
+        from .rigid_plug import operator as rigid
+
+        return rigid(b, k, gravity)
     P = len(b.y)
     D, I = b.D, np.eye(P)
     dg = np.diag
@@ -387,8 +427,13 @@ def _interface_rows(A, Bd, b: BaseState):
     on one side. The rows of the upper interface are the mirror images of the lower one's, so the
     operator keeps commuting with the reflection."""
     P = len(b.y)
-    D = b.D
     L, Rn = b.blocks[0][0].stop - 1, b.blocks[1][0].start  # the two copies of y = -y_i
+    put_mirrored(A, Bd, join_rows(b.D, L, Rn, P), P)
+
+
+def join_rows(D, L: int, Rn: int, P: int) -> dict:
+    """Rows joining two fluid domains at the doubled point (L, Rn) (:func:`_interface_rows`):
+    {row index: row}, the fields continuous, the slopes of u1, v1, T1 too."""
     rows = {}
     for f in range(4):
         value = np.zeros(4 * P)
@@ -401,6 +446,13 @@ def _interface_rows(A, Bd, b: BaseState):
             # wall: the y-momentum equation then holds at every point of each domain but one
             # end, which leaves no room for a saw-tooth pressure in any domain
             rows[(0 if f == 2 else f) * P + Rn] = slope
+    return rows
+
+
+def put_mirrored(A, Bd, rows: dict, P: int):
+    """Put condition rows of the lower half in place of the equations there, and their mirror
+    images (the reflection y -> -y) in the upper half, so the operator keeps commuting with
+    the reflection."""
     S = reflection(P)
     for r, row in rows.items():
         f, i = divmod(r, P)
@@ -543,7 +595,6 @@ def modes(b: BaseState, k: float, count: int = 6, gravity: float = 1.0,
     spec = {name: _finite(Ar, Br) for name, (Ar, Br, _) in red.items()}
     red_fine = _reduced(check, k, gravity) if check is not None else None
     cf = coefficients(b)
-    smax = max(float(np.max(np.abs(s))) for s in spec.values() if len(s))
     candidates = sorted(((float(s[i].real), name, i) for name, s in spec.items()
                          for i in range(len(s))), reverse=True)
     rows, resolved = [], 0
@@ -557,7 +608,7 @@ def modes(b: BaseState, k: float, count: int = 6, gravity: float = 1.0,
                 "symmetry": name, "kind": _kind(b, cf, vec), "tail": tl,
                 "resolved": bool(tl < TAIL)}
         if red_fine is not None:
-            scale = max(abs(s[i]), 1e-3 * smax)  # a neutral mode has |s| ~ 0
+            scale = max(abs(s[i]), NEUTRAL)  # a neutral mode has |s| ~ 0
             Af, Bf, _ = red_fine[name]
             err = float(abs(nearest_eigenpair(Af, Bf, s[i], vector=False)[0] - s[i])) / scale
             mode["resolved"] = bool(err < RESOLVED and tl < TAIL)
@@ -647,29 +698,39 @@ def regularised_state(R: float, f: float, closure, delta: float, wall: Wall = NO
     return sol, c
 
 
-def prepared(R, f, eps, closure, wall, points, tol=1e-8, regularise=None):
+def prepared(R, f, eps, closure, wall, points, tol=1e-8, regularise=None, rigid=False):
     """The state at (R, f, eps) on the analysis points and on 3/2 of them (the check).
 
     One-phase states as they are; above the phase border, with ``regularise`` = delta, the
-    state of the regularised closure on three Chebyshev domains (StabilityError without it).
-    Returns (solution, base, fine, regularised).
+    state of the regularised closure on three Chebyshev domains, with ``rigid`` the sharp
+    model's plug state with the plug rigid (:mod:`hydro.rigid_plug`); StabilityError with
+    neither. Returns (solution, base, fine, plug model: None, "regularised" or "rigid").
     """
+    if rigid and regularise is not None:
+        raise StabilityError("a plug is either rigid or regularised, not both")
     try:
         sol = steady_state(R, f, eps, closure, wall, tol)
     except PlugState:
+        if rigid:
+            from . import rigid_plug
+
+            sol = rigid_plug.plug_state(R, f, closure, wall, tol)
+            return (sol, rigid_plug.state(sol, eps, points, wall),
+                    rigid_plug.state(sol, eps, (3 * points) // 2, wall), "rigid")
         if regularise is None:
             raise
         sol, c = regularised_state(R, f, closure, regularise, wall, tol)
         plug = bool(np.max(sol.n) > N_ETA)
         return (sol, base_state(sol, eps, points, wall, closure=c, interface=plug),
-                base_state(sol, eps, (3 * points) // 2, wall, closure=c, interface=plug), True)
+                base_state(sol, eps, (3 * points) // 2, wall, closure=c, interface=plug),
+                "regularised")
     return (sol, base_state(sol, eps, points, wall),
-            base_state(sol, eps, (3 * points) // 2, wall), False)
+            base_state(sol, eps, (3 * points) // 2, wall), None)
 
 
 def analyse(R: float, f: float, eps: float, ks, closure="enskog", wall: Wall = NO_SLIP,
             count: int = 6, points: int = POINTS, tol: float = 1e-8, progress=None,
-            regularise: float | None = None) -> dict:
+            regularise: float | None = None, rigid: bool = False) -> dict:
     """Dispersion relation of the steady state at (R, f, eps): the public ``plugflow hydro
     stability`` result (JSON keys ``k``, ``modes``, ``critical_L_over_H``, ``status``).
 
@@ -680,19 +741,30 @@ def analyse(R: float, f: float, eps: float, ks, closure="enskog", wall: Wall = N
     a plug state (R above the border) is replaced by that of the regularised closure (a plug of
     finite viscosity, MODEL.md section 2b), solved on three Chebyshev domains split at the
     plug's edges; one-phase states are analysed as they are (``regularise`` null in the
-    result).
+    result). With ``rigid`` a plug state is analysed with its plug a rigid solid
+    (:mod:`hydro.rigid_plug`; k = 0 refused). ``plug_model`` in the result: null (one phase),
+    ``regularised`` or ``rigid``.
     """
     t0 = time.perf_counter()
     out = {"R": R, "f": f, "eps": eps, "closure": get(closure).name, **wall.describe(),
            "points": points, "k": [float(k) for k in ks], "regularise": regularise,
+           "plug_model": None,
            "units": "k in 1/H, growth_rate and frequency in sqrt(g/H), phase_speed in sqrt(gH)"}
     sol = None
     try:
-        sol, base, fine, used = prepared(R, f, eps, closure, wall, points, tol, regularise)
-        out["regularise"] = regularise if used else None
-        if used:
+        sol, base, fine, model = prepared(R, f, eps, closure, wall, points, tol, regularise,
+                                          rigid)
+        out["regularise"] = regularise if model == "regularised" else None
+        out["plug_model"] = model
+        if model == "regularised":
             out["plug_width"] = float(np.ptp(sol.y[sol.n >= N_ETA])) if np.max(sol.n) > N_ETA \
                 else 0.0
+        elif model == "rigid":
+            out["plug_width"] = sol.plug_width
+            if any(k == 0 for k in out["k"]):
+                raise StabilityError(
+                    "k = 0 with a rigid plug: the plug may translate along x and its density "
+                    "is free at s = 0, a problem not set up here (give k > 0)")
     except StabilityError as exc:
         out.update(status="refused", message=str(exc), modes=[], critical_L_over_H=None,
                    phases=sol.phases if sol is not None else 2)
@@ -741,14 +813,15 @@ def channel_eps(R: float, r: float) -> float:
 
 def stability_map(r: float, fs, Rs, L_over_H: float, boundary: str = "kinetic",
                   closure="enskog", harmonics: int = 4, points: int = 48,
-                  progress=None, regularise: float | None = None) -> dict:
+                  progress=None, regularise: float | None = None, rigid: bool = False) -> dict:
     """Leading growth rate over the channel's own wavenumbers k = 2 pi j / (L/H),
     j = 1 .. ``harmonics``, on a grid of (f, R) at restitution r (so eps follows from R).
 
     Per grid point: ``growth`` (largest resolved Re s, in sqrt(g/H)), the ``symmetry`` and ``j``
     of that mode, and ``state``: ``one-phase`` (analysed), ``plug`` (R at or above the border:
     not analysed), ``plug-regularised`` (analysed with the plug's fluidity floored at
-    ``regularise``) or ``failed``; ``growth`` is null for an analysed point without a resolved
+    ``regularise``), ``plug-rigid`` (analysed with the plug rigid, ``rigid``) or ``failed``;
+    ``growth`` is null for an analysed point without a resolved
     mode at this resolution. JSON keys of ``plugflow hydro stability-map``.
     """
     from .walls import kinetic
@@ -759,15 +832,16 @@ def stability_map(r: float, fs, Rs, L_over_H: float, boundary: str = "kinetic",
     out = {"r": r, "L_over_H": L_over_H, "boundary": boundary, "closure": get(closure).name,
            "f": [float(x) for x in fs], "R": [float(x) for x in Rs], "k": ks,
            "growth": [], "symmetry": [], "j": [], "state": [], "points": points,
-           "regularise": regularise}
+           "regularise": regularise, "plug_model": "rigid" if rigid else
+           ("regularised" if regularise is not None else None)}
     for f in fs:
         rows = {key: [] for key in ("growth", "symmetry", "j", "state")}
         for R in Rs:
             eps = channel_eps(R, r)
             wall = kinetic(eps) if boundary == "kinetic" else NO_SLIP
             try:
-                _, base, fine, used = prepared(R, f, eps, closure, wall, points,
-                                               regularise=regularise)
+                _, base, fine, model = prepared(R, f, eps, closure, wall, points,
+                                                regularise=regularise, rigid=rigid)
             except StabilityError as exc:
                 state = "plug" if isinstance(exc, PlugState) else "failed"
                 for key, val in (("growth", None), ("symmetry", None), ("j", None),
@@ -781,7 +855,7 @@ def stability_map(r: float, fs, Rs, L_over_H: float, boundary: str = "kinetic",
                     best = (m[0]["growth_rate"], m[0]["symmetry"], j)
             for key, val in zip(("growth", "symmetry", "j"), best, strict=True):
                 rows[key].append(val if val != -math.inf else None)
-            rows["state"].append("plug-regularised" if used else "one-phase")
+            rows["state"].append(f"plug-{model}" if model else "one-phase")
             if progress:
                 progress(f"f = {f:g}, R = {R:.4g}: growth {best[0]:.4g} ({best[1]}, j = {best[2]})")
         for key in rows:
