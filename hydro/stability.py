@@ -849,8 +849,11 @@ def stability_map(r: float, fs, Rs, L_over_H: float, boundary: str = "kinetic",
                     rows[key].append(val)
                 continue
             best = (-math.inf, None, None)
+            # a rigid plug's interface continuum puts many unresolved modes near Re s = 0
+            # ahead of the resolved ones: look further down the list there
+            count = 6 if model == "rigid" else 1
             for j, k in enumerate(ks, start=1):
-                m = [x for x in modes(base, k, 1, check=fine) if x["resolved"]]
+                m = [x for x in modes(base, k, count, check=fine) if x["resolved"]]
                 if m and m[0]["growth_rate"] > best[0]:
                     best = (m[0]["growth_rate"], m[0]["symmetry"], j)
             for key, val in zip(("growth", "symmetry", "j"), best, strict=True):

@@ -79,7 +79,7 @@ def test_rigid_plug_interface_conditions_and_the_fixed_interface(fig1):
         assert max(np.max(np.abs(x[b.plug])) for x in (n1, u1, v1)) < 1e-12
         dv = b.D @ v1
         ratios.append((abs(n1[F]) / np.max(np.abs(n1)), abs(dv[F]) / np.max(np.abs(dv))))
-    # measured 0.51 -> 0.26 (n1) and 0.041 -> 0.020 (v1') from 32 to 48 intervals: the
+    # measured 0.51 -> 0.25 (n1) and 0.041 -> 0.020 (v1') from 32 to 48 intervals: the
     # layer is resolved better, not a fixed jump; a condition that held only at one mesh
     # would not fall
     assert ratios[1][0] < 0.7 * ratios[0][0] and ratios[1][1] < 0.7 * ratios[0][1]
@@ -87,7 +87,7 @@ def test_rigid_plug_interface_conditions_and_the_fixed_interface(fig1):
 
 def test_rigid_plug_eigenvalues_converge(fig1):
     """Collocation at a singular point converges algebraically, not spectrally: the least
-    stable mode at 32 and 48 intervals per domain (measured 6e-6 relative)."""
+    stable mode at 32 and 48 intervals per domain (measured 7e-6 relative)."""
     s = []
     for N in (32, 48):
         m = S.modes(RP.state(fig1, FIG1["eps"], N, WALL), K, 1)[0]
@@ -143,7 +143,7 @@ def test_rigid_plug_is_the_limit_of_a_stiff_regularised_plug(fig1):
         s_r = S.nearest_eigenpair(Ar, Br, target, vector=False)[0]
         As, Bs, _ = red_s["varicose"]
         s_s = S.nearest_eigenpair(As, Bs, s_r, vector=False)[0]
-        # measured 7e-4, 2e-4 and 2e-3 relative at delta = 1e-4 (3e-3 to 8e-3 at 1e-3): the
+        # measured 7e-4, 2e-4 and 2e-3 relative at delta = 1e-4 (2e-3 to 5e-3 at 1e-3): the
         # regularisation's own error, falling with delta; 5e-3 holds it, a different spectrum
         # is O(1) away
         assert abs(s_s - s_r) < 5e-3 * abs(s_r)
