@@ -131,7 +131,8 @@ def dispersion(result: dict, path) -> None:
 
 
 def stability_map(result: dict, path) -> None:
-    """The (R, f) plane at one L/H: unstable (growth > 0), stable, plug (not analysed)."""
+    """The (R, f) plane at one L/H: unstable (growth > 0), stable, plug (not analysed, or
+    analysed as the result's ``plug_model`` says)."""
     fig, ax = plt.subplots(figsize=(5.5, 4.2))
     style = {"unstable": ("o", "C3"), "stable": ("o", "C0"), "plug": ("s", "0.6"),
              "failed": ("x", "k"), "unstable (plug)": ("s", "C3"),
@@ -141,11 +142,12 @@ def stability_map(result: dict, path) -> None:
         for j, R in enumerate(result["R"]):
             state, g = result["state"][i][j], result["growth"][i][j]
             kind = state
-            if state in ("one-phase", "plug-regularised") and g is None:
+            analysed = state == "one-phase" or state.startswith("plug-")  # plug-<model>
+            if analysed and g is None:
                 kind = "no resolved mode"
-            elif state in ("one-phase", "plug-regularised"):
+            elif analysed:
                 kind = "unstable" if g > 0 else "stable"
-                kind += " (plug)" if state == "plug-regularised" else ""
+                kind += " (plug)" if state != "one-phase" else ""
             mk, col = style[kind]
             ax.semilogy(f, R, mk, color=col, ms=7, label=None if kind in seen else kind)
             if g is not None:
@@ -154,10 +156,11 @@ def stability_map(result: dict, path) -> None:
             seen.add(kind)
     ax.set_xlabel("mean density $f$")
     ax.set_ylabel("$R$")
+    model = result.get("plug_model")
     ax.set_title(f"linear stability at L/H = {result['L_over_H']:g}, r = {result['r']:g} "
-                 f"({result['boundary']} walls; numbers: growth rate in $\\sqrt{{g/H}}$)",
-                 fontsize=8)
-    ax.legend(fontsize=8)
+                 f"({result['boundary']} walls{', plug ' + model if model else ''})\n"
+                 f"numbers: growth rate in $\\sqrt{{g/H}}$", fontsize=8)
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=4)
     fig.tight_layout()
     fig.savefig(path, dpi=130)
     plt.close(fig)

@@ -196,3 +196,15 @@ def test_rigid_plug_refuses_k_zero():
                     rigid=True)
     assert res["status"] == "refused" and "k = 0" in res["message"]
     assert math.isfinite(res["plug_width"])
+
+
+def test_stability_map_figure_with_rigid_plugs(tmp_path):
+    """The map's figure takes every analysed plug model (a state ``plug-<model>``)."""
+    from hydro.plots import stability_map
+
+    res = {"f": [0.3, 0.5], "R": [100.0, 3000.0], "L_over_H": 2.5, "r": 0.9,
+           "boundary": "kinetic", "plug_model": "rigid",
+           "state": [["one-phase", "plug-rigid"], ["one-phase", "plug-rigid"]],
+           "growth": [[-0.9, 0.2], [-1.0, None]]}
+    stability_map(res, tmp_path / "m.png")
+    assert (tmp_path / "m.png").stat().st_size > 1000
