@@ -209,13 +209,13 @@ def expanded_operator(b, k: float, gravity: float = 1.0):
     return A, Bd, cp
 
 
-def operator(b, k: float, gravity: float = 1.0):
+def operator(b, k: float, gravity: float = 1.0, scaled: bool = True):
     """(A, B) of A q = s B q for a plug state of :func:`state` (q = (n1, u1, v1, T1)).
 
     Fluid rows from :func:`expanded_operator`, the walls' rows as in the one-phase problem,
     in the plug n1 = u1 = v1 = 0 and the solid's energy equation, at the interfaces the rows
     of the module docstring (mirror images of each other, so the operator commutes with the
-    reflection y -> -y)."""
+    reflection y -> -y). ``scaled``: rows scaled to a largest entry of 1 (below)."""
     from .stability import StabilityError, _wall_rows, coefficients, join_rows, put_mirrored
 
     if k == 0:
@@ -269,6 +269,8 @@ def operator(b, k: float, gravity: float = 1.0):
     # rows scaled to a largest entry of 1 (A and B alike: the eigenvalues are unchanged, and a
     # row and its mirror image get the same factor): the coefficients near the interface grow
     # like 1/(y - h)^2, and unscaled the eigenvectors carry their ill-conditioning
+    if not scaled:
+        return A, np.diag(Bd)
     scale = 1.0 / np.max(np.abs(A), axis=1)
     return scale[:, None] * A, np.diag(scale * Bd)
 

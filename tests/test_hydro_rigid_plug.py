@@ -208,3 +208,35 @@ def test_stability_map_figure_with_rigid_plugs(tmp_path):
            "growth": [[-0.9, 0.2], [-1.0, None]]}
     stability_map(res, tmp_path / "m.png")
     assert (tmp_path / "m.png").stat().st_size > 1000
+
+
+def test_plug_rows_are_the_linearised_heat_equation_of_the_solid(fig1):
+    """Inside the plug the rows must be the first variation of the solid's energy equation
+    n dT/dt = div(kappa grad T) - Gamma at frozen density: compared with a central
+    difference of that nonlinear operator (collocation on the plug's domain) for a smooth
+    perturbation. The fluid-dominated modes above hardly see the plug's temperature, so this
+    is the test that pins its rows."""
+    b = RP.state(fig1, FIG1["eps"], 32, WALL)
+    A, _ = RP.operator(b, K, scaled=False)
+    P = len(b.y)
+    sl = b.blocks[len(b.blocks) // 2][0]
+    y, D = b.y[sl], b.D[sl, sl]
+    c, eps, R, n = b.closure, b.eps, b.R, b.n[sl]
+
+    def heat(T):  # div(kappa grad T) - Gamma along y (the x-dependence is added below)
+        kap = 4.0 * eps * np.sqrt(T) * c.F_k(n)
+        return D @ (kap * (D @ T)) - 4.0 * eps * R * n * n * c.G(n) * T**1.5
+
+    T0 = b.T[sl]
+    phi = T0 * (0.3 + np.cos(2.0 * y / (y[-1] - y[0])))  # smooth, of the base's own size
+    h = 1e-6
+    lin = (heat(T0 + h * phi) - heat(T0 - h * phi)) / (2 * h)
+    kap0 = 4.0 * eps * np.sqrt(T0) * c.F_k(n)
+    lin = lin - K * K * kap0 * phi - 1j * K * n * b.u[sl] * phi
+    rows = A[3 * P + sl.start + 1:3 * P + sl.stop - 1, 3 * P + sl.start:3 * P + sl.stop]
+    got = rows @ phi
+    # the central difference is exact to ~1e-10 relative here; the rows use the base state's
+    # analytic T0' where the difference differentiates T0 by collocation (spectrally close):
+    # measured 5e-6 of the largest (at the points next to the plug's edges; 1e-7 inside), so
+    # 2e-5; dropping either T0' term of the rows moves it by half the largest (by hand)
+    assert np.max(np.abs(got - lin[1:-1])) < 2e-5 * np.max(np.abs(lin))
