@@ -105,10 +105,17 @@ def test_rigid_plug_layers_couple_only_through_the_plug_s_heat(fig1):
     b = RP.state(fig1, FIG1["eps"], 32, WALL)
     sp = S.spectrum(b, K)
     sin, var = sp["sinuous"][0], sp["varicose"][0]
-    for s in sorted(var, key=lambda z: -z.real)[:4]:
+    splits = []
+    for s in sorted(var, key=lambda z: -z.real):
         if abs(s.imag + K * b.u[b.plug][0]) < 0.5:
             continue  # the interface continuum at s ~ -i k U0 (unresolved by design)
-        assert np.min(np.abs(sin - s)) < 1e-4 * abs(s)
+        splits.append(np.min(np.abs(sin - s)) / abs(s))
+        if len(splits) == 4:
+            break
+    assert len(splits) == 4 and max(splits) < 1e-4
+    # but they do couple: with the plug passing no heat (its flux row made adiabatic, tried
+    # by hand) the twins agree to round-off, 1e-12
+    assert splits[0] > 1e-8
 
 
 class _StiffPlug(Regularised):
