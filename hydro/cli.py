@@ -344,7 +344,7 @@ def cmd_stability(args) -> int:
 
 def _points(args, fluid: int) -> int:
     """--points, or its default: ``fluid`` for fluid states, hydro.rigid_plug.POINTS for a
-    rigid plug (finer meshes bring its interface continuum into the discrete modes)."""
+    rigid plug (its five domains make a finer mesh four times dearer for 1e-5)."""
     if args.points is not None:
         return args.points
     if args.rigid_plug:

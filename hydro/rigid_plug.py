@@ -53,8 +53,8 @@ def _d2(fn, n, h=1e-4):
 
 
 #: Default Chebyshev intervals per domain: at 40 the discrete modes of the seed's Fig. 1 state
-#: agree with 60 to 1e-5; at 64 the interface continuum, resolved closer to Re s = 0, starts
-#: to mix with them (docs/stability.md).
+#: agree with 60 and with 64 (checked at 96) to 1e-5, at a quarter of the cost of 64
+#: (docs/stability.md).
 POINTS = 40
 #: Width of the fluid's inner Chebyshev domain next to each interface, as a fraction of the
 #: fluid layer: it holds the thin layer where n1 and v1' go to zero (docs/stability.md).
