@@ -153,9 +153,10 @@ EDMD_REF_EVENTS = {"cross": 0.230, "wall": 0.0009, "neighbours": 8.66}
 #: costs with its predictions (the reference's 8.66 disks per prediction: event_rates on the
 #: steady Fig. 1 state's hydro, as the README's ~8.6 of the 3 x 3 cells)
 EDMD_SCAN_SHARE = 0.45
-#: below this restitution the MD's plug is a denser, colder crystal than the hydro state's and
-#: collides more than the plan counts (measured: 0.59 of the collisions at r = 0.85, 0.28-0.35
-#: at r = 0.8; 0.85-1.05 at r = 0.9-0.99, docs/plan.md): the EDMD estimate says so (``note``)
+#: below this restitution the MD's plug collides more than the hydro state's (measured: 0.59
+#: of the collisions at r = 0.85, 0.28-0.35 at r = 0.8; 0.85-1.05 at r = 0.9-0.99,
+#: docs/plan.md): at r = 0.8 it is about as dense and 5.8 times hotter than the hydro's plug.
+#: The EDMD estimate says so (``note``)
 INELASTIC_R = 0.9
 #: from a random start (at rest) the collision rate grows as 1 - exp(-t / tau), tau = this
 #: times u_bar / g: the two random starts at L/H = 1.9375 (N = 10044, docs/fig4.md) made by
