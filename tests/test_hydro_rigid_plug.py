@@ -247,3 +247,13 @@ def test_plug_rows_are_the_linearised_heat_equation_of_the_solid(fig1):
     # measured 5e-6 of the largest (at the points next to the plug's edges; 1e-7 inside), so
     # 2e-5; dropping either T0' term of the rows moves it by half the largest (by hand)
     assert np.max(np.abs(got - lin[1:-1])) < 2e-5 * np.max(np.abs(lin))
+
+
+def test_stability_map_with_rigid_plugs():
+    """With rigid, a plug point of the map is analysed with its plug rigid and labelled so;
+    the map looks past the interface continuum for a resolved mode (with one candidate mode,
+    as for fluid points, this point had none)."""
+    d = S.stability_map(0.9, [0.5], [1000.0], 2.5, harmonics=1, points=24, rigid=True)
+    assert d["state"] == [["plug-rigid"]] and d["plug_model"] == "rigid"
+    # measured -1.02 at 40 intervals (docs/stability.md, the rigid map): damped
+    assert d["growth"][0][0] is not None and d["growth"][0][0] < 0
