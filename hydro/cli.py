@@ -305,11 +305,11 @@ def cmd_stability(args) -> int:
                              "eps: inertia against viscosity; eps = sqrt(3)/(4 sqrt(pi)) d/H)")
         args.boundary = args.boundary or "no-slip"
         wall = _wall(args)
-    if args.rigid_plug and args.regularise is not None:
-        raise ValueError("--rigid-plug and --regularise are two models of the plug: give one")
+    _one_plug_model(args)
     if args.rigid_plug and any(k == 0 for k in args.k):
-        raise ValueError("--rigid-plug needs k > 0 (at k = 0 the rigid plug may translate "
-                         "along x, a problem not set up here)")
+        from .rigid_plug import K_ZERO
+
+        raise ValueError(K_ZERO)
     res = analyse(args.R, args.f, args.eps, args.k, args.closure, wall, count=args.modes,
                   points=_points(args, 64), tol=args.tol, regularise=args.regularise,
                   rigid=args.rigid_plug,
@@ -342,6 +342,11 @@ def cmd_stability(args) -> int:
     return 1 if res["status"] == "refused" and not args.record_refusal else 0
 
 
+def _one_plug_model(args):
+    if args.rigid_plug and args.regularise is not None:
+        raise ValueError("--rigid-plug and --regularise are two models of the plug: give one")
+
+
 def _points(args, fluid: int) -> int:
     """--points, or its default: ``fluid`` for fluid states, hydro.rigid_plug.POINTS for a
     rigid plug (its five domains make a finer mesh four times dearer for 1e-5)."""
@@ -358,8 +363,7 @@ def cmd_stability_map(args) -> int:
     """Stable / unstable / plug over a grid of (f, R) at one L/H (hydro/stability.py)."""
     from .stability import stability_map
 
-    if args.rigid_plug and args.regularise is not None:
-        raise ValueError("--rigid-plug and --regularise are two models of the plug: give one")
+    _one_plug_model(args)
     res = _clean(stability_map(args.r, args.f, args.R, args.L_over_H, args.boundary,
                                args.closure, args.harmonics, _points(args, 48),
                                progress=None if args.json else

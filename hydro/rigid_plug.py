@@ -41,11 +41,22 @@ import numpy as np
 
 from plugflow.scene import N_ETA
 
+from .closures import get
+from .stability import (
+    BaseState,
+    StabilityError,
+    _derivative,
+    _wall_rows,
+    coefficients,
+    join_rows,
+    mesh,
+    put_mirrored,
+)
 from .walls import NO_SLIP, Wall
 
-
-def _d1(fn, n, h=1e-6):
-    return (fn(n + h) - fn(n - h)) / (2.0 * h)
+#: why k = 0 is not analysed with a rigid plug (the CLI, analyse and the operator say it)
+K_ZERO = ("k = 0 with a rigid plug: the plug may translate along x and its density is free at "
+          "s = 0, a problem not set up here (give k > 0)")
 
 
 def _d2(fn, n, h=1e-4):
@@ -69,9 +80,6 @@ def state(sol, eps: float, points: int, wall: Wall = NO_SLIP, inner: float = INN
     :func:`hydro.stability.mesh`); ``inner`` = 0: no inner domain. The plug's points are
     marked rigid (``BaseState.plug``) and the base shear stress kept (``stress``: it is finite
     where eta is infinite and u' zero)."""
-    from .closures import get
-    from .stability import BaseState, StabilityError, mesh
-
     if sol.phases != 2:
         raise StabilityError("a rigid plug needs a plug state (two phases)")
     if sol.gap != 0:
@@ -127,15 +135,13 @@ def coefficient_profiles(b) -> dict:
     if b.stress is not None:
         s0 = b.stress
     else:  # a one-phase state: eta u' is finite everywhere
-        from .stability import coefficients
-
         s0 = coefficients(b).eta * b.du
     st = np.sqrt(T)
     with np.errstate(divide="ignore", invalid="ignore"):
-        phi, phn, phnn = c.fluidity(n), _d1(c.fluidity, n), _d2(c.fluidity, n)
-        Fk, Fkn = c.F_k(n), _d1(c.F_k, n)
-        Fz, Fzn = c.F_zeta(n), _d1(c.F_zeta, n)
-        h, dh, d2h = c.h(n), c.dh(n), _d1(c.dh, n)
+        phi, phn, phnn = c.fluidity(n), _derivative(c.fluidity, n), _d2(c.fluidity, n)
+        Fk, Fkn = c.F_k(n), _derivative(c.F_k, n)
+        Fz, Fzn = c.F_zeta(n), _derivative(c.F_zeta, n)
+        h, dh, d2h = c.h(n), c.dh(n), _derivative(c.dh, n)
         gam = 4.0 * eps * R * n * n * c.G(n) * T * st
         eta, zeta, kap = eps * st / phi, eps * st * Fz, 4.0 * eps * st * Fk
         dn = -h * dT / (dh * T)
@@ -144,7 +150,7 @@ def coefficient_profiles(b) -> dict:
         Qh_y = gam - heating
         out = dict(
             stress=s0, eta=eta, zeta=zeta, kap=kap, p_n=T * dh, p_T=h, dn=dn, gam=gam,
-            gam_n=4.0 * eps * R * T * st * _d1(lambda x: x * x * c.G(x), n),
+            gam_n=4.0 * eps * R * T * st * _derivative(lambda x: x * x * c.G(x), n),
             gam_T=1.5 * gam / T,
             p_n_y=dT * dh + T * d2h * dn, p_T_y=dh * dn,
             eta_y=eta * (dT / (2.0 * T) - phn * dn / phi),
@@ -158,7 +164,8 @@ def coefficient_profiles(b) -> dict:
             # u0'^2 eta_n and u0'^2 eta_T
             Wn=-s0 * s0 * phn / (eps * st), WT=heating / (2.0 * T),
             Kn=Qh * Fkn / Fk,
-            Kn_y=Qh_y * Fkn / Fk + Qh * _d1(lambda x: _d1(c.F_k, x) / c.F_k(x), n) * dn,
+            Kn_y=Qh_y * Fkn / Fk
+            + Qh * _derivative(lambda x: _derivative(c.F_k, x) / c.F_k(x), n) * dn,
             KT=Qh / (2.0 * T), KT_y=Qh_y / (2.0 * T) - Qh * dT / (2.0 * T * T))
     return out
 
@@ -216,12 +223,8 @@ def operator(b, k: float, gravity: float = 1.0, scaled: bool = True):
     in the plug n1 = u1 = v1 = 0 and the solid's energy equation, at the interfaces the rows
     of the module docstring (mirror images of each other, so the operator commutes with the
     reflection y -> -y). ``scaled``: rows scaled to a largest entry of 1 (below)."""
-    from .stability import StabilityError, _wall_rows, coefficients, join_rows, put_mirrored
-
     if k == 0:
-        raise StabilityError("k = 0 with a rigid plug: the plug may translate along x and "
-                             "its density is free at s = 0, a problem this module does not "
-                             "set up (give k > 0)")
+        raise StabilityError(K_ZERO)
     A, Bd, cp = expanded_operator(b, k, gravity)
     P = len(b.y)
     D = b.D
@@ -281,7 +284,6 @@ def plug_state(R: float, f: float, closure="enskog", wall: Wall = NO_SLIP,
     :func:`hydro.branch.solve` on the branch's stable part (dR/dw > 0), the widest if there
     are several; StabilityError when there is none."""
     from .branch import solve
-    from .stability import StabilityError
 
     states = [s for s in solve(R, f, closure, tol=tol, wall=wall)
               if s.phases == 2 and s.converged]

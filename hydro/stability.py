@@ -299,22 +299,18 @@ def coefficients(b: BaseState) -> _Coefficients:
     eta = eps sqrt(T) F_eta, zeta = eps sqrt(T) F_zeta, kappa = 4 eps sqrt(T) F_k,
     Gamma = 4 eps R n^2 G T^{3/2}, p = n T Z (MODEL.md section 2b).
     """
-    c, n, T, eps = b.closure, b.n, b.T, b.eps
+    c, n, T, eps, R = b.closure, b.n, b.T, b.eps, b.R
     st = np.sqrt(T)
     with np.errstate(divide="ignore", invalid="ignore"):  # n = n_eta at a rigid plug's edge
-        return _coefficients(c, n, T, eps, b.R, st)
-
-
-def _coefficients(c, n, T, eps, R, st) -> _Coefficients:
-    eta = eps * st * c.F_eta(n)
-    kap = 4.0 * eps * st * c.F_k(n)
-    gam = 4.0 * eps * R * n * n * c.G(n) * T * st
-    return _Coefficients(
-        eta=eta, zeta=eps * st * c.F_zeta(n), kap=kap,
-        eta_n=eps * st * _derivative(c.F_eta, n), eta_T=eta / (2.0 * T),
-        kap_n=4.0 * eps * st * _derivative(c.F_k, n), kap_T=kap / (2.0 * T),
-        gam_n=4.0 * eps * R * T * st * _derivative(lambda x: x * x * c.G(x), n),
-        gam_T=1.5 * gam / T, p_n=T * c.dh(n), p_T=n * c.Z(n))
+        eta = eps * st * c.F_eta(n)
+        kap = 4.0 * eps * st * c.F_k(n)
+        gam = 4.0 * eps * R * n * n * c.G(n) * T * st
+        return _Coefficients(
+            eta=eta, zeta=eps * st * c.F_zeta(n), kap=kap,
+            eta_n=eps * st * _derivative(c.F_eta, n), eta_T=eta / (2.0 * T),
+            kap_n=4.0 * eps * st * _derivative(c.F_k, n), kap_T=kap / (2.0 * T),
+            gam_n=4.0 * eps * R * T * st * _derivative(lambda x: x * x * c.G(x), n),
+            gam_T=1.5 * gam / T, p_n=T * c.dh(n), p_T=n * c.Z(n))
 
 
 def operator(b: BaseState, k: float, gravity: float = 1.0):
@@ -762,9 +758,9 @@ def analyse(R: float, f: float, eps: float, ks, closure="enskog", wall: Wall = N
         elif model == "rigid":
             out["plug_width"] = sol.plug_width
             if any(k == 0 for k in out["k"]):
-                raise StabilityError(
-                    "k = 0 with a rigid plug: the plug may translate along x and its density "
-                    "is free at s = 0, a problem not set up here (give k > 0)")
+                from .rigid_plug import K_ZERO
+
+                raise StabilityError(K_ZERO)
     except StabilityError as exc:
         out.update(status="refused", message=str(exc), modes=[], critical_L_over_H=None,
                    phases=sol.phases if sol is not None else 2)
