@@ -16,6 +16,13 @@ Gamma0 = sqrt(pi)(1 - r^2) n^2 T^{3/2}):
   centre and y) and compared with the measured one; eta = sigma_xy / |du/dy|,
   F_eta = eta / eta0;
 * G = Gamma / Gamma0;
+* the collisions per area and time, and what they split G into: the contact value they
+  measure, chi_c = rate / rate0 with the dilute rate0 = sqrt(pi) n^2 sqrt(T), and the energy
+  each dissipates against molecular chaos, T_c/T = Gamma / ((1 - r^2) T rate) (a collision of
+  uncorrelated Maxwellian disks at temperature T dissipates (1 - r^2) T on average, so
+  G = chi_c T_c/T; T_c/T < 1 where colliding disks approach more slowly than T says, e.g.
+  neighbours of a crystal moving together). The collisions the TC guard makes elastic are
+  counted and dissipate nothing: T_c/T includes them (the run's `tc_elastic_fraction`);
 * kappa from the energy balance (kappa T')' = Gamma - eta u'^2: the heat flux J = kappa T' is
   the integral of dissipation minus viscous heating from the centre (where J = 0), and
   F_k = kappa / kappa0 with kappa0 = 2 sqrt(T/pi).
@@ -53,6 +60,8 @@ def measure(path, t_start: float | None = None, blocks: int = 8) -> dict:
             raise ValueError(f"{path} has no per-bin accumulators (run with this version)")
         times = obs["bins_flux_xy/time"][()]
         acc = {k: obs[f"bins_{k}/value"][()] for k in ("flux_xy", "flux_yy", "dissipation")}
+        if "bins_collisions" in obs:
+            acc["collisions"] = obs["bins_collisions/value"][()]
         mean_vx = obs["mean_vx/value"][()]
         temperature = obs["temperature/value"][()] if "temperature" in obs else None
         t_obs = obs["temperature/time"][()] if "temperature" in obs else None
@@ -81,7 +90,8 @@ def measure(path, t_start: float | None = None, blocks: int = 8) -> dict:
             f"too few for {blocks} blocks of at least 2 (need {2 * blocks}): run longer, sample "
             "more often, or start the window earlier (--t-start)")
     edges = np.array_split(idx_all, blocks)
-    per = {k: [] for k in ("n", "u", "T", "sxy_kin", "syy_kin", "sxy_col", "syy_col", "gam")}
+    per = {k: [] for k in ("n", "u", "T", "sxy_kin", "syy_kin", "sxy_col", "syy_col", "gam",
+                           "coll")}
     frames = list(traj.frames(start=first))
     offset = first
     for blk in edges:
@@ -104,7 +114,9 @@ def measure(path, t_start: float | None = None, blocks: int = 8) -> dict:
         per["sxy_col"].append((acc["flux_xy"][i1] - acc["flux_xy"][i0]) / (area * dt))
         per["syy_col"].append((acc["flux_yy"][i1] - acc["flux_yy"][i0]) / (area * dt))
         per["gam"].append((acc["dissipation"][i1] - acc["dissipation"][i0]) / (area * dt))
-    arr = {k: np.array(v) for k, v in per.items()}
+        if "collisions" in acc:
+            per["coll"].append((acc["collisions"][i1] - acc["collisions"][i0]) / (area * dt))
+    arr = {k: np.array(v) for k, v in per.items() if len(v)}
     nbk = len(arr["n"])
     mean = {k: v.mean(0) for k, v in arr.items()}
     err = {k: v.std(0, ddof=1) / math.sqrt(nbk) for k, v in arr.items()}
@@ -149,7 +161,27 @@ def measure(path, t_start: float | None = None, blocks: int = 8) -> dict:
     out["F_eta_err"] = np.abs(out["F_eta"]) * np.sqrt(
         (du_err / np.maximum(np.abs(du), 1e-300)) ** 2 + (0.5 * rel_T) ** 2)
     out.update(_heat_conductivity(arr, ys, weight, h, T))
+    out.update(_collisions(arr, mean, err, r, nb))
     return out
+
+
+def _collisions(arr, mean, err, r, nb) -> dict:
+    """The collision rate per area and time, chi_c and T_c/T (module docstring) with block
+    errors (the scatter of the per-block values); NaN for a run without collision sums."""
+    if "coll" not in arr:
+        nan = np.full(nb, np.nan)
+        return {k: nan for k in ("collision_rate", "collision_rate_err", "chi_c", "chi_c_err",
+                                 "T_c_over_T", "T_c_over_T_err")}
+    nbk = arr["coll"].shape[0]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        chi_b = arr["coll"] / (math.sqrt(math.pi) * arr["n"] ** 2 * np.sqrt(arr["T"]))
+        tc_b = (arr["gam"] / ((1 - r * r) * arr["T"] * arr["coll"]) if r < 1
+                else np.full_like(chi_b, np.nan))
+        chi_b = np.where(np.isfinite(chi_b), chi_b, np.nan)  # a block with an empty slab
+        tc_b = np.where(np.isfinite(tc_b), tc_b, np.nan)
+    return {"collision_rate": mean["coll"], "collision_rate_err": err["coll"],
+            "chi_c": chi_b.mean(0), "chi_c_err": chi_b.std(0, ddof=1) / math.sqrt(nbk),
+            "T_c_over_T": tc_b.mean(0), "T_c_over_T_err": tc_b.std(0, ddof=1) / math.sqrt(nbk)}
 
 
 def block_gradient(u_blocks, ys):

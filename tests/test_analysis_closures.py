@@ -131,3 +131,26 @@ def test_heat_conductivity_from_the_energy_balance(measured):
     ratio = Fk / get("enskog").F_k(m["n"][fluid])
     ok = np.isfinite(ratio)
     assert np.all((ratio[ok] > 0.7) & (ratio[ok] < 1.4))
+
+
+def test_collisions_split_G_into_contact_value_and_chaos(measured):
+    _, m = measured
+    from hydro.closures import get
+
+    H = m["y"][-1] - m["y"][0] + (m["y"][1] - m["y"][0])
+    bulk = np.abs(m["y"]) < H / 2 - 3.0
+    n = m["n"][bulk]
+    # The collision rate of disks at contact value chi is sqrt(pi) n^2 sqrt(T) chi per area,
+    # exactly for uncorrelated Maxwellian velocities; this fluid (r = 0.9, n <= 0.8) is near
+    # that, and Henderson's chi holds to a few % below freezing: measured 0.92-1.08 of it.
+    # 12 % allows for the shear and the gradients; a missing sqrt(pi) (1.77) or n for n^2
+    # (1.25-4) fails.
+    np.testing.assert_allclose(m["chi_c"][bulk], get("enskog").chi(n), rtol=0.12)
+    # Energy per collision against molecular chaos, (1 - r^2) T: within a third of it in a
+    # fluid (measured 0.94-1.24 here: the sheared layers' velocities are not Maxwellian); a
+    # dissipation per collision written with (1 - r) for (1 - r^2) (0.53 of it) fails.
+    tc = m["T_c_over_T"][bulk]
+    assert np.all((tc > 0.85) & (tc < 1.35)), tc
+    assert np.all(m["collision_rate_err"][bulk] > 0)
+    # the two factors make G (per-block ratios against ratios of the means: within 2 %)
+    np.testing.assert_allclose(m["chi_c"][bulk] * tc, m["G"][bulk], rtol=0.02)

@@ -1,0 +1,79 @@
+"""G split into the contact value of the collisions and their energy against molecular chaos.
+
+Run:  .venv/bin/python docs/scripts/collision_split.py RUN.h5 [RUN.h5 ...] [--json]
+
+For each steady EDMD channel run (with the per-slab accumulators) `analysis.closures.measure`
+gives per slab chi_c (the collision rate over the dilute rate sqrt(pi) n^2 sqrt(T)) and T_c/T
+(the energy each collision dissipates over (1 - r^2) T, its value for uncorrelated Maxwellian
+disks), with block errors. Printed: the plug's centre (|y| < 0.1 H) and the fluid layers
+(slabs of 0.2 < n < 0.6 at least 3 d from the walls), each as the mean over its slabs with the
+largest block error of them, chi_c also over `enskog`'s chi at the slab's density, and the
+run's fraction of collisions the TC guard made elastic over the same window (counted in the
+rate, dissipating nothing).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+import h5py
+import numpy as np
+
+from analysis.closures import measure
+from hydro.closures import get
+
+
+def tc_fraction(path, t0: float) -> float:
+    with h5py.File(path, "r") as h5:
+        obs = h5["observables"]
+        t = obs["pair_collisions/time"][()]
+        i = int(np.searchsorted(t, t0 - 1e-9))
+        pc, te = obs["pair_collisions/value"][()], obs["tc_elastic/value"][()]
+        return float((te[-1] - te[i]) / (pc[-1] - pc[i]))
+
+
+def split(path) -> dict:
+    m = measure(path)
+    chi = get("enskog").chi
+    y, n = np.asarray(m["y"]), np.asarray(m["n"])
+    H = y[-1] - y[0] + (y[1] - y[0])
+    out = {"run": str(path), "r": m["r"], "t_window": m["t_window"],
+           "tc_elastic_fraction": tc_fraction(path, m["t_window"][0])}
+    for name, sel in (("plug_centre", np.abs(y) < 0.1 * H),
+                      ("fluid", (np.abs(y) < H / 2 - 3.0) & (n > 0.2) & (n < 0.6))):
+        row = {"slabs": int(np.count_nonzero(sel)), "n": float(n[sel].mean()),
+               "T": float(np.mean(m["T"][sel]))}
+        for key in ("chi_c", "T_c_over_T"):
+            row[key] = float(np.mean(m[key][sel]))
+            row[key + "_err"] = float(np.max(m[key + "_err"][sel]))
+        row["chi_c_over_enskog"] = float(np.mean(m["chi_c"][sel] / chi(n[sel])))
+        row["G_over_enskog"] = float(np.mean(m["G"][sel] / chi(n[sel])))
+        out[name] = row
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("runs", nargs="+")
+    ap.add_argument("--json", action="store_true")
+    args = ap.parse_args()
+    rows = [split(p) for p in args.runs]
+    if args.json:
+        print(json.dumps(rows, indent=1))
+        return
+    print("| run | r | TC elastic | where | n | T | chi_c | chi_c / enskog | T_c/T | "
+          "G / enskog |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for o in rows:
+        for where in ("plug_centre", "fluid"):
+            w = o[where]
+            print(f"| {o['run']} | {o['r']:g} | {o['tc_elastic_fraction']:.3f} | {where} "
+                  f"({w['slabs']} slabs) | {w['n']:.3f} | {w['T']:.3g} | {w['chi_c']:.3g} +- "
+                  f"{w['chi_c_err']:.2g} | {w['chi_c_over_enskog']:.2f} | "
+                  f"{w['T_c_over_T']:.3f} +- {w['T_c_over_T_err']:.3f} | "
+                  f"{w['G_over_enskog']:.2f} |")
+
+
+if __name__ == "__main__":
+    main()
