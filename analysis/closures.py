@@ -20,9 +20,11 @@ Gamma0 = sqrt(pi)(1 - r^2) n^2 T^{3/2}):
   measure, chi_c = rate / rate0 with the dilute rate0 = sqrt(pi) n^2 sqrt(T), and the energy
   each dissipates against molecular chaos, T_c/T = Gamma / ((1 - r^2) T rate) (a collision of
   uncorrelated Maxwellian disks at temperature T dissipates (1 - r^2) T on average, so
-  G = chi_c T_c/T; T_c/T < 1 where colliding disks approach more slowly than T says, e.g.
-  neighbours of a crystal moving together). The collisions the TC guard makes elastic are
-  counted and dissipate nothing: T_c/T includes them (the run's `tc_elastic_fraction`);
+  G = chi_c T_c/T; T_c/T < 1 where colliding disks approach more slowly than T says), and
+  T_c/T_frame, the same against T_frame, the temperature about each frame's own local mean
+  velocity (analysis.coarse.frame_fluctuation: without the motion of a plug as a body). The
+  collisions the TC guard makes elastic are counted and dissipate nothing: both ratios
+  include them (the run's `tc_elastic_fraction`);
 * kappa from the energy balance (kappa T')' = Gamma - eta u'^2: the heat flux J = kappa T' is
   the integral of dissipation minus viscous heating from the centre (where J = 0), and
   F_k = kappa / kappa0 with kappa0 = 2 sqrt(T/pi).
@@ -51,7 +53,7 @@ def measure(path, t_start: float | None = None, blocks: int = 8) -> dict:
     """Per-slab measurements with block errors from an EDMD trajectory with accumulators."""
     from plugflow.steady import steady_start, steady_state
 
-    from .coarse import Grid, frame_profiles
+    from .coarse import Grid, frame_fluctuation, frame_profiles
 
     traj = open_trajectory(path)
     with h5py.File(path, "r") as h5:
@@ -91,7 +93,7 @@ def measure(path, t_start: float | None = None, blocks: int = 8) -> dict:
             "more often, or start the window earlier (--t-start)")
     edges = np.array_split(idx_all, blocks)
     per = {k: [] for k in ("n", "u", "T", "sxy_kin", "syy_kin", "sxy_col", "syy_col", "gam",
-                           "coll")}
+                           "coll", "T_frame")}
     frames = list(traj.frames(start=first))
     offset = first
     for blk in edges:
@@ -109,6 +111,10 @@ def measure(path, t_start: float | None = None, blocks: int = 8) -> dict:
         per["n"].append(n_sum / nf)
         per["u"].append(u)
         per["T"].append(0.5 * sum(fp["e"] for fp in second) / np.maximum(n_sum, 1e-300))
+        fl = [frame_fluctuation(grid, L, p, v, u) for _, p, v in sel]
+        dof = sum(d for _, d in fl)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            per["T_frame"].append(np.where(dof > 0, 0.5 * sum(e for e, _ in fl) / dof, np.nan))
         per["sxy_kin"].append(sum(fp["sxy"] for fp in second) / nf)
         per["syy_kin"].append(sum(fp["syy"] for fp in second) / nf)
         per["sxy_col"].append((acc["flux_xy"][i1] - acc["flux_xy"][i0]) / (area * dt))
@@ -161,6 +167,7 @@ def measure(path, t_start: float | None = None, blocks: int = 8) -> dict:
     out["F_eta_err"] = np.abs(out["F_eta"]) * np.sqrt(
         (du_err / np.maximum(np.abs(du), 1e-300)) ** 2 + (0.5 * rel_T) ** 2)
     out.update(_heat_conductivity(arr, ys, weight, h, T))
+    out["T_frame"], out["T_frame_err"] = mean["T_frame"], err["T_frame"]
     out.update(_collisions(arr, mean, err, r, nb))
     return out
 
@@ -171,17 +178,22 @@ def _collisions(arr, mean, err, r, nb) -> dict:
     if "coll" not in arr:
         nan = np.full(nb, np.nan)
         return {k: nan for k in ("collision_rate", "collision_rate_err", "chi_c", "chi_c_err",
-                                 "T_c_over_T", "T_c_over_T_err")}
+                                 "T_c_over_T", "T_c_over_T_err", "T_c_over_T_frame",
+                                 "T_c_over_T_frame_err")}
     nbk = arr["coll"].shape[0]
     with np.errstate(divide="ignore", invalid="ignore"):
         chi_b = arr["coll"] / (math.sqrt(math.pi) * arr["n"] ** 2 * np.sqrt(arr["T"]))
         tc_b = (arr["gam"] / ((1 - r * r) * arr["T"] * arr["coll"]) if r < 1
                 else np.full_like(chi_b, np.nan))
+        tf_b = tc_b * arr["T"] / arr["T_frame"]
         chi_b = np.where(np.isfinite(chi_b), chi_b, np.nan)  # a block with an empty slab
         tc_b = np.where(np.isfinite(tc_b), tc_b, np.nan)
+        tf_b = np.where(np.isfinite(tf_b), tf_b, np.nan)
     return {"collision_rate": mean["coll"], "collision_rate_err": err["coll"],
             "chi_c": chi_b.mean(0), "chi_c_err": chi_b.std(0, ddof=1) / math.sqrt(nbk),
-            "T_c_over_T": tc_b.mean(0), "T_c_over_T_err": tc_b.std(0, ddof=1) / math.sqrt(nbk)}
+            "T_c_over_T": tc_b.mean(0), "T_c_over_T_err": tc_b.std(0, ddof=1) / math.sqrt(nbk),
+            "T_c_over_T_frame": tf_b.mean(0),
+            "T_c_over_T_frame_err": tf_b.std(0, ddof=1) / math.sqrt(nbk)}
 
 
 def block_gradient(u_blocks, ys):

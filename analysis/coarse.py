@@ -101,6 +101,35 @@ def frame_profiles(grid: Grid, L: float, pos, vel, u_prev=None):
     return out
 
 
+def frame_fluctuation(grid: Grid, L: float, pos, vel, u_prev):
+    """One frame's velocity fluctuation about that frame's own local mean.
+
+    The time-averaged profile u_prev is taken off at each disk's own position first (as for T:
+    no shear contribution within a bin), then, per grid point, the frame's weighted mean of
+    what is left (both components), v_f: returns the weighted sum of |v - u - v_f|^2 and its
+    degrees of freedom per component, W - W2 / W (W, W2: the sums of the weights and of their
+    squares; n - 1 for a bin of n disks), both per unit area. Summed over frames, 0.5 e / dof
+    is the temperature without the local mean's own motion from frame to frame (a plug moving
+    as a body, a wave), unbiased for a bin of a few disks; 0 where a bin holds at most one.
+    """
+    rows, cols, w = grid.weights(pos[:, 1])
+    m = len(grid.y)
+
+    def acc(v):
+        return np.bincount(rows, v, minlength=m)
+
+    ux = np.interp(pos[:, 1], grid.y, u_prev)
+    W, W2 = acc(w), acc(w * w)
+    vx, vy = (vel[:, 0] - ux)[cols], vel[cols, 1]
+    sx, sy, ss = acc(w * vx), acc(w * vy), acc(w * (vx * vx + vy * vy))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        e = np.where(W > 0, ss - (sx * sx + sy * sy) / W, 0.0)
+        dof = np.where(W > 0, W - W2 / W, 0.0)
+    # one disk: no fluctuation (W - W2 / W is 0 but for round-off, and e with it)
+    one = dof <= 1e-9 * W
+    return np.where(one, 0.0, np.maximum(e, 0.0)) / L, np.where(one, 0.0, dof) / L
+
+
 @dataclass
 class Profiles:
     """Time-averaged profiles with block errors (MD units: d, sqrt(g d), g d)."""
@@ -117,6 +146,11 @@ class Profiles:
     steady: bool
     frames: int
     meta: dict = field(default_factory=dict)
+    #: the temperature about each frame's own local mean velocity (:func:`frame_fluctuation`),
+    #: where T takes the time-averaged u(y): T - T_frame is the local mean's motion between
+    #: frames (a plug moving as a body, a wave); None where not measured (in-situ profiles)
+    T_frame: np.ndarray | None = None
+    T_frame_err: np.ndarray | None = None
 
     @property
     def area_fraction(self):
@@ -126,10 +160,12 @@ class Profiles:
         """Even part of n, u, T about y = 0 (the grid is symmetric)."""
         def even(a):
             return 0.5 * (a + a[::-1])
+        tf = None if self.T_frame is None else even(self.T_frame)
+        tfe = None if self.T_frame_err is None else self.T_frame_err / math.sqrt(2)
         return Profiles(self.y, even(self.n), even(self.u), even(self.T),
                         self.n_err / math.sqrt(2), self.u_err / math.sqrt(2),
                         self.T_err / math.sqrt(2), self.grid, self.t_window, self.steady,
-                        self.frames, dict(self.meta))
+                        self.frames, dict(self.meta), tf, tfe)
 
     def asymmetry(self) -> dict:
         """rms of the odd part of each profile, in units of its statistical error."""
@@ -195,14 +231,22 @@ def coarse_grain(traj, grid: Grid, blocks: int = 8, t_start: float | None = None
     with np.errstate(invalid="ignore", divide="ignore"):
         u = np.where(n > 0, pb.mean(axis=0) / n, 0.0)
     # pass 2: temperature with the local mean velocity at each disk's position
+    # and about each frame's own local mean (frame_fluctuation), in the same pass
     eb = np.zeros_like(nb)
+    fb, db = np.zeros_like(nb), np.zeros_like(nb)
     for k, (_, pos, vel) in enumerate(traj.frames(start=first)):
         eb[block_of[k]] += frame_profiles(grid, traj.L, pos, vel, u_prev=u)["e"]
+        e_f, dof_f = frame_fluctuation(grid, traj.L, pos, vel, u)
+        fb[block_of[k]] += e_f
+        db[block_of[k]] += dof_f
     eb /= cnt[:, None]
     with np.errstate(invalid="ignore", divide="ignore"):
         ub = np.where(nb > 0, pb / nb, 0.0)
         Tb = np.where(nb > 0, 0.5 * eb / nb, 0.0)
         T = np.where(n > 0, 0.5 * eb.mean(axis=0) / n, 0.0)
+        Tfb = np.where(db > 0, 0.5 * fb / db, 0.0)
+        dsum = db.sum(axis=0)
+        T_frame = np.where(dsum > 0, 0.5 * fb.sum(axis=0) / dsum, 0.0)
     sq = math.sqrt(max(blocks - 1, 1) * blocks) if blocks > 1 else float("inf")
     err = (lambda a: a.std(axis=0, ddof=1) * math.sqrt(blocks) / sq) if blocks > 1 else \
         (lambda a: np.full(a.shape[1], np.nan))
@@ -219,7 +263,8 @@ def coarse_grain(traj, grid: Grid, blocks: int = 8, t_start: float | None = None
               "frame_interval": dt}
     return Profiles(grid.y, n, u, T, err(nb), err(ub), err(Tb), grid.label,
                     (float(times[first]), float(times[-1])), bool(steady), len(idx),
-                    {"blocks": blocks, "steady": detail, "series": series})
+                    {"blocks": blocks, "steady": detail, "series": series},
+                    T_frame, err(Tfb))
 
 
 #: mean z^2 over the slabs above which a profile's two halves differ (profile_shapes_hold)

@@ -21,6 +21,9 @@ def write_profiles(path, p: Profiles, provenance: dict, extra: dict | None = Non
         for name in ("y", "n", "u", "T", "n_err", "u_err", "T_err"):
             ds = h5.create_dataset(name, data=getattr(p, name))
             ds.attrs["units"] = UNITS.get(name.replace("_err", ""), "")
+        if p.T_frame is not None:
+            for name in ("T_frame", "T_frame_err"):
+                h5.create_dataset(name, data=getattr(p, name)).attrs["units"] = UNITS["T"]
         h5.create_dataset("area_fraction", data=p.area_fraction).attrs["units"] = "1"
         h5.attrs["plugflow_version"] = __version__
         h5.attrs["coarse_graining"] = p.grid
@@ -43,6 +46,8 @@ def read_profiles(path) -> tuple[Profiles, dict]:
             p = Profiles(*(h5[k][()] for k in ("y", "n", "u", "T", "n_err", "u_err", "T_err")),
                          grid=str(a["coarse_graining"]), t_window=tuple(a["averaging_window"]),
                          steady=bool(a["steady_state_reached"]), frames=int(a["frames"]))
+            if "T_frame" in h5:
+                p.T_frame, p.T_frame_err = h5["T_frame"][()], h5["T_frame_err"][()]
     except (OSError, KeyError) as exc:
         raise InputError(f"{path} is not a complete profiles file (plugflow profiles --out): "
                          f"{exc}") from None

@@ -152,5 +152,9 @@ def test_collisions_split_G_into_contact_value_and_chaos(measured):
     tc = m["T_c_over_T"][bulk]
     assert np.all((tc > 0.85) & (tc < 1.35)), tc
     assert np.all(m["collision_rate_err"][bulk] > 0)
+    # a fluid without a plug moving as a body: T about each frame's own mean is T (slabs of
+    # ~25 disks; measured within 4.5 %), and T_c/T_frame follows T_c/T
+    np.testing.assert_allclose(m["T_frame"][bulk], m["T"][bulk], rtol=0.06)
+    np.testing.assert_allclose(m["T_c_over_T_frame"][bulk], tc, rtol=0.06)
     # the two factors make G (per-block ratios against ratios of the means: within 2 %)
     np.testing.assert_allclose(m["chi_c"][bulk] * tc, m["G"][bulk], rtol=0.02)

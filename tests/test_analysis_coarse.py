@@ -6,7 +6,7 @@ import shutil
 import numpy as np
 import pytest
 
-from analysis.coarse import Grid, coarse_grain, plug_widths, steady_start
+from analysis.coarse import Grid, coarse_grain, frame_fluctuation, plug_widths, steady_start
 from analysis.trajectory import TrajectoryError, open_trajectory
 from edmd.run import run_scene
 
@@ -117,6 +117,63 @@ def test_a_real_plug_is_found_with_its_width():
     assert 8.0 <= w["shear"] <= 12.0, w
 
 
+class FakeRattlingPlug(FakePlug):
+    """FakePlug whose plug moves as a body: each frame adds one velocity, drawn with standard
+    deviation ``s`` per component, to every disk of |y| < 6, on top of its thermal T0."""
+
+    s = 0.8
+
+    def __init__(self):
+        super().__init__()
+        self.shifts = np.random.default_rng(7).standard_normal((len(self.times), 2)) * self.s
+
+    def frames(self, start=0):
+        for k, (t, pos, v) in enumerate(super().frames(start), start=start):
+            v[np.abs(pos[:, 1]) < self.half] += self.shifts[k]
+            yield t, pos, v
+
+
+@pytest.mark.parametrize("grid", [dict(bins=40), dict(kernel_width=1.0)])
+def test_frame_temperature_leaves_out_the_plugs_motion_as_a_body(grid):
+    tr = FakeRattlingPlug()
+    p = coarse_grain(tr, Grid(tr.H, **grid), t_start=0.0)
+    # 3 d from the plug's edge: there the kernel (w = 1) mixes moving and resting disks, whose
+    # spread about their common mean is neither side's T (5 % high at 2.1 w, seen)
+    inner = np.abs(p.y) < tr.half - 3.0
+    outer = (np.abs(p.y) > tr.half + 3.0) & (np.abs(p.y) < 0.4 * tr.H)
+    # T about the time-averaged u(y) holds the plug's motion: T0 plus the variance of the
+    # frames' shifts about their mean (0.545 in this draw, s^2 = 0.64), to the disks' noise
+    # (~1 % of the ~40 disks x 200 frames per bin)
+    motion = 0.5 * tr.shifts.var(axis=0).sum()
+    np.testing.assert_allclose(p.T[inner], tr.T0 + motion, rtol=0.03)
+    # about each frame's own local mean, only the thermal T0: bins of ~40 disks (the n - 1
+    # correction makes it unbiased; without it 2.5 % low) and kernels alike, ~1 % noise
+    np.testing.assert_allclose(p.T_frame[inner], tr.T0, rtol=0.04)
+    # outside, sheared (u' = 0.2) but not moving as a body, both are T0: the shear is taken
+    # off at each disk's own position first (the bin mean alone would add u'^2 dy^2 / 24)
+    np.testing.assert_allclose(p.T[outer], tr.T0, rtol=0.05)
+    np.testing.assert_allclose(p.T_frame[outer], tr.T0, rtol=0.05)
+    assert np.all(p.T_frame_err[inner] > 0)
+
+
+def test_frame_fluctuation_is_the_per_bin_variance():
+    # bins: exactly the sum of squares about each bin's own mean of what the profile leaves,
+    # and n - 1 per component
+    rng = np.random.default_rng(3)
+    pos = np.column_stack([rng.uniform(0, 5, 300), rng.uniform(-5, 5, 300)])
+    vel = rng.standard_normal((300, 2)) + [2.0, -1.0]
+    vel[:, 0] += 3.0 * pos[:, 1]  # a shear, taken off at each disk by the given profile
+    g = Grid(10.0, bins=5)
+    e, dof = frame_fluctuation(g, 5.0, pos, vel, 3.0 * g.y)
+    idx = np.clip(((pos[:, 1] + 5) / 2).astype(int), 0, 4)
+    rest = vel - np.column_stack([np.interp(pos[:, 1], g.y, 3.0 * g.y), np.zeros(300)])
+    for k in range(5):
+        v = rest[idx == k]
+        ref = ((v - v.mean(0)) ** 2).sum()
+        assert e[k] * 5.0 * 2.0 == pytest.approx(ref, rel=1e-12)  # per area: / (L dy)
+        assert dof[k] * 5.0 * 2.0 == pytest.approx(len(v) - 1, rel=1e-12)
+
+
 SCENE = {"N": 200, "f": 0.5, "L_over_H": 1.25, "r": 0.9, "gravity": 1.0, "walls": "rough",
          "t_end": 4.0, "sample_interval": 0.5, "seed": 1, "tc": 1e-4}
 
@@ -151,6 +208,19 @@ def test_profiles_cli(cli, tmp_path):
 
     d = json.loads(p.stdout)
     assert {"steady_state_reached", "plug_width", "x_dependent", "asymmetry"} <= set(d)
+    # the frame temperature: in the file, read back, and its centre in the summary. A sum of
+    # squares about each frame's own mean is at most the one about u, and the n - 1 correction
+    # raises it by n / (n - 1): at most 1.1 T for slabs of 11 disks or more (20 on average)
+    from analysis.io import read_profiles
+
+    prof, _ = read_profiles(tmp_path / "p.h5")
+    ft = d["frame_temperature"]
+    assert ft["T_frame_center"] == pytest.approx(np.interp(0.0, prof.y, prof.T_frame))
+    assert ft["T_center"] == pytest.approx(np.interp(0.0, prof.y, prof.T))
+    assert 0 < ft["T_frame_center"] <= 1.1 * ft["T_center"]
+    assert ft["collective_share_center"] == pytest.approx(
+        1 - ft["T_frame_center"] / ft["T_center"])
+    assert prof.T_frame_err.shape == prof.T.shape
     bad = cli("profiles", traj, "--out", tmp_path / "q.h5", "--bins", 1)
     assert bad.returncode == 2 and "bins" in bad.stderr
     # --t-start: the window starts no earlier than it (a plug start's averaging, docs/fig3.md)

@@ -5,11 +5,15 @@ Run:  .venv/bin/python docs/scripts/collision_split.py RUN.h5 [RUN.h5 ...] [--js
 For each steady EDMD channel run (with the per-slab accumulators) `analysis.closures.measure`
 gives per slab chi_c (the collision rate over the dilute rate sqrt(pi) n^2 sqrt(T)) and T_c/T
 (the energy each collision dissipates over (1 - r^2) T, its value for uncorrelated Maxwellian
-disks), with block errors. Printed: the plug's centre (|y| < 0.1 H) and the fluid layers
+disks), with block errors, and T_c/T_frame, the same against the temperature about each
+frame's own local mean velocity (without the motion of a plug as a body). Printed: the plug's
+centre (|y| < 0.1 H) and the fluid layers
 (slabs of 0.2 < n < 0.6 at least 3 d from the walls), each as the mean over its slabs with the
 largest block error of them, chi_c also over `enskog`'s chi at the slab's density, and the
 run's fraction of collisions the TC guard made elastic over the same window (counted in the
-rate, dissipating nothing).
+rate, dissipating nothing). A second table: the plug centre's share of the run's collisions,
+its contact value against T_frame (chi_c sqrt(T / T_frame)) over `enskog`'s, and the standard
+deviations over the frames of its disks' mean velocity.
 """
 
 from __future__ import annotations
@@ -33,6 +37,17 @@ def tc_fraction(path, t0: float) -> float:
         return float((te[-1] - te[i]) / (pc[-1] - pc[i]))
 
 
+def plug_motion(path, t0: float) -> dict:
+    """Standard deviations over the frames from t0 of the mean velocity of the disks of
+    |y| < 0.1 H (the plug's centre moving as a body)."""
+    from analysis.trajectory import open_trajectory
+
+    tr = open_trajectory(path)
+    first = int(np.searchsorted(tr.times, t0 - 1e-9))
+    mv = np.array([v[np.abs(p[:, 1]) < 0.1 * tr.H].mean(0) for _, p, v in tr.frames(first)])
+    return {"vx_sd": float(mv[:, 0].std()), "vy_sd": float(mv[:, 1].std())}
+
+
 def split(path) -> dict:
     m = measure(path)
     chi = get("enskog").chi
@@ -43,13 +58,19 @@ def split(path) -> dict:
     for name, sel in (("plug_centre", np.abs(y) < 0.1 * H),
                       ("fluid", (np.abs(y) < H / 2 - 3.0) & (n > 0.2) & (n < 0.6))):
         row = {"slabs": int(np.count_nonzero(sel)), "n": float(n[sel].mean()),
-               "T": float(np.mean(m["T"][sel]))}
-        for key in ("chi_c", "T_c_over_T"):
+               "T": float(np.mean(m["T"][sel])), "T_frame": float(np.mean(m["T_frame"][sel]))}
+        for key in ("chi_c", "T_c_over_T", "T_c_over_T_frame"):
             row[key] = float(np.mean(m[key][sel]))
             row[key + "_err"] = float(np.max(m[key + "_err"][sel]))
         row["chi_c_over_enskog"] = float(np.mean(m["chi_c"][sel] / chi(n[sel])))
+        # the contact value against T_frame: chi_c sqrt(T / T_frame)
+        row["chi_c_frame_over_enskog"] = float(np.mean(
+            m["chi_c"][sel] * np.sqrt(m["T"][sel] / m["T_frame"][sel]) / chi(n[sel])))
+        row["collision_share"] = float(np.sum(m["collision_rate"][sel])
+                                       / np.nansum(m["collision_rate"]))
         row["G_over_enskog"] = float(np.mean(m["G"][sel] / chi(n[sel])))
         out[name] = row
+    out["plug_motion"] = plug_motion(path, m["t_window"][0])
     return out
 
 
@@ -62,17 +83,27 @@ def main():
     if args.json:
         print(json.dumps(rows, indent=1))
         return
-    print("| run | r | TC elastic | where | n | T | chi_c | chi_c / enskog | T_c/T | "
-          "G / enskog |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+    print("| run | r | TC elastic | where | n | T | T_frame | chi_c | chi_c / enskog | T_c/T | "
+          "T_c/T_frame | G / enskog |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for o in rows:
         for where in ("plug_centre", "fluid"):
             w = o[where]
             print(f"| {o['run']} | {o['r']:g} | {o['tc_elastic_fraction']:.3f} | {where} "
-                  f"({w['slabs']} slabs) | {w['n']:.3f} | {w['T']:.3g} | {w['chi_c']:.3g} +- "
+                  f"({w['slabs']} slabs) | {w['n']:.3f} | {w['T']:.3g} | {w['T_frame']:.3g} | "
+                  f"{w['chi_c']:.3g} +- "
                   f"{w['chi_c_err']:.2g} | {w['chi_c_over_enskog']:.2f} | "
                   f"{w['T_c_over_T']:.3f} +- {w['T_c_over_T_err']:.3f} | "
+                  f"{w['T_c_over_T_frame']:.3f} +- {w['T_c_over_T_frame_err']:.3f} | "
                   f"{w['G_over_enskog']:.2f} |")
+    print()
+    print("| run | plug centre: share of the collisions | contact value against T_frame / "
+          "enskog | plug's mean velocity, sd over frames: along x | across |")
+    print("|---|---|---|---|---|")
+    for o in rows:
+        w, pm = o["plug_centre"], o["plug_motion"]
+        print(f"| {o['run']} | {w['collision_share']:.3f} | {w['chi_c_frame_over_enskog']:.2f} "
+              f"| {pm['vx_sd']:.3f} | {pm['vy_sd']:.3f} |")
 
 
 if __name__ == "__main__":
