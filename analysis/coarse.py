@@ -72,9 +72,10 @@ class Grid:
         r, c = np.nonzero(K > 1e-12)
         return r, c, K[r, c]
 
-    def density_weights(self, yi):
-        """Dense matrix-free accumulation helper: returns a function f(values) -> profile."""
-        rows, cols, w = self.weights(yi)
+    def density_weights(self, yi, weights=None):
+        """Dense matrix-free accumulation helper: returns a function f(values) -> profile
+        (``weights``: those of :meth:`weights` for these positions, if already made)."""
+        rows, cols, w = self.weights(yi) if weights is None else weights
         n_out = len(self.y)
 
         def acc(values=None):
@@ -84,11 +85,11 @@ class Grid:
         return acc
 
 
-def frame_profiles(grid: Grid, L: float, pos, vel, u_prev=None):
+def frame_profiles(grid: Grid, L: float, pos, vel, u_prev=None, weights=None):
     """Per-frame density (per unit area), momentum density and, given the mean velocity
     profile u_prev, the thermal energy sum |v - u|^2 and the kinetic stresses
     sum (v_x - u) v_y and sum v_y^2, all per unit area."""
-    acc = grid.density_weights(pos[:, 1])
+    acc = grid.density_weights(pos[:, 1], weights)
     n = acc() / L
     px = acc(vel[:, 0]) / L
     out = {"n": n, "px": px}
@@ -101,7 +102,7 @@ def frame_profiles(grid: Grid, L: float, pos, vel, u_prev=None):
     return out
 
 
-def frame_fluctuation(grid: Grid, L: float, pos, vel, u_prev):
+def frame_fluctuation(grid: Grid, L: float, pos, vel, u_prev, weights=None):
     """One frame's velocity fluctuation about that frame's own local mean.
 
     The time-averaged profile u_prev is taken off at each disk's own position first (as for T:
@@ -111,8 +112,9 @@ def frame_fluctuation(grid: Grid, L: float, pos, vel, u_prev):
     squares; n - 1 for a bin of n disks), both per unit area. Summed over frames, 0.5 e / dof
     is the temperature without the local mean's own motion from frame to frame (a plug moving
     as a body, a wave), unbiased for a bin of a few disks; 0 where a bin holds at most one.
+    ``weights``: the grid's weights of these positions, if already made (:meth:`Grid.weights`).
     """
-    rows, cols, w = grid.weights(pos[:, 1])
+    rows, cols, w = grid.weights(pos[:, 1]) if weights is None else weights
     m = len(grid.y)
 
     def acc(v):
@@ -235,8 +237,9 @@ def coarse_grain(traj, grid: Grid, blocks: int = 8, t_start: float | None = None
     eb = np.zeros_like(nb)
     fb, db = np.zeros_like(nb), np.zeros_like(nb)
     for k, (_, pos, vel) in enumerate(traj.frames(start=first)):
-        eb[block_of[k]] += frame_profiles(grid, traj.L, pos, vel, u_prev=u)["e"]
-        e_f, dof_f = frame_fluctuation(grid, traj.L, pos, vel, u)
+        wts = grid.weights(pos[:, 1])  # once for both (a kernel's are most of the work)
+        eb[block_of[k]] += frame_profiles(grid, traj.L, pos, vel, u_prev=u, weights=wts)["e"]
+        e_f, dof_f = frame_fluctuation(grid, traj.L, pos, vel, u, weights=wts)
         fb[block_of[k]] += e_f
         db[block_of[k]] += dof_f
     eb /= cnt[:, None]
