@@ -59,6 +59,13 @@ class Grid:
     def label(self) -> str:
         return f"bins={self.bins}" if self.bins else f"gaussian w={self.kernel_width:g}"
 
+    @property
+    def reach(self) -> float:
+        """The width across y whose disks make one point's profile: a bin's height, or for
+        the kernel its effective width 2 sqrt(pi) w ((sum w)^2 / sum w^2 disks at uniform
+        density fill that width)."""
+        return self.H / self.bins if self.bins else 2.0 * math.sqrt(math.pi) * self.kernel_width
+
     def weights(self, yi: np.ndarray):
         """Sparse weights: (rows, cols, w) with sum over rows of w * dy = 1 per disk."""
         if self.bins:
@@ -179,6 +186,12 @@ class Profiles:
         return out
 
 
+#: T_frame is given where the frames hold at least this many disks per bin on average
+#: (fewer: NaN). The wall slabs of the default channels hold 0.4 per frame; there the
+#: frames with two or more are a biased choice, and T_frame came out a fifth of T
+MIN_FRAME_DISKS = 5.0
+
+
 def coarse_grain(traj, grid: Grid, blocks: int = 8, t_start: float | None = None,
                  observable=None, t_min: float | None = None) -> Profiles:
     """Time-average ``traj`` over its steady part into :class:`Profiles`.
@@ -247,9 +260,13 @@ def coarse_grain(traj, grid: Grid, blocks: int = 8, t_start: float | None = None
         ub = np.where(nb > 0, pb / nb, 0.0)
         Tb = np.where(nb > 0, 0.5 * eb / nb, 0.0)
         T = np.where(n > 0, 0.5 * eb.mean(axis=0) / n, 0.0)
-        Tfb = np.where(db > 0, 0.5 * fb / db, 0.0)
+        # T_frame only where a frame holds several disks per point (MIN_FRAME_DISKS on
+        # average): with about one, the frames of a single disk have no fluctuation and
+        # drop out, and those left are a biased choice
+        few = n * traj.L * grid.reach < MIN_FRAME_DISKS
+        Tfb = np.where((db > 0) & ~few, 0.5 * fb / db, np.nan)
         dsum = db.sum(axis=0)
-        T_frame = np.where(dsum > 0, 0.5 * fb.sum(axis=0) / dsum, 0.0)
+        T_frame = np.where((dsum > 0) & ~few, 0.5 * fb.sum(axis=0) / dsum, np.nan)
     sq = math.sqrt(max(blocks - 1, 1) * blocks) if blocks > 1 else float("inf")
     err = (lambda a: a.std(axis=0, ddof=1) * math.sqrt(blocks) / sq) if blocks > 1 else \
         (lambda a: np.full(a.shape[1], np.nan))

@@ -156,6 +156,16 @@ def test_frame_temperature_leaves_out_the_plugs_motion_as_a_body(grid):
     assert np.all(p.T_frame_err[inner] > 0)
 
 
+def test_frame_temperature_absent_where_frames_hold_few_disks():
+    # 400 bins of 800 disks: about 2 per bin and frame, below MIN_FRAME_DISKS = 5 (frames of
+    # one disk have no fluctuation and drop out): no T_frame there, T as before
+    tr = FakeTrajectory(frames=20)
+    p = coarse_grain(tr, Grid(tr.H, bins=400), t_start=0.0)
+    assert np.all(np.isnan(p.T_frame)) and np.all(np.isfinite(p.T))
+    q = coarse_grain(tr, Grid(tr.H, bins=20), t_start=0.0)  # 40 per bin
+    assert np.all(np.isfinite(q.T_frame))
+
+
 def test_frame_fluctuation_is_the_per_bin_variance():
     # bins: exactly the sum of squares about each bin's own mean of what the profile leaves,
     # and n - 1 per component
