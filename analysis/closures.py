@@ -53,7 +53,7 @@ def measure(path, t_start: float | None = None, blocks: int = 8) -> dict:
     """Per-slab measurements with block errors from an EDMD trajectory with accumulators."""
     from plugflow.steady import steady_start, steady_state
 
-    from .coarse import Grid, frame_fluctuation, frame_profiles
+    from .coarse import MIN_FRAME_DISKS, Grid, frame_fluctuation, frame_profiles
 
     traj = open_trajectory(path)
     with h5py.File(path, "r") as h5:
@@ -167,7 +167,10 @@ def measure(path, t_start: float | None = None, blocks: int = 8) -> dict:
     out["F_eta_err"] = np.abs(out["F_eta"]) * np.sqrt(
         (du_err / np.maximum(np.abs(du), 1e-300)) ** 2 + (0.5 * rel_T) ** 2)
     out.update(_heat_conductivity(arr, ys, weight, h, T))
-    out["T_frame"], out["T_frame_err"] = mean["T_frame"], err["T_frame"]
+    few = n * L * h < MIN_FRAME_DISKS  # as in the profiles: too few disks per slab and frame
+    arr["T_frame"] = np.where(few[None, :], np.nan, arr["T_frame"])
+    out["T_frame"] = np.where(few, np.nan, mean["T_frame"])
+    out["T_frame_err"] = np.where(few, np.nan, err["T_frame"])
     out.update(_collisions(arr, mean, err, r, nb))
     return out
 
