@@ -48,11 +48,12 @@ def _profile_info(args, p, H_fill: float, frame_interval: float, engine: str, ch
         "coarse_graining": label, **extra, "cpu_seconds": time.process_time() - t0,
     }
     if p.T_frame is not None:  # the centre's temperature without the local mean's motion
-        tc, tf = (float(np.interp(0.0, p.y, a)) for a in (p.T, p.T_frame))
+        tc, tf, te = (float(np.interp(0.0, p.y, a)) for a in (p.T, p.T_frame, p.T_frame_err))
+        ok = math.isfinite(tf)  # (not measured where a frame holds too few disks per bin)
         info["frame_temperature"] = {
-            "T_center": tc, "T_frame_center": tf,
-            "T_frame_center_err": float(np.interp(0.0, p.y, p.T_frame_err)),
-            "collective_share_center": 1.0 - tf / tc if tc > 0 else None}
+            "T_center": tc, "T_frame_center": tf if ok else None,
+            "T_frame_center_err": te if ok and math.isfinite(te) else None,
+            "collective_share_center": 1.0 - tf / tc if ok and tc > 0 else None}
     if (p.meta or {}).get("steady") is not None:
         info["steady_state_detail"] = p.meta["steady"]
     if (p.meta or {}).get("series") is not None:  # trajectories: errors from the time series

@@ -176,8 +176,9 @@ def measure(path, t_start: float | None = None, blocks: int = 8) -> dict:
 
 
 def _collisions(arr, mean, err, r, nb) -> dict:
-    """The collision rate per area and time, chi_c and T_c/T (module docstring) with block
-    errors (the scatter of the per-block values); NaN for a run without collision sums."""
+    """The collision rate per area and time, chi_c, T_c/T and T_c/T_frame (module docstring)
+    with block errors (the scatter of the per-block values); NaN for a run without collision
+    sums."""
     if "coll" not in arr:
         nan = np.full(nb, np.nan)
         return {k: nan for k in ("collision_rate", "collision_rate_err", "chi_c", "chi_c_err",
