@@ -423,3 +423,48 @@ def test_stability_map_with_regularised_plugs():
                         regularise=3e-3)
     assert d["state"] == [["one-phase", "plug-regularised"]]
     assert all(g is not None for g in d["growth"][0])
+
+
+@pytest.mark.slow
+def test_plug_oscillates_at_k_zero_on_isothermal_gas_springs():
+    """At k = 0 the regularised plug state has a damped oscillating sinuous mode: the plug
+    moving across the channel as a body on its two gas layers (docs/stability.md, "k = 0").
+    An independent estimate from the steady state alone: a mass M (the plug, n >= n_eta, per
+    unit length) on the two layers as springs in series through their depth, each slab of
+    stiffness K / dy, K = n (dp/dn)_T = n T (Z + n Z') the isothermal bulk modulus of the
+    closure's equation of state; omega0^2 = (k_upper + k_lower) / M. Measured on the default
+    plug scene: 1.249 against the mode's undamped omega0 = |s| = 1.334 sqrt(g/d) (6.4 %: the
+    estimate leaves out the layers' own inertia and the plug's compressibility); 10 % holds
+    that. The adiabatic modulus n T (Z + n Z' + Z^2) gives 1.847 (38 % high): the layers'
+    temperature is held by their heat balance, not by the compression; more than 25 % off is
+    asserted, so an operator whose pressure perturbation followed the adiabat would fail."""
+    from analysis.plan import hydro_state
+    from hydro.closures import get
+    from hydro.walls import for_scene
+    from plugflow.scene import N_ETA, N_MAX, Scene
+
+    sc = Scene(r=0.9, f=0.6, N=1155, L_over_H=1.25, walls="rough")
+    st = hydro_state(sc, "enskog", "auto")  # MD units: d, g d
+    y, n, T = st["y"], st["n"], st["T"]
+    c = get("enskog")
+    s = n / N_MAX
+    Z, nZ = c.Z(s), s * c.dZ(s)  # n Z' = s dZ/ds
+    plug = s >= N_ETA
+    M = np.trapezoid(np.where(plug, n, 0.0), y)
+
+    def omega0(K):
+        return math.sqrt(sum(1.0 / np.trapezoid(np.where(~plug & side, 1.0 / K, 0.0), y)
+                             for side in (y > 0, y < 0)) / M)
+
+    iso, adiabatic = omega0(n * T * (Z + nZ)), omega0(n * T * (Z + nZ + Z * Z))
+    hp = sc.hydro()
+    wall = for_scene(sc.walls, "auto", hp["eps"], sc.L)
+    res = S.analyse(hp["R"], hp["f"], hp["eps"], [0.0], "enskog", wall, count=12, points=64,
+                    regularise=3e-4)
+    osc = [m for m in res["modes"][0] if m["resolved"] and m["symmetry"] == "sinuous"
+           and abs(m["frequency"]) > 0.1]
+    m = max(osc, key=lambda m: m["growth_rate"])
+    assert m["growth_rate"] < 0  # damped
+    mode = math.hypot(m["frequency"], m["growth_rate"]) / math.sqrt(hp["H"])  # sqrt(g/d)
+    assert iso == pytest.approx(mode, rel=0.10)
+    assert abs(adiabatic / mode - 1) > 0.25

@@ -11,7 +11,9 @@ deviation of y_cm, omega and gamma as the mean over the segments with its standa
 Hydro: the run's scene (`plugflow scene` with its r, f, N, L/H, walls) and `plugflow hydro
 stability --scene ... --k 0 --regularise DELTA --modes 40 --json`: the resolved sinuous mode
 with the largest growth rate among those that oscillate (|frequency| > 0.1 sqrt(g/H)),
-converted to sqrt(g/d) by the hydro width H. Both in MD units (d, sqrt(d/g)).
+converted to sqrt(g/d) by the hydro width H; its undamped frequency omega0 = |s| against the
+plug on its gas layers as springs, from the steady state alone (`springs`). All in MD units
+(d, sqrt(d/g)).
 """
 
 from __future__ import annotations
@@ -61,6 +63,34 @@ def md_mode(path, t_start: float, segments: int = 8, max_lag: float = 20.0) -> d
             "gamma_err": float(g.std(ddof=1) / se), "scene": scene}
 
 
+def springs(scene: dict) -> dict:
+    """The plug on its two gas layers as springs, from the steady state alone (the slow test
+    tests/test_hydro_stability.py::test_plug_oscillates_at_k_zero_on_isothermal_gas_springs):
+    omega0^2 = (k_upper + k_lower) / M, M the plug's mass per length (n >= n_eta), each layer
+    slabs in series of stiffness K / dy, K the isothermal n T (Z + n Z') or the adiabatic
+    n T (Z + n Z' + Z^2) bulk modulus of the closure."""
+    from analysis.plan import hydro_state
+    from hydro.closures import get
+    from plugflow.scene import N_ETA, N_MAX, Scene
+
+    sc = Scene(r=scene["r"], f=scene["f"], N=scene["N"], L_over_H=scene["L_over_H"],
+               walls=scene["walls"])
+    st = hydro_state(sc, "enskog", "auto")
+    y, n, T = st["y"], st["n"], st["T"]
+    c = get("enskog")
+    s = n / N_MAX
+    Z, nZ = c.Z(s), s * c.dZ(s)
+    plug = s >= N_ETA
+    M = float(np.trapezoid(np.where(plug, n, 0.0), y))
+
+    def omega0(K):
+        return math.sqrt(sum(1.0 / np.trapezoid(np.where(~plug & side, 1.0 / K, 0.0), y)
+                             for side in (y > 0, y < 0)) / M)
+
+    return {"plug_mass": M, "isothermal": omega0(n * T * (Z + nZ)),
+            "adiabatic": omega0(n * T * (Z + nZ + Z * Z))}
+
+
 def hydro_mode(scene: dict, delta: float, work: Path) -> dict:
     exe = str(Path(sys.executable).with_name("plugflow"))
     sc = work / "scene.json"
@@ -95,22 +125,25 @@ def main():
             md = md_mode(path, args.t_start)
             work = Path(tmp) / str(i)
             work.mkdir()
-            hy = hydro_mode(md.pop("scene"), args.delta, work)
-            rows.append({"run": path, "md": md, "hydro": hy})
+            scene = md.pop("scene")
+            hy = hydro_mode(scene, args.delta, work)
+            rows.append({"run": path, "md": md, "hydro": hy, "springs": springs(scene)})
     if args.json:
         print(json.dumps(rows, indent=1))
         return
     print("| run | y_cm sd (d) | MD omega | MD gamma | hydro omega | hydro gamma | "
-          "MD period | hydro period |")
-    print("|---|---|---|---|---|---|---|---|")
+          "MD period | hydro period | hydro omega0 = abs(s) | springs: isothermal | adiabatic |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
-        md, hy = r["md"], r["hydro"]
+        md, hy, sp = r["md"], r["hydro"], r["springs"]
+        w0 = f"{math.hypot(hy['omega'], hy['gamma']):.3f}" if hy["omega"] else "-"
         hp = f"{2 * math.pi / hy['omega']:.2f}" if hy["omega"] else "-"
         hw = f"{hy['omega']:.3f}" if hy["omega"] else "-"
         hg = f"{hy['gamma']:.3f}" if hy["gamma"] is not None else "-"
         print(f"| {r['run']} | {md['y_cm_sd']:.3f} | {md['omega']:.3f} +- {md['omega_err']:.3f} "
               f"| {md['gamma']:.3f} +- {md['gamma_err']:.3f} | {hw} | {hg} | "
-              f"{2 * math.pi / md['omega']:.2f} | {hp} |")
+              f"{2 * math.pi / md['omega']:.2f} | {hp} | {w0} | {sp['isothermal']:.3f} | "
+              f"{sp['adiabatic']:.3f} |")
 
 
 if __name__ == "__main__":
