@@ -12,8 +12,9 @@ centre (|y| < 0.1 H) and the fluid layers
 largest block error of them, chi_c also over `enskog`'s chi at the slab's density, and the
 run's fraction of collisions the TC guard made elastic over the same window (counted in the
 rate, dissipating nothing). A second table: the plug centre's share of the run's collisions,
-its contact value against T_frame (chi_c sqrt(T / T_frame)) over `enskog`'s, and the standard
-deviations over the frames of its disks' mean velocity.
+its contact value against T_frame (chi_c sqrt(T / T_frame)) over `enskog`'s, the standard
+deviations over the frames of its disks' mean velocity, and their temperature about each
+frame's mean of them, whole and in 9 pieces along x (`plug_motion`).
 """
 
 from __future__ import annotations
@@ -37,15 +38,30 @@ def tc_fraction(path, t0: float) -> float:
         return float((te[-1] - te[i]) / (pc[-1] - pc[i]))
 
 
-def plug_motion(path, t0: float) -> dict:
-    """Standard deviations over the frames from t0 of the mean velocity of the disks of
-    |y| < 0.1 H (the plug's centre moving as a body)."""
+def plug_motion(path, t0: float, pieces: int = 9) -> dict:
+    """The disks of |y| < 0.1 H over the frames from t0: the standard deviations of their mean
+    velocity (the plug's centre moving as a body), and their temperature about each frame's
+    mean of them (``T_frame_centre``) and about each frame's mean in ``pieces`` equal pieces
+    along x (``T_pieces``; motion that varies along x within the slab, e.g. a bending, left
+    out too), both with n - 1 degrees of freedom per mean."""
     from analysis.trajectory import open_trajectory
 
     tr = open_trajectory(path)
     first = int(np.searchsorted(tr.times, t0 - 1e-9))
-    mv = np.array([v[np.abs(p[:, 1]) < 0.1 * tr.H].mean(0) for _, p, v in tr.frames(first)])
-    return {"vx_sd": float(mv[:, 0].std()), "vy_sd": float(mv[:, 1].std())}
+    mv, e1, d1, e2, d2 = [], 0.0, 0, 0.0, 0
+    for _, p, v in tr.frames(first):
+        sel = np.abs(p[:, 1]) < 0.1 * tr.H
+        w, x = v[sel], p[sel, 0] % tr.L
+        mv.append(w.mean(0))
+        e1, d1 = e1 + ((w - w.mean(0)) ** 2).sum(), d1 + len(w) - 1
+        piece = np.minimum((x / tr.L * pieces).astype(int), pieces - 1)
+        for k in range(pieces):
+            wk = w[piece == k]
+            if len(wk) > 1:
+                e2, d2 = e2 + ((wk - wk.mean(0)) ** 2).sum(), d2 + len(wk) - 1
+    mv = np.array(mv)
+    return {"vx_sd": float(mv[:, 0].std()), "vy_sd": float(mv[:, 1].std()),
+            "T_frame_centre": 0.5 * e1 / d1, "T_pieces": 0.5 * e2 / d2, "pieces": pieces}
 
 
 def split(path) -> dict:
@@ -98,12 +114,14 @@ def main():
                   f"{w['G_over_enskog']:.2f} |")
     print()
     print("| run | plug centre: share of the collisions | contact value against T_frame / "
-          "enskog | plug's mean velocity, sd over frames: along x | across |")
-    print("|---|---|---|---|---|")
+          "enskog | plug's mean velocity, sd over frames: along x | across | T about each "
+          "frame's mean | the same in pieces along x |")
+    print("|---|---|---|---|---|---|---|")
     for o in rows:
         w, pm = o["plug_centre"], o["plug_motion"]
         print(f"| {o['run']} | {w['collision_share']:.3f} | {w['chi_c_frame_over_enskog']:.2f} "
-              f"| {pm['vx_sd']:.3f} | {pm['vy_sd']:.3f} |")
+              f"| {pm['vx_sd']:.3f} | {pm['vy_sd']:.3f} | {pm['T_frame_centre']:.3g} | "
+              f"{pm['T_pieces']:.3g} ({pm['pieces']}) |")
 
 
 if __name__ == "__main__":
