@@ -53,7 +53,7 @@ def measure(path, t_start: float | None = None, blocks: int = 8) -> dict:
     """Per-slab measurements with block errors from an EDMD trajectory with accumulators."""
     from plugflow.steady import steady_start, steady_state
 
-    from .coarse import MIN_FRAME_DISKS, Grid, frame_fluctuation, frame_profiles
+    from .coarse import Grid, frame_fluctuation, frame_profiles, too_few_disks
 
     traj = open_trajectory(path)
     with h5py.File(path, "r") as h5:
@@ -101,17 +101,21 @@ def measure(path, t_start: float | None = None, blocks: int = 8) -> dict:
             continue
         sel = [frames[i - offset] for i in blk]
         nf = len(sel)
-        first_pass = [frame_profiles(grid, L, p, v) for _, p, v in sel]
+        wts = [grid.weights(p[:, 1]) for _, p, _ in sel]  # once per frame for all three
+        first_pass = [frame_profiles(grid, L, p, v, weights=w)
+                      for (_, p, v), w in zip(sel, wts, strict=True)]
         n_sum = sum(fp["n"] for fp in first_pass)
         u = sum(fp["px"] for fp in first_pass) / np.maximum(n_sum, 1e-300)
-        second = [frame_profiles(grid, L, p, v, u_prev=u) for _, p, v in sel]
+        second = [frame_profiles(grid, L, p, v, u_prev=u, weights=w)
+                  for (_, p, v), w in zip(sel, wts, strict=True)]
         area = L * h
         i0, i1 = blk[0], blk[-1]
         dt = times[i1] - times[i0]
         per["n"].append(n_sum / nf)
         per["u"].append(u)
         per["T"].append(0.5 * sum(fp["e"] for fp in second) / np.maximum(n_sum, 1e-300))
-        fl = [frame_fluctuation(grid, L, p, v, u) for _, p, v in sel]
+        fl = [frame_fluctuation(grid, L, p, v, u, weights=w)
+              for (_, p, v), w in zip(sel, wts, strict=True)]
         dof = sum(d for _, d in fl)
         with np.errstate(invalid="ignore", divide="ignore"):
             per["T_frame"].append(np.where(dof > 0, 0.5 * sum(e for e, _ in fl) / dof, np.nan))
@@ -123,6 +127,8 @@ def measure(path, t_start: float | None = None, blocks: int = 8) -> dict:
         if "collisions" in acc:
             per["coll"].append((acc["collisions"][i1] - acc["collisions"][i0]) / (area * dt))
     arr = {k: np.array(v) for k, v in per.items() if len(v)}
+    # as in the profiles: no T_frame where the slabs hold too few disks per frame
+    arr["T_frame"][:, too_few_disks(grid, L, arr["n"].mean(0))] = np.nan
     nbk = len(arr["n"])
     mean = {k: v.mean(0) for k, v in arr.items()}
     err = {k: v.std(0, ddof=1) / math.sqrt(nbk) for k, v in arr.items()}
@@ -167,10 +173,7 @@ def measure(path, t_start: float | None = None, blocks: int = 8) -> dict:
     out["F_eta_err"] = np.abs(out["F_eta"]) * np.sqrt(
         (du_err / np.maximum(np.abs(du), 1e-300)) ** 2 + (0.5 * rel_T) ** 2)
     out.update(_heat_conductivity(arr, ys, weight, h, T))
-    few = n * L * h < MIN_FRAME_DISKS  # as in the profiles: too few disks per slab and frame
-    arr["T_frame"] = np.where(few[None, :], np.nan, arr["T_frame"])
-    out["T_frame"] = np.where(few, np.nan, mean["T_frame"])
-    out["T_frame_err"] = np.where(few, np.nan, err["T_frame"])
+    out["T_frame"], out["T_frame_err"] = mean["T_frame"], err["T_frame"]
     out.update(_collisions(arr, mean, err, r, nb))
     return out
 

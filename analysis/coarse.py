@@ -192,6 +192,12 @@ class Profiles:
 MIN_FRAME_DISKS = 5.0
 
 
+def too_few_disks(grid: Grid, L: float, n) -> np.ndarray:
+    """Where the frames hold fewer than :data:`MIN_FRAME_DISKS` disks per grid point on
+    average (``n``: the mean number density there): no T_frame."""
+    return np.asarray(n) * L * grid.reach < MIN_FRAME_DISKS
+
+
 def coarse_grain(traj, grid: Grid, blocks: int = 8, t_start: float | None = None,
                  observable=None, t_min: float | None = None) -> Profiles:
     """Time-average ``traj`` over its steady part into :class:`Profiles`.
@@ -263,7 +269,7 @@ def coarse_grain(traj, grid: Grid, blocks: int = 8, t_start: float | None = None
         # T_frame only where a frame holds several disks per point (MIN_FRAME_DISKS on
         # average): with about one, the frames of a single disk have no fluctuation and
         # drop out, and those left are a biased choice
-        few = n * traj.L * grid.reach < MIN_FRAME_DISKS
+        few = too_few_disks(grid, traj.L, n)
         Tfb = np.where((db > 0) & ~few, 0.5 * fb / db, np.nan)
         dsum = db.sum(axis=0)
         T_frame = np.where((dsum > 0) & ~few, 0.5 * fb.sum(axis=0) / dsum, np.nan)

@@ -19,12 +19,13 @@ def overlay(p, hyd, path, title=""):
     fig, axs = plt.subplots(1, 3, figsize=(11, 3.5))
     data = (("area_fraction", p.area_fraction, p.n_err * math.pi / 4, "area fraction"),
             ("u", p.u, p.u_err, "$u/\\sqrt{gd}$"), ("T", p.T, p.T_err, "$T/(gd)$"))
+    frame_line = None
     for ax, (k, m, e, lab) in zip(axs, data, strict=True):
         ax.fill_between(p.y, m - 2 * e, m + 2 * e, color="C0", alpha=0.3, lw=0)
         ax.plot(p.y, m, "C0-", lw=1.2, label="MD (2$\\sigma$ band)")
-        if k == "T" and getattr(p, "T_frame", None) is not None:
-            ax.plot(p.y, p.T_frame, "C0:", lw=1.2,
-                    label="MD, about each frame's local mean")
+        if k == "T" and p.T_frame is not None:
+            frame_line, = ax.plot(p.y, p.T_frame, "C0:", lw=1.2,
+                                  label="MD, about each frame's local mean")
         if hyd is not None:
             h = hyd["n"] * math.pi / 4 if k == "area_fraction" else hyd[k]
             walls = hyd.get("boundary", "no-slip")
@@ -39,8 +40,8 @@ def overlay(p, hyd, path, title=""):
         ax.set_ylabel(lab)
     axs[0].axhline(NU_ETA, color="0.6", ls=":", lw=1)
     axs[0].legend(fontsize=7)
-    if getattr(p, "T_frame", None) is not None:
-        axs[2].legend(handles=axs[2].get_lines()[1:2], fontsize=7)
+    if frame_line is not None:
+        axs[2].legend(handles=[frame_line], fontsize=7)
     fig.suptitle(title, fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=120)

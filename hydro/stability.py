@@ -647,6 +647,28 @@ def steady_state(R: float, f: float, eps: float, closure="enskog", wall: Wall = 
     return sol
 
 
+def plug_on_gas_springs(y, n, T, closure="enskog") -> dict:
+    """The k = 0 sinuous mode of a plug state estimated from the steady state alone: the plug
+    (n >= n_eta) a mass M per unit length on the two fluid layers as springs, each layer its
+    slabs in series of stiffness K / dy (MODEL.md section 2b, "k = 0"):
+    omega0^2 = sum over the layers of (int dy / K)^-1, over M. ``n`` relative to close
+    packing, y and T in any one system of units (the density's scale cancels); returns
+    ``isothermal`` (K = n T (Z + n Z')), ``adiabatic`` (K = n T (Z + n Z' + Z^2)) omega0 in the
+    units of sqrt(T) / y, and ``plug_mass`` (int over the plug of n dy)."""
+    c = get(closure) if isinstance(closure, str) else closure
+    y, n, T = (np.asarray(a, dtype=float) for a in (y, n, T))
+    Z, nZ = c.Z(n), n * c.dZ(n)
+    plug = n >= N_ETA
+    M = float(np.trapezoid(np.where(plug, n, 0.0), y))
+
+    def omega0(K):
+        return math.sqrt(sum(1.0 / np.trapezoid(np.where(~plug & side, 1.0 / K, 0.0), y)
+                             for side in (y > 0, y < 0)) / M)
+
+    return {"plug_mass": M, "isothermal": omega0(n * T * (Z + nZ)),
+            "adiabatic": omega0(n * T * (Z + nZ + Z * Z))}
+
+
 def _largest_k_grows(ks, growth) -> bool:
     """Whether the leading growth rate at the largest k with a resolved mode is positive (then
     :func:`critical_length` is a bound)."""

@@ -439,24 +439,13 @@ def test_plug_oscillates_at_k_zero_on_isothermal_gas_springs():
     temperature is held by their heat balance, not by the compression; more than 25 % off is
     asserted, so an operator whose pressure perturbation followed the adiabat would fail."""
     from analysis.plan import hydro_state
-    from hydro.closures import get
     from hydro.walls import for_scene
-    from plugflow.scene import N_ETA, N_MAX, Scene
+    from plugflow.scene import N_MAX, Scene
 
     sc = Scene(r=0.9, f=0.6, N=1155, L_over_H=1.25, walls="rough")
     st = hydro_state(sc, "enskog", "auto")  # MD units: d, g d
-    y, n, T = st["y"], st["n"], st["T"]
-    c = get("enskog")
-    s = n / N_MAX
-    Z, nZ = c.Z(s), s * c.dZ(s)  # n Z' = s dZ/ds
-    plug = s >= N_ETA
-    M = np.trapezoid(np.where(plug, n, 0.0), y)
-
-    def omega0(K):
-        return math.sqrt(sum(1.0 / np.trapezoid(np.where(~plug & side, 1.0 / K, 0.0), y)
-                             for side in (y > 0, y < 0)) / M)
-
-    iso, adiabatic = omega0(n * T * (Z + nZ)), omega0(n * T * (Z + nZ + Z * Z))
+    est = S.plug_on_gas_springs(st["y"], st["n"] / N_MAX, st["T"], "enskog")
+    iso, adiabatic = est["isothermal"], est["adiabatic"]  # sqrt(g/d)
     hp = sc.hydro()
     wall = for_scene(sc.walls, "auto", hp["eps"], sc.L)
     res = S.analyse(hp["R"], hp["f"], hp["eps"], [0.0], "enskog", wall, count=12, points=64,

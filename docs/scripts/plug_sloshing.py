@@ -64,31 +64,17 @@ def md_mode(path, t_start: float, segments: int = 8, max_lag: float = 20.0) -> d
 
 
 def springs(scene: dict) -> dict:
-    """The plug on its two gas layers as springs, from the steady state alone (the slow test
-    tests/test_hydro_stability.py::test_plug_oscillates_at_k_zero_on_isothermal_gas_springs):
-    omega0^2 = (k_upper + k_lower) / M, M the plug's mass per length (n >= n_eta), each layer
-    slabs in series of stiffness K / dy, K the isothermal n T (Z + n Z') or the adiabatic
-    n T (Z + n Z' + Z^2) bulk modulus of the closure."""
+    """The plug on its two gas layers as springs, from the steady state alone
+    (`hydro.stability.plug_on_gas_springs` of the scene's hydro state, in MD units)."""
     from analysis.plan import hydro_state
-    from hydro.closures import get
-    from plugflow.scene import N_ETA, N_MAX, Scene
+    from hydro.stability import plug_on_gas_springs
+    from plugflow.scene import N_MAX, Scene
 
     sc = Scene(r=scene["r"], f=scene["f"], N=scene["N"], L_over_H=scene["L_over_H"],
                walls=scene["walls"])
     st = hydro_state(sc, "enskog", "auto")
-    y, n, T = st["y"], st["n"], st["T"]
-    c = get("enskog")
-    s = n / N_MAX
-    Z, nZ = c.Z(s), s * c.dZ(s)
-    plug = s >= N_ETA
-    M = float(np.trapezoid(np.where(plug, n, 0.0), y))
-
-    def omega0(K):
-        return math.sqrt(sum(1.0 / np.trapezoid(np.where(~plug & side, 1.0 / K, 0.0), y)
-                             for side in (y > 0, y < 0)) / M)
-
-    return {"plug_mass": M, "isothermal": omega0(n * T * (Z + nZ)),
-            "adiabatic": omega0(n * T * (Z + nZ + Z * Z))}
+    est = plug_on_gas_springs(st["y"], st["n"] / N_MAX, st["T"], "enskog")
+    return dict(est, plug_mass=est["plug_mass"] * N_MAX)  # disks per d of channel
 
 
 def hydro_mode(scene: dict, delta: float, work: Path) -> dict:
