@@ -156,7 +156,7 @@ EDMD_SCAN_SHARE = 0.45
 #: below this restitution the MD's plug collides more than the hydro state's (measured: 0.59
 #: of the collisions at r = 0.85, 0.28-0.35 at r = 0.8; 0.85-1.05 at r = 0.9-0.99,
 #: docs/plan.md): at r = 0.8 it is about as dense as the hydro's plug and, about each frame's
-#: own mean velocity, 1.45 times hotter (5.8 times with its motion as a body, docs/closures.md).
+#: own mean velocity, 1.7 times hotter (5.8 times with its motion as a body, docs/closures.md).
 #: The EDMD estimate says so (``note``)
 INELASTIC_R = 0.9
 #: from a random start (at rest) the collision rate grows as 1 - exp(-t / tau), tau = this

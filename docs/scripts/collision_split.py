@@ -14,7 +14,9 @@ run's fraction of collisions the TC guard made elastic over the same window (cou
 rate, dissipating nothing). A second table: the plug centre's share of the run's collisions,
 its contact value against T_frame (chi_c sqrt(T / T_frame)) over `enskog`'s, the standard
 deviations over the frames of its disks' mean velocity, and their temperature about each
-frame's mean of them, whole and in 9 pieces along x (`plug_motion`).
+frame's mean of them, whole and in 9 pieces along x (`plug_motion`). A third: the `enskog`
+hydro state's plug temperature at y = 0 and over |y| < 0.1 H at each of the hydro's wall
+positions (`hydro_plug_temperature`).
 """
 
 from __future__ import annotations
@@ -64,6 +66,28 @@ def plug_motion(path, t0: float, pieces: int = 9) -> dict:
             "T_frame_centre": 0.5 * e1 / d1, "T_pieces": 0.5 * e2 / d2, "pieces": pieces}
 
 
+def hydro_plug_temperature(scene: dict) -> dict:
+    """The `enskog` hydro state's temperature (kinetic walls) at y = 0 and averaged over
+    |y| < 0.1 H, with the hydro's walls at each of the scene's wall positions (the hydro
+    stage's width conventions), in g d: {convention: (centre, mean)}."""
+    from analysis.plan import PLAN_TOL
+    from hydro.branch import solve
+    from hydro.io import compared_state
+    from hydro.walls import for_scene
+    from plugflow.scene import Scene
+
+    sc = Scene(r=scene["r"], f=scene["f"], N=scene["N"], L_over_H=scene["L_over_H"],
+               walls=scene["walls"])
+    out = {}
+    for name, hp in sc.as_dict()["hydro_conventions"].items():
+        st = compared_state(solve(hp["R"], hp["f"], "enskog", 0.0, PLAN_TOL,
+                                  wall=for_scene(sc.walls, "auto", hp["eps"], sc.L)))
+        y, T = st.y * hp["H"], st.T(hp["eps"]) * hp["H"]
+        yy = np.linspace(-0.1 * sc.H, 0.1 * sc.H, 2001)
+        out[name] = (float(np.interp(0.0, y, T)), float(np.interp(yy, y, T).mean()))
+    return out
+
+
 def split(path) -> dict:
     m = measure(path)
     chi = get("enskog").chi
@@ -74,7 +98,8 @@ def split(path) -> dict:
     for name, sel in (("plug_centre", np.abs(y) < 0.1 * H),
                       ("fluid", (np.abs(y) < H / 2 - 3.0) & (n > 0.2) & (n < 0.6))):
         row = {"slabs": int(np.count_nonzero(sel)), "n": float(n[sel].mean()),
-               "T": float(np.mean(m["T"][sel])), "T_frame": float(np.mean(m["T_frame"][sel]))}
+               "T": float(np.mean(m["T"][sel])), "T_frame": float(np.mean(m["T_frame"][sel])),
+               "T_frame_err": float(np.max(m["T_frame_err"][sel]))}
         for key in ("chi_c", "T_c_over_T", "T_c_over_T_frame"):
             row[key] = float(np.mean(m[key][sel]))
             row[key + "_err"] = float(np.max(m[key + "_err"][sel]))
@@ -87,6 +112,9 @@ def split(path) -> dict:
         row["G_over_enskog"] = float(np.mean(m["G"][sel] / chi(n[sel])))
         out[name] = row
     out["plug_motion"] = plug_motion(path, m["t_window"][0])
+    from analysis.trajectory import open_trajectory
+
+    out["hydro_T"] = hydro_plug_temperature(open_trajectory(path).scene)
     return out
 
 
@@ -106,7 +134,8 @@ def main():
         for where in ("plug_centre", "fluid"):
             w = o[where]
             print(f"| {o['run']} | {o['r']:g} | {o['tc_elastic_fraction']:.3f} | {where} "
-                  f"({w['slabs']} slabs) | {w['n']:.3f} | {w['T']:.3g} | {w['T_frame']:.3g} | "
+                  f"({w['slabs']} slabs) | {w['n']:.3f} | {w['T']:.3g} | {w['T_frame']:.3g} +- "
+                  f"{w['T_frame_err']:.2g} | "
                   f"{w['chi_c']:.3g} +- "
                   f"{w['chi_c_err']:.2g} | {w['chi_c_over_enskog']:.2f} | "
                   f"{w['T_c_over_T']:.3f} +- {w['T_c_over_T_err']:.3f} | "
@@ -122,6 +151,13 @@ def main():
         print(f"| {o['run']} | {w['collision_share']:.3f} | {w['chi_c_frame_over_enskog']:.2f} "
               f"| {pm['vx_sd']:.3f} | {pm['vy_sd']:.3f} | {pm['T_frame_centre']:.3g} | "
               f"{pm['T_pieces']:.3g} ({pm['pieces']}) |")
+    print()
+    print("| run | hydro plug T (enskog, kinetic walls) at y = 0 | over abs(y) < 0.1 H |")
+    print("|---|---|---|")
+    for o in rows:
+        h = o["hydro_T"]
+        print(f"| {o['run']} | " + ", ".join(f"{k} {v[0]:.4f}" for k, v in h.items()) + " | "
+              + ", ".join(f"{k} {v[1]:.4f}" for k, v in h.items()) + " |")
 
 
 if __name__ == "__main__":
