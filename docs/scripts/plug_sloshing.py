@@ -2,7 +2,7 @@
 linearised hydrodynamics'.
 
 Run:  .venv/bin/python docs/scripts/plug_sloshing.py RUN.h5 [RUN.h5 ...] [--t-start 180]
-          [--delta 3e-4] [--json]
+          [--delta 3e-4] [--wall-positions] [--json]
 
 MD: the centre of mass y_cm(t) of all disks from the run's column record (every 0.125 time
 units), after --t-start; its autocorrelation over lags up to 20 fitted by
@@ -11,7 +11,8 @@ deviation of y_cm, omega and gamma as the mean over the segments with its standa
 Hydro: the run's scene (`plugflow scene` with its r, f, N, L/H, walls) and `plugflow hydro
 stability --scene ... --k 0 --regularise DELTA --modes 40 --json`: the resolved sinuous mode
 with the largest growth rate among those that oscillate (|frequency| > 0.1 sqrt(g/H)),
-converted to sqrt(g/d) by the hydro width H; its undamped frequency omega0 = |s| against the
+converted to sqrt(g/d) by the hydro width H (with --wall-positions also at each of the hydro's
+wall positions, the systematic part); its undamped frequency omega0 = |s| against the
 plug on its gas layers as springs, from the steady state alone (`springs`). All in MD units
 (d, sqrt(d/g)).
 """
@@ -98,11 +99,36 @@ def hydro_mode(scene: dict, delta: float, work: Path) -> dict:
             "gamma": -m["growth_rate"] / math.sqrt(H), "plug_width": res.get("plug_width")}
 
 
+def wall_positions(scene: dict, delta: float) -> dict:
+    """The same k = 0 mode with the hydro's walls at each of the scene's wall positions (the
+    width conventions of the hydro stage): {convention: (omega, gamma)} in sqrt(g/d)."""
+    from hydro.stability import analyse
+    from hydro.walls import for_scene
+    from plugflow.scene import Scene
+
+    sc = Scene(r=scene["r"], f=scene["f"], N=scene["N"], L_over_H=scene["L_over_H"],
+               walls=scene["walls"])
+    out = {}
+    for name, hp in sc.as_dict()["hydro_conventions"].items():
+        res = analyse(hp["R"], hp["f"], hp["eps"], [0.0], "enskog",
+                      for_scene(sc.walls, "auto", hp["eps"], sc.L), count=40, points=64,
+                      regularise=delta)
+        osc = [m for m in res["modes"][0] if m["resolved"] and m["symmetry"] == "sinuous"
+               and abs(m["frequency"]) > 0.1]
+        m = max(osc, key=lambda m: m["growth_rate"])
+        out[name] = (abs(m["frequency"]) / math.sqrt(hp["H"]),
+                     -m["growth_rate"] / math.sqrt(hp["H"]))
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("runs", nargs="+")
     ap.add_argument("--t-start", type=float, default=180.0)
     ap.add_argument("--delta", type=float, default=3e-4)
+    ap.add_argument("--wall-positions", action="store_true",
+                    help="also the hydro mode at each of the hydro's wall positions (the "
+                         "systematic part; three analyses per run)")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args()
     rows = []
@@ -114,6 +140,8 @@ def main():
             scene = md.pop("scene")
             hy = hydro_mode(scene, args.delta, work)
             rows.append({"run": path, "md": md, "hydro": hy, "springs": springs(scene)})
+            if args.wall_positions:
+                rows[-1]["wall_positions"] = wall_positions(scene, args.delta)
     if args.json:
         print(json.dumps(rows, indent=1))
         return
@@ -130,6 +158,14 @@ def main():
               f"| {md['gamma']:.3f} +- {md['gamma_err']:.3f} | {hw} | {hg} | "
               f"{2 * math.pi / md['omega']:.2f} | {hp} | {w0} | {sp['isothermal']:.3f} | "
               f"{sp['adiabatic']:.3f} |")
+    if args.wall_positions:
+        print()
+        print("| run | hydro omega at each wall position | hydro gamma |")
+        print("|---|---|---|")
+        for r in rows:
+            w = r["wall_positions"]
+            print(f"| {r['run']} | " + ", ".join(f"{k} {v[0]:.3f}" for k, v in w.items())
+                  + " | " + ", ".join(f"{k} {v[1]:.3f}" for k, v in w.items()) + " |")
 
 
 if __name__ == "__main__":
