@@ -115,7 +115,10 @@ def _chi_solid(rel):
 
     Enskog's extrapolation above area fraction 0.70 overestimates the crystal's collision rate
     (by 1.6 at 0.88, the Fig. 1 plug; the periodic boxes measure Z 24 % below it at 0.72-0.75),
-    so above area fraction 0.70 the cost model takes the smaller of the two.
+    so above area fraction 0.70 the cost model takes the smaller of the two. By the virial
+    (benchmarks/plan_collisions.py, docs/plan.md) what it corrects there is the hydro's deep
+    plug being too cold, not the contact value: in channels of H ~ 37 d `enskog`'s own count is
+    the MD's within 0.81-1.05 at r = 0.8-0.95, and this one 0.56-0.85.
     """
     nu = NU_MAX * np.asarray(rel)
     return (2.0 / (1.0 - np.asarray(rel)) - 1.0) / (2.0 * nu)
