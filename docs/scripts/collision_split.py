@@ -1,6 +1,6 @@
 """G split into the contact value of the collisions and their energy against molecular chaos.
 
-Run:  .venv/bin/python docs/scripts/collision_split.py RUN.h5 [RUN.h5 ...] [--json]
+Run:  .venv/bin/python docs/scripts/collision_split.py RUN.h5 [RUN.h5 ...] [--json] [--closure C]
 
 For each steady EDMD channel run (with the per-slab accumulators) `analysis.closures.measure`
 gives per slab chi_c (the collision rate over the dilute rate sqrt(pi) n^2 sqrt(T)) and T_c/T
@@ -14,9 +14,10 @@ run's fraction of collisions the TC guard made elastic over the same window (cou
 rate, dissipating nothing). A second table: the plug centre's share of the run's collisions,
 its contact value against T_frame (chi_c sqrt(T / T_frame)) over `enskog`'s, the standard
 deviations over the frames of its disks' mean velocity, and their temperature about each
-frame's mean of them, whole and in 9 pieces along x (`plug_motion`). A third: the `enskog`
-hydro state's plug temperature at y = 0 and over |y| < 0.1 H at each of the hydro's wall
-positions (`hydro_plug_temperature`).
+frame's mean of them, whole and in 9 pieces along x (`plug_motion`). A third: the hydro
+state's (`enskog`, or the closure ``--closure`` names, e.g. `fitted:G.json` for a file
+``{"closure": "fitted", "params": {"G": {"a": -0.90, "k": 6}}}``) plug temperature at y = 0
+and over |y| < 0.1 H at each of the hydro's wall positions (`hydro_plug_temperature`).
 """
 
 from __future__ import annotations
@@ -66,8 +67,8 @@ def plug_motion(path, t0: float, pieces: int = 9) -> dict:
             "T_frame_centre": 0.5 * e1 / d1, "T_pieces": 0.5 * e2 / d2, "pieces": pieces}
 
 
-def hydro_plug_temperature(scene: dict) -> dict:
-    """The `enskog` hydro state's temperature (kinetic walls) at y = 0 and averaged over
+def hydro_plug_temperature(scene: dict, closure: str = "enskog") -> dict:
+    """The hydro state's temperature (``closure``, kinetic walls) at y = 0 and averaged over
     |y| < 0.1 H, with the hydro's walls at each of the scene's wall positions (the hydro
     stage's width conventions), in g d: {convention: (centre, mean)}."""
     from analysis.plan import PLAN_TOL
@@ -80,7 +81,7 @@ def hydro_plug_temperature(scene: dict) -> dict:
                walls=scene["walls"])
     out = {}
     for name, hp in sc.as_dict()["hydro_conventions"].items():
-        st = compared_state(solve(hp["R"], hp["f"], "enskog", 0.0, PLAN_TOL,
+        st = compared_state(solve(hp["R"], hp["f"], closure, 0.0, PLAN_TOL,
                                   wall=for_scene(sc.walls, "auto", hp["eps"], sc.L)))
         y, T = st.y * hp["H"], st.T(hp["eps"]) * hp["H"]
         yy = np.linspace(-0.1 * sc.H, 0.1 * sc.H, 2001)
@@ -88,7 +89,7 @@ def hydro_plug_temperature(scene: dict) -> dict:
     return out
 
 
-def split(path) -> dict:
+def split(path, closure: str = "enskog") -> dict:
     m = measure(path)
     chi = get("enskog").chi
     y, n = np.asarray(m["y"]), np.asarray(m["n"])
@@ -114,7 +115,8 @@ def split(path) -> dict:
     out["plug_motion"] = plug_motion(path, m["t_window"][0])
     from analysis.trajectory import open_trajectory
 
-    out["hydro_T"] = hydro_plug_temperature(open_trajectory(path).scene)
+    out["hydro_T"] = hydro_plug_temperature(open_trajectory(path).scene, closure)
+    out["hydro_closure"] = closure
     return out
 
 
@@ -122,8 +124,9 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("runs", nargs="+")
     ap.add_argument("--json", action="store_true")
+    ap.add_argument("--closure", default="enskog", help="the hydro plug temperature's closure")
     args = ap.parse_args()
-    rows = [split(p) for p in args.runs]
+    rows = [split(p, args.closure) for p in args.runs]
     if args.json:
         print(json.dumps(rows, indent=1))
         return
@@ -152,7 +155,7 @@ def main():
               f"| {pm['vx_sd']:.3f} | {pm['vy_sd']:.3f} | {pm['T_frame_centre']:.3g} | "
               f"{pm['T_pieces']:.3g} ({pm['pieces']}) |")
     print()
-    print("| run | hydro plug T (enskog, kinetic walls) at y = 0 | over abs(y) < 0.1 H |")
+    print(f"| run | hydro plug T ({args.closure}, kinetic walls) at y = 0 | over abs(y) < 0.1 H |")
     print("|---|---|---|")
     for o in rows:
         h = o["hydro_T"]
