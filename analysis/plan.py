@@ -1,15 +1,15 @@
 r"""What a sweep will cost, before any job runs (``plugflow plan CONFIG``).
 
 **EDMD.** The CPU time of a run is its number of pair collisions over the engine's rate. The
-collisions come from the scene's own steady hydro state (the state the comparison uses, with
-the scene's wall conditions): per unit time
+collisions come from the scene's steady hydro state with the scene's wall conditions and
+`enskog`'s closure with the dissipation the EDMD measures in the crystal (:func:`count_state`,
+:data:`COUNT_G`): per unit time
 
     Gamma = (L/2) int n(y) omega(y) dy,   omega = 2 sqrt(pi) n d chi(n) sqrt(T / m),
 
 the Enskog collision frequency of 2D hard disks (checked against elastic EDMD boxes within
-0.5-2.5 % at area fractions 0.1-0.65), with chi `enskog`'s, and above the freezing area
-fraction 0.70 the smaller of it and the hard-disk crystal's free-volume value
-(:func:`_chi_solid`), over the run less a random start's deficit (:func:`collisions_by`).
+0.5-2.5 % at area fractions 0.1-0.65), chi `enskog`'s, over the run less a random start's
+deficit (:func:`collisions_by`).
 The rate, collisions per CPU second, is :data:`EDMD_RATE`: the engine's equal-state channel
 benchmark (benchmarks/README.md) at each N, times 0.9, the ratio of a steady channel's
 production rate to that benchmark (1.19-1.26 M/s against 1.38 M/s at N = 6480, measured on the
@@ -63,7 +63,10 @@ EDMD_CALIBRATION_RUN = {"N": 1620, "state": "lattice", "collisions": 1_000_000}
 #: EDMD CPU seconds per trajectory frame (the observables, the HDF5 write: default plug scene,
 #: N = 1155, t = 200, frames every 2 against every 10, two A/B pairs on 2026-12-17: 0.023 and
 #: 0.036 s; taken as a cost per frame, since at N = 12960 a disk-proportional cost would
-#: overpredict the run with frames every time unit by 1.8)
+#: overpredict the run with frames every time unit by 1.8). Divided, with the column record and
+#: the start-up, by the day's speed (``--calibrate``): on 2026-12-24 (speed 2.2) a dilute
+#: channel of 2000 disks to t = 1500 cost 8.5 ms per frame and 0.066 ms per column sample
+#: (runs with and without each, two pairs: benchmarks/README.md), 3.5 and 3 times these
 EDMD_FRAME_SECONDS = 0.03
 #: EDMD CPU seconds per sample of the column record a channel keeps between frames (every
 #: plugflow.columns.COLUMN_INTERVAL = 0.125 by default): 0.15 ms at N = 6480 and 0.22 ms at
@@ -109,29 +112,34 @@ def edmd_rate(N: int) -> float:
     return float(np.interp(math.log(N), lx, [r for _, r in EDMD_RATE]))
 
 
-def _chi_solid(rel):
-    """Contact value of the hard-disk crystal from its free-volume equation of state,
-    Z = 2 / (1 - n/n_max) (Salsburg and Wood, J. Chem. Phys. 37, 798, 1962), Z = 1 + 2 nu chi.
-
-    Enskog's extrapolation above area fraction 0.70 overestimates the crystal's collision rate
-    (by 1.6 at 0.88, the Fig. 1 plug; the periodic boxes measure Z 24 % below it at 0.72-0.75),
-    so above area fraction 0.70 the cost model takes the smaller of the two. By the virial
-    (benchmarks/plan_collisions.py, docs/plan.md) what it corrects there is the hydro's deep
-    plug being too cold, not the contact value: in channels of H ~ 37 d `enskog`'s own count is
-    the MD's within 0.81-1.05 at r = 0.8-0.95, and this one 0.56-0.85.
-    """
-    nu = NU_MAX * np.asarray(rel)
-    return (2.0 / (1.0 - np.asarray(rel)) - 1.0) / (2.0 * nu)
-
-
 def _chi_cost(n):
-    """The contact value the collision count uses: ``enskog``'s, above the freezing area
-    fraction 0.70 the crystal's free-volume value where that is lower."""
+    """The contact value the collision count uses: ``enskog``'s, the one of the state's own
+    equation of state, so that the count is the virial's at the state's pressure (by the
+    virial the collisions per unit area are 4 p_c / ((1 + r) <v_n>); docs/plan.md, "The count
+    split by the virial")."""
     from hydro.closures import get
 
-    rel = np.minimum(np.asarray(n) / N_MAX, 0.999)
-    chi = get("enskog").chi(rel)
-    return np.where(NU_MAX * rel > 0.70, np.minimum(chi, _chi_solid(rel)), chi)
+    return get("enskog").chi(np.minimum(np.asarray(n) / N_MAX, 0.999))
+
+
+#: The collision count's closure: `enskog` with G, the energy the collisions dissipate, times
+#: exp(a nu^k), the fitted closure's correction of the default sweep (docs/closures.md, "A
+#: fitted closure": a = -0.90 +- 0.08, k = 6; 0.66 at the Fig. 1 plug's nu = 0.88, 0.99 below
+#: nu = 0.5), measured in the EDMD's slabs and boxes, not fitted to costs. With `enskog`'s G the
+#: hydro's deep plug is too cold (the Fig. 1 channel: 0.60 g d against the MD's 1.00 +- 0.065
+#: over |y| < 0.1 H; 1.15 with this G) and its count 1.32-1.37 times the MD's (docs/plan.md,
+#: "The count split by the virial"), since at the hydro's pressure, which is the MD's within
+#: 6 %, a colder plug collides more. It replaced (2026-12-24) the hard-disk crystal's
+#: free-volume contact value above area fraction 0.70, chosen after seeing those deep plugs'
+#: ratios, which undercounted the shallow plugs of H ~ 37 d by 1.2-1.8.
+COUNT_G = {"a": -0.90, "k": 6.0}
+
+
+def count_closure():
+    """The closure of the collision count's hydro state (:data:`COUNT_G`)."""
+    from hydro.closures import Fitted
+
+    return Fitted({"G": COUNT_G}, source="analysis.plan.COUNT_G")
 
 
 def collision_rate(hyd: dict, L: float) -> float:
@@ -156,11 +164,12 @@ EDMD_REF_EVENTS = {"cross": 0.230, "wall": 0.0009, "neighbours": 8.66}
 #: costs with its predictions (the reference's 8.66 disks per prediction: event_rates on the
 #: steady Fig. 1 state's hydro, as the README's ~8.6 of the 3 x 3 cells)
 EDMD_SCAN_SHARE = 0.45
-#: below this restitution the MD's plug collides more than the hydro state's (measured: 0.59
-#: of the collisions at r = 0.85, 0.28-0.35 at r = 0.8; 0.85-1.05 at r = 0.9-0.99,
-#: docs/plan.md): at r = 0.8 it is about as dense as the hydro's plug and, about each frame's
-#: own mean velocity, 1.7 times hotter (5.8 times with its motion as a body, docs/closures.md).
-#: The EDMD estimate says so (``note``)
+#: below this restitution the MD's crystal collides more than the count's hydro state
+#: (:func:`count_state`; measured by benchmarks/plan_collisions.py: 0.66 of the collisions at
+#: r = 0.85 and 0.8 in channels of H ~ 37 d, 0.54 in the r = 0.8 crystal of N = 6480 to
+#: t = 800; 0.87-1.01 at r = 0.9-0.95, docs/plan.md): at the hydro's pressure, which is the
+#: MD's, its collisions come at slower approach speeds than its temperature gives molecular
+#: chaos (0.23 of the hydro's temperature at N = 6480). The EDMD estimate says so (``note``)
 INELASTIC_R = 0.9
 #: from a random start (at rest) the collision rate grows as 1 - exp(-t / tau), tau = this
 #: times u_bar / g: the two random starts at L/H = 1.9375 (N = 10044, docs/fig4.md) made by
@@ -308,6 +317,13 @@ def hydro_state(scene, closure: str, boundary: str, tol: float = PLAN_TOL):
     Hh = hp["H"]
     return {"y": s.y * Hh, "n": s.n * N_MAX, "u": s.u(hp["eps"]) * math.sqrt(Hh),
             "T": s.T(hp["eps"]) * Hh, "plug": bool(s.plug_width > 0)}
+
+
+def count_state(scene, boundary: str, fallback=None, tol: float = PLAN_TOL):
+    """The hydro state the EDMD's collisions are counted from (:func:`count_closure`), with
+    the scene's wall conditions; ``fallback`` (the scene's own state) where it has none."""
+    st = hydro_state(scene, count_closure(), boundary, tol)
+    return st if st is not None else fallback
 
 
 #: each engine's config key of its time between frames
@@ -462,19 +478,21 @@ def plan(config: dict, cores: int = 2, edmd_speed: float = 1.0,
         st = hydro_state(sc, config.get("closure", "enskog"), hyd_cfg.get("boundary", "auto"))
         if engines.get("edmd", True):
             rs = run_settings(config, sc, "edmd", state=st)
-            if st is None:
+            cst = count_state(sc, hyd_cfg.get("boundary", "auto"), fallback=st)
+            if cst is None:
                 row["edmd"] = {"cpu_seconds": None, "memory_mb": None,
                                "note": "no hydro state to predict the collisions from"}
             else:
-                row["edmd"] = _edmd_run(sc, st, rs, edmd_cfg, edmd_speed,
+                row["edmd"] = _edmd_run(sc, cst, rs, edmd_cfg, edmd_speed,
                                         edmd_cfg.get("start", "random"))
             row["edmd"].update({"error": rs["errors"], "settings": rs})
             if (config.get("hysteresis") or {}).get("plug_from_r") is not None:
                 # the second run from a plug: the same scene, settings and length, started
                 # moving (no start deficit)
                 row["edmd_plug"] = dict(row["edmd"])
-                if st is not None:
-                    row["edmd_plug"].update(_edmd_run(sc, st, rs, edmd_cfg, edmd_speed, "hydro"))
+                if cst is not None:
+                    row["edmd_plug"].update(_edmd_run(sc, cst, rs, edmd_cfg, edmd_speed,
+                                                      "hydro"))
         if with_lammps:  # not between bounce-back walls, nor where a scene switches it off
             rs = run_settings(config, sc, "lammps", state=st)
             s = LammpsSettings(**({k: lmp[k] for k in ("v_ref", "dt_factor", "walls", "seed")
@@ -528,17 +546,20 @@ def _edmd_run(sc, st: dict, rs: dict, edmd_cfg: dict, speed: float, start: str) 
     samples = rs["t_end"] / column_interval({"walls": sc.walls,
                                              "sample_interval": rs["frame_interval"],
                                              "column_interval": edmd_cfg.get("column_interval")})
-    per = edmd_cost_factor(ev, sc.walls) / (edmd_rate(sc.N) * speed)
-    out = {"cpu_seconds": coll * per + 1.0 + EDMD_FRAME_SECONDS * frames
-           + EDMD_COLUMN_SECONDS * samples,
+    per = edmd_cost_factor(ev, sc.walls) / edmd_rate(sc.N)
+    # the start-up, frames and column record are the same process's work on the same machine:
+    # the day's speed divides them too (EDMD_FRAME_SECONDS)
+    out = {"cpu_seconds": (coll * per + 1.0 + EDMD_FRAME_SECONDS * frames
+                           + EDMD_COLUMN_SECONDS * samples) / speed,
            "collisions": coll,
            "events_per_collision": {"cell_crossing": ev["cross"] / ev["pair"],
                                     "wall": ev["wall"] / ev["pair"]},
            "memory_mb": EDMD_MEMORY[0] + EDMD_MEMORY[1] * sc.N / 1e6}
     if sc.r < INELASTIC_R:
         out["note"] = (f"r = {sc.r:g} < {INELASTIC_R:g}: the hydro state's collisions are "
-                       "fewer than the run's (0.59 of them at r = 0.85, 0.28-0.35 at r = 0.8, "
-                       "docs/plan.md): a lower bound")
+                       "fewer than the run's (0.66 of them at r = 0.85-0.8 in channels of "
+                       "H ~ 37 d, 0.54 in the r = 0.8 crystal of N = 6480, docs/plan.md): "
+                       "a lower bound")
     return out
 
 

@@ -2,6 +2,7 @@
 scenes the model was not built on, each run alone on the machine.
 
 Usage: .venv/bin/python benchmarks/plan_batch.py [--out batch.json] [--only NAME ...]
+           [--set first|second]
 
 For each run of :data:`BATCH` (EDMD and LAMMPS, N = 800-10044, f = 0.2-0.7, r = 0.8-0.99,
 both wall kinds for the EDMD, L/H = 1-3): `plugflow plan --calibrate`'s measurement
@@ -51,9 +52,28 @@ ROWS = [
     ("LAMMPS f = 0.45", "lammps", 0.9, 0.45, 1155, 1.25, "rough", 40.0),
     ("LAMMPS f = 0.3 L/H = 2", "lammps", 0.95, 0.3, 800, 2.0, "rough", 40.0),
 ]
-#: the same as (name, engine, scene, settings)
-BATCH = [(name, engine, {"r": r, "f": f, "N": N, "L_over_H": lh, "walls": walls},
-          {"t_end": t_end}) for name, engine, r, f, N, lh, walls, t_end in ROWS]
+#: a second batch (``--set second``), scenes chosen on 2026-12-24 after the collision count's
+#: change to the crystal's measured G (analysis.plan.COUNT_G) and not seen by it: other N, f,
+#: r and L/H again, a deep plug, both walls, a strongly inelastic dilute channel
+ROWS_SECOND = [
+    ("r = 0.92 f = 0.55 L/H = 1.5", "edmd", 0.92, 0.55, 2000, 1.5, "rough", 600.0),
+    ("deep plug r = 0.96 f = 0.55 N = 8000", "edmd", 0.96, 0.55, 8000, 1.25, "rough", 300.0),
+    ("bounce-back r = 0.9 f = 0.4 L/H = 2", "edmd", 0.9, 0.4, 3000, 2.0, "bounce-back", 600.0),
+    ("r = 0.85 f = 0.6 L/H = 1.5", "edmd", 0.85, 0.6, 1500, 1.5, "rough", 600.0),
+    ("r = 0.8 f = 0.45 N = 1000", "edmd", 0.8, 0.45, 1000, 1.25, "rough", 800.0),
+    ("dilute r = 0.95 f = 0.15 L/H = 3", "edmd", 0.95, 0.15, 2000, 3.0, "rough", 1500.0),
+    ("nearly elastic r = 0.98 f = 0.65", "edmd", 0.98, 0.65, 2500, 1.25, "rough", 400.0),
+    ("wide r = 0.93 f = 0.5 L/H = 3", "edmd", 0.93, 0.5, 5000, 3.0, "rough", 300.0),
+    ("narrow bounce-back r = 0.97 f = 0.6", "edmd", 0.97, 0.6, 800, 1.0, "bounce-back", 1200.0),
+    ("LAMMPS r = 0.92 f = 0.55", "lammps", 0.92, 0.55, 1000, 1.25, "rough", 30.0),
+]
+SETS = {"first": ROWS, "second": ROWS_SECOND}
+
+
+def batch(name: str = "first"):
+    """The set's runs as (name, engine, scene, settings)."""
+    return [(n, engine, {"r": r, "f": f, "N": N, "L_over_H": lh, "walls": walls},
+             {"t_end": t_end}) for n, engine, r, f, N, lh, walls, t_end in SETS[name]]
 
 
 def children_cpu() -> float:
@@ -109,11 +129,14 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", type=Path, default=Path("plan_batch.json"))
     ap.add_argument("--only", nargs="*", help="run only the named rows")
+    ap.add_argument("--set", choices=tuple(SETS), default="first",
+                    help="the batch: the first (2026-12-22) or the second (2026-12-24)")
     a = ap.parse_args(argv)
     rows, ratios = [], []
     print("| run | engine | N | speed | predicted CPU s | measured CPU s | ratio |")
     print("|---|---|---|---|---|---|---|")
-    for name, engine, scene, settings in BATCH:
+    prefix = "batch" if a.set == "first" else "batch 2"
+    for name, engine, scene, settings in batch(a.set):
         if a.only and name not in a.only:
             continue
         cal = calibrate(lammps=engine == "lammps")
@@ -128,7 +151,7 @@ def main(argv=None):
             shutil.rmtree(work, ignore_errors=True)
         pred = predicted(engine, scene, settings, cal)
         ratios.append(pred / cpu)
-        rows.append({"name": f"batch: {name}", "engine": engine, "scene": scene,
+        rows.append({"name": f"{prefix}: {name}", "engine": engine, "scene": scene,
                      "settings": settings, "cpu_seconds": round(cpu, 2), "speed": speed,
                      "wall_seconds": round(wall, 1), **measured,
                      "measured_by": "getrusage (children's user + sys), "

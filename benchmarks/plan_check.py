@@ -1,9 +1,12 @@
 """The cost model of `plugflow plan` (analysis/plan.py) against measured runs.
 
-Usage: .venv/bin/python benchmarks/plan_check.py [benchmarks/plan_runs.json] [--chi enskog]
+Usage: .venv/bin/python benchmarks/plan_check.py [benchmarks/plan_runs.json]
+           [--count plan|enskog|free-volume]
 Prints, per run, the predicted and the measured CPU seconds and their ratio, then the spread
-and how many lie within a factor 1.5. ``--chi enskog``: the collision count with `enskog`'s
-contact value everywhere (the model before the crystal's free-volume value, docs/plan.md).
+and how many lie within a factor 1.5. ``--count``: the collisions counted on the plan's state
+(`enskog` with the crystal's measured G, analysis.plan.COUNT_G; the default), on the plain
+`enskog` state, or on it with the hard-disk crystal's free-volume contact value above area
+fraction 0.70 (the model until 2026-12-24; docs/plan.md).
 A run recorded with a ``speed`` (benchmarks/plan_batch.py: `plugflow plan --calibrate`'s
 measurement just before it) is predicted at that speed, the others uncalibrated (speed 1).
 """
@@ -18,11 +21,22 @@ import analysis.plan
 from analysis.plan import plan
 
 
-def enskog_chi(n):
-    """`enskog`'s contact value at every density (no free-volume value in the crystal)."""
+def free_volume_chi(n):
+    """`enskog`'s contact value, above area fraction 0.70 the smaller of it and the hard-disk
+    crystal's free-volume value, from Z = 2 / (1 - n / n_max) (Salsburg and Wood, J. Chem.
+    Phys. 37, 798, 1962) and Z = 1 + 2 nu chi: the plan's count until 2026-12-24."""
     from hydro.closures import get
+    from plugflow.scene import NU_MAX
 
-    return get("enskog").chi(np.minimum(np.asarray(n) / analysis.plan.N_MAX, 0.999))
+    rel = np.minimum(np.asarray(n) / analysis.plan.N_MAX, 0.999)
+    chi = get("enskog").chi(rel)
+    solid = (2.0 / (1.0 - rel) - 1.0) / (2.0 * NU_MAX * rel)
+    return np.where(NU_MAX * rel > 0.70, np.minimum(chi, solid), chi)
+
+
+def enskog_state(scene, boundary, fallback=None, tol=analysis.plan.PLAN_TOL):
+    """The plain `enskog` state (the scene's own) for the count."""
+    return fallback
 
 
 def main(path):
@@ -54,9 +68,11 @@ def main(path):
 if __name__ == "__main__":
     ap = argparse.ArgumentParser()
     ap.add_argument("runs", nargs="?", default=Path(__file__).with_name("plan_runs.json"))
-    ap.add_argument("--chi", choices=("plan", "enskog"), default="plan",
-                    help="the collision count's contact value: the plan's, or enskog's")
+    ap.add_argument("--count", choices=("plan", "enskog", "free-volume"), default="plan",
+                    help="the state and contact value the collisions are counted with")
     args = ap.parse_args()
-    if args.chi == "enskog":
-        analysis.plan._chi_cost = enskog_chi
+    if args.count != "plan":
+        analysis.plan.count_state = enskog_state
+    if args.count == "free-volume":
+        analysis.plan._chi_cost = free_volume_chi
     main(args.runs)

@@ -19,8 +19,8 @@ hydro's temperature (the kinetic part n T of p, a few per cent of it where the c
 is counted in both pressures). Printed per run: the MD's wall normal stress and pair
 collisions per unit time (the last half of the run's samples), the hydro state's p
 (`enskog`, the plan's walls and tolerance), `enskog`'s count, the plan's count
-(`analysis.plan.collision_rate`: the crystal's free-volume contact value above area fraction
-0.70), both over the MD's, and the implied T_coll / T_hydro (the channel's
+(`analysis.plan.collision_rate` on `analysis.plan.count_state`: `enskog` with the crystal's
+measured G), both over the MD's, and the implied T_coll / T_hydro (the channel's
 collision-weighted mean).
 
 Trajectories are EDMD runs (`plugflow edmd run`); `--steady` runs a cached steady channel
@@ -38,7 +38,7 @@ import numpy as np
 
 def hydro_side(scene) -> dict:
     """The hydro state's p and the two collision counts (per unit time) of a Scene."""
-    from analysis.plan import N_MAX, collision_rate, hydro_state
+    from analysis.plan import N_MAX, collision_rate, count_state, hydro_state
     from hydro.closures import get
     from plugflow.scene import NU_MAX
 
@@ -50,7 +50,7 @@ def hydro_side(scene) -> dict:
     enskog = 0.5 * scene.L * float(np.trapezoid(2.0 * math.sqrt(math.pi) * n * n * chi
                                                 * np.sqrt(T), y))
     return {"p_hydro": float(np.median(p)), "p_hydro_spread": float(np.ptp(p) / np.median(p)),
-            "enskog": enskog, "plan": collision_rate(hyd, scene.L)}
+            "enskog": enskog, "plan": collision_rate(count_state(scene, "auto", hyd), scene.L)}
 
 
 def from_trajectory(path) -> dict:

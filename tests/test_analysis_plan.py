@@ -95,8 +95,9 @@ def test_edmd_cost_per_collision_and_transient():
 
 
 def test_plan_says_where_its_collision_count_is_low():
-    # below r = 0.9 the MD's plug is a denser crystal than the hydro's (docs/plan.md: 0.55-0.59
-    # of the collisions counted at r = 0.8-0.85): the estimate carries a note; at 0.9 none
+    # below r = 0.9 the MD's crystal collides more than the count's hydro state (docs/plan.md:
+    # 0.54-0.66 of the collisions counted at r = 0.8-0.85): the estimate carries a note; at
+    # 0.9 none
     from analysis.plan import plan
 
     rows = plan({"scenes": [{"r": r, "f": 0.5, "N": 1155, "L_over_H": 1.25} for r in
@@ -106,6 +107,27 @@ def test_plan_says_where_its_collision_count_is_low():
     for row in rows:  # the events the cost counts, the hydro state's
         ev = row["edmd"]["events_per_collision"]
         assert ev["cell_crossing"] > 0 and 0 < ev["wall"] < 0.1
+
+
+def test_collisions_counted_with_the_crystals_measured_dissipation():
+    # the count's state is `enskog` with G times exp(-0.90 nu^6) (analysis.plan.COUNT_G, the
+    # EDMD's measured dissipation): in the default plug scene its plug is hotter than plain
+    # `enskog`'s at nearly the same pressure, so it counts fewer collisions there (measured
+    # on the MD, docs/plan.md: 0.87 of the run's against `enskog`'s 0.98 at r = 0.9, and in
+    # the Fig. 1 channel 0.99 against 1.37); in a dilute one-phase scene, where the correction
+    # is below 1 % (nu < 0.5), the two counts agree within 1 %
+    import numpy as np
+
+    from analysis.plan import collision_rate, count_state, hydro_state
+    from plugflow.scene import Scene
+
+    for f, lo, hi in ((0.6, 0.75, 0.97), (0.2, 0.99, 1.01)):
+        sc = Scene(r=0.9, f=f, N=1155, L_over_H=1.25, walls="rough")
+        ens, cnt = hydro_state(sc, "enskog", "auto"), count_state(sc, "auto")
+        ratio = collision_rate(cnt, sc.L) / collision_rate(ens, sc.L)
+        assert lo < ratio < hi, (f, ratio)
+        if f == 0.6:  # hotter plug: the centre's temperature rises
+            assert np.interp(0.0, cnt["y"], cnt["T"]) > 1.2 * np.interp(0.0, ens["y"], ens["T"])
 
 
 @pytest.mark.slow
@@ -147,7 +169,7 @@ def test_plan_counts_the_plug_starts(tmp_path):
 
     from conftest import REPO
 
-    from analysis.plan import hydro_state, mean_velocity, plan
+    from analysis.plan import count_state, hydro_state, mean_velocity, plan
     from plugflow.config import load
     from plugflow.scene import Scene
 
@@ -160,8 +182,9 @@ def test_plan_counts_the_plug_starts(tmp_path):
     for a, b in zip(one["scenes"], two["scenes"], strict=True):
         assert "edmd_plug" not in a
         assert b["edmd_plug"]["cpu_seconds"] > a["edmd"]["cpu_seconds"] > 0
-        st = hydro_state(Scene(**a["scene"]), base.get("closure", "enskog"),
-                         base.get("hydro", {}).get("boundary", "auto"))
+        boundary = base.get("hydro", {}).get("boundary", "auto")
+        st = count_state(Scene(**a["scene"]), boundary,
+                         hydro_state(Scene(**a["scene"]), "enskog", boundary))
         assert b["edmd_plug"]["collisions"] == pytest.approx(
             a["edmd"]["collisions"] * collisions_by(1.0, 600.0, 0.0)
             / collisions_by(1.0, 600.0, mean_velocity(st)), rel=1e-9)
@@ -187,10 +210,11 @@ def test_calibration_divides_the_edmd_runs_by_the_speed_found(cli):
         frames = a["edmd"]["settings"]["t_end"] / a["edmd"]["settings"]["frame_interval"]
         samples = a["edmd"]["settings"]["t_end"] / min(
             COLUMN_INTERVAL, a["edmd"]["settings"]["frame_interval"])
-        # start-up, frames and the column record: not the engine's rate
+        # the whole run, its start-up, frames and column record too, is divided by the speed
         fixed = 1.0 + EDMD_FRAME_SECONDS * frames + EDMD_COLUMN_SECONDS * samples
-        assert b["edmd"]["cpu_seconds"] - fixed == pytest.approx(
-            (a["edmd"]["cpu_seconds"] - fixed) / 2, rel=1e-12)
+        assert b["edmd"]["cpu_seconds"] == pytest.approx(a["edmd"]["cpu_seconds"] / 2,
+                                                         rel=1e-12)
+        assert a["edmd"]["cpu_seconds"] > fixed > 1.0
         assert c["edmd"]["cpu_seconds"] == a["edmd"]["cpu_seconds"]
         assert c["other"]["cpu_seconds"] == b["other"]["cpu_seconds"] == a["other"]["cpu_seconds"]
         if "lammps" in a:  # each engine by its own speed only
