@@ -189,10 +189,10 @@ def test_plan_predicts_errors_and_chooses_run_lengths(cli, tmp_path):
         assert st["chosen"] and max(row["edmd"]["error"].values()) <= 0.01 * (1 + 1e-9)
         # a longer run costs more: the steady rate's collisions over its length, less the
         # random start's deficit, paid once (analysis.plan.collisions_by)
-        from analysis.plan import collisions_by, hydro_state, mean_velocity
+        from analysis.plan import collisions_by, count_state, mean_velocity
         from plugflow.scene import Scene
 
-        ub = mean_velocity(hydro_state(Scene(**row["scene"]), "enskog", "auto"))
+        ub = mean_velocity(count_state(Scene(**row["scene"]), "auto"))  # the count's state
         assert row["edmd"]["collisions"] / base["edmd"]["collisions"] == pytest.approx(
             collisions_by(1.0, st["t_end"], ub) / collisions_by(1.0, 600.0, ub), rel=1e-9)
         assert row["edmd"]["collisions"] / base["edmd"]["collisions"] > st["t_end"] / 600.0
