@@ -21,7 +21,8 @@ collisions per unit time (the last half of the run's samples), the hydro state's
 (`enskog`, the plan's walls and tolerance), `enskog`'s count, the plan's count
 (`analysis.plan.collision_rate` on `analysis.plan.count_state`: `enskog` with the crystal's
 measured G), both over the MD's, and the implied T_coll / T_hydro (the channel's
-collision-weighted mean).
+collision-weighted mean), and T_coll over the count's state's temperature likewise (at its own
+pressure).
 
 Trajectories are EDMD runs (`plugflow edmd run`); `--steady` runs a cached steady channel
 (`edmd.bench.steady_checkpoint`, rough walls, tc 1e-4, seed 1, t = 300) on for ``duration``.
@@ -31,7 +32,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 
 import numpy as np
 
@@ -42,15 +42,17 @@ def hydro_side(scene) -> dict:
     from hydro.closures import get
     from plugflow.scene import NU_MAX
 
+    def pressure(st):
+        n, T = np.asarray(st["n"]), np.maximum(np.asarray(st["T"]), 0.0)
+        rel = np.minimum(n / N_MAX, 0.999)
+        return n * T * (1.0 + 2.0 * NU_MAX * rel * get("enskog").chi(rel))
+
     hyd = hydro_state(scene, "enskog", "auto")
-    n, T, y = np.asarray(hyd["n"]), np.maximum(np.asarray(hyd["T"]), 0.0), np.asarray(hyd["y"])
-    rel = np.minimum(n / N_MAX, 0.999)
-    chi = get("enskog").chi(rel)
-    p = n * T * (1.0 + 2.0 * NU_MAX * rel * chi)
-    enskog = 0.5 * scene.L * float(np.trapezoid(2.0 * math.sqrt(math.pi) * n * n * chi
-                                                * np.sqrt(T), y))
+    cst = count_state(scene, "auto", hyd)
+    p, pc = pressure(hyd), pressure(cst)
     return {"p_hydro": float(np.median(p)), "p_hydro_spread": float(np.ptp(p) / np.median(p)),
-            "enskog": enskog, "plan": collision_rate(count_state(scene, "auto", hyd), scene.L)}
+            "p_plan": float(np.median(pc)), "enskog": collision_rate(hyd, scene.L),
+            "plan": collision_rate(cst, scene.L)}
 
 
 def from_trajectory(path) -> dict:
@@ -99,6 +101,9 @@ def row(m: dict) -> dict:
     out["p_hydro_over_md"] = h["p_hydro"] / m["p_md"]
     out["T_coll_over_T_hydro"] = (out["enskog_over_md"] / out["p_hydro_over_md"]
                                   * 2.0 / (1.0 + sc.r)) ** 2
+    # the same against the count's state (its own pressure)
+    out["T_coll_over_T_plan"] = (out["plan_over_md"] / (h["p_plan"] / m["p_md"])
+                                 * 2.0 / (1.0 + sc.r)) ** 2
     return out
 
 
@@ -115,13 +120,13 @@ def main():
         print(json.dumps(rows, indent=1))
         return
     print("| run | r | N | f | p md | p hydro | collisions per time md | enskog | plan | "
-          "enskog / md | plan / md | T_coll / T_hydro |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+          "enskog / md | plan / md | T_coll / T_hydro | T_coll / T_plan |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for o in rows:
         print(f"| {o['run']} | {o['r']:g} | {o['N']} | {o['f']:g} | {o['p_md']:.2f} | "
               f"{o['p_hydro']:.2f} | {o['md']:.4g} | {o['enskog']:.4g} | {o['plan']:.4g} | "
               f"{o['enskog_over_md']:.3f} | {o['plan_over_md']:.3f} | "
-              f"{o['T_coll_over_T_hydro']:.2f} |")
+              f"{o['T_coll_over_T_hydro']:.2f} | {o['T_coll_over_T_plan']:.2f} |")
 
 
 if __name__ == "__main__":
