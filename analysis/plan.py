@@ -131,7 +131,8 @@ def _chi_cost(n):
 #: "The count split by the virial"), since at the hydro's pressure, which is the MD's within
 #: 6 %, a colder plug collides more. It replaced (2026-12-24) the hard-disk crystal's
 #: free-volume contact value above area fraction 0.70, chosen after seeing those deep plugs'
-#: ratios, which undercounted the shallow plugs of H ~ 37 d by 1.2-1.8.
+#: ratios, which undercounted the shallow plugs of H ~ 37 d by 1.2-1.8. a's error, +- 0.08, moves
+#: the count by 2.3 % in the Fig. 1 channel, 0.3-2.2 % in the plug scenes of N = 1155
 COUNT_G = {"a": -0.90, "k": 6.0}
 
 
