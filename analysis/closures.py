@@ -193,14 +193,11 @@ def _collisions(arr, mean, err, r, nb) -> dict:
         tc_b = (arr["gam"] / ((1 - r * r) * arr["T"] * arr["coll"]) if r < 1
                 else np.full_like(chi_b, np.nan))
         tf_b = tc_b * arr["T"] / arr["T_frame"]
-        chi_b = np.where(np.isfinite(chi_b), chi_b, np.nan)  # a block with an empty slab
-        tc_b = np.where(np.isfinite(tc_b), tc_b, np.nan)
-        tf_b = np.where(np.isfinite(tf_b), tf_b, np.nan)
-    return {"collision_rate": mean["coll"], "collision_rate_err": err["coll"],
-            "chi_c": chi_b.mean(0), "chi_c_err": chi_b.std(0, ddof=1) / math.sqrt(nbk),
-            "T_c_over_T": tc_b.mean(0), "T_c_over_T_err": tc_b.std(0, ddof=1) / math.sqrt(nbk),
-            "T_c_over_T_frame": tf_b.mean(0),
-            "T_c_over_T_frame_err": tf_b.std(0, ddof=1) / math.sqrt(nbk)}
+    out = {"collision_rate": mean["coll"], "collision_rate_err": err["coll"]}
+    for key, b in (("chi_c", chi_b), ("T_c_over_T", tc_b), ("T_c_over_T_frame", tf_b)):
+        b = np.where(np.isfinite(b), b, np.nan)  # a block with an empty slab
+        out[key], out[key + "_err"] = b.mean(0), b.std(0, ddof=1) / math.sqrt(nbk)
+    return out
 
 
 def block_gradient(u_blocks, ys):

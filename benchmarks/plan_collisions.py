@@ -40,12 +40,10 @@ def hydro_side(scene) -> dict:
     """The hydro state's p and the two collision counts (per unit time) of a Scene."""
     from analysis.plan import N_MAX, collision_rate, count_state, hydro_state
     from hydro.closures import get
-    from plugflow.scene import NU_MAX
 
-    def pressure(st):
+    def pressure(st):  # n T Z(n): both states have `enskog`'s equation of state
         n, T = np.asarray(st["n"]), np.maximum(np.asarray(st["T"]), 0.0)
-        rel = np.minimum(n / N_MAX, 0.999)
-        return n * T * (1.0 + 2.0 * NU_MAX * rel * get("enskog").chi(rel))
+        return n * T * get("enskog").Z(np.minimum(n / N_MAX, 0.999))
 
     hyd = hydro_state(scene, "enskog", "auto")
     cst = count_state(scene, "auto", hyd)

@@ -655,7 +655,7 @@ def plug_on_gas_springs(y, n, T, closure="enskog") -> dict:
     packing, y and T in any one system of units (the density's scale cancels); returns
     ``isothermal`` (K = n T (Z + n Z')), ``adiabatic`` (K = n T (Z + n Z' + Z^2)) omega0 in the
     units of sqrt(T) / y, and ``plug_mass`` (int over the plug of n dy)."""
-    c = get(closure) if isinstance(closure, str) else closure
+    c = get(closure)
     y, n, T = (np.asarray(a, dtype=float) for a in (y, n, T))
     Z, nZ = c.Z(n), n * c.dZ(n)
     plug = n >= N_ETA
