@@ -2,7 +2,7 @@
 scenes the model was not built on, each run alone on the machine.
 
 Usage: .venv/bin/python benchmarks/plan_batch.py [--out batch.json] [--only NAME ...]
-           [--set first|second]
+           [--set first|second|third]
 
 For each run of :data:`BATCH` (EDMD and LAMMPS, N = 800-10044, f = 0.2-0.7, r = 0.8-0.99,
 both wall kinds for the EDMD, L/H = 1-3): `plugflow plan --calibrate`'s measurement
@@ -67,13 +67,36 @@ ROWS_SECOND = [
     ("narrow bounce-back r = 0.97 f = 0.6", "edmd", 0.97, 0.6, 800, 1.0, "bounce-back", 1200.0),
     ("LAMMPS r = 0.92 f = 0.55", "lammps", 0.92, 0.55, 1000, 1.25, "rough", 30.0),
 ]
-SETS = {"first": ROWS, "second": ROWS_SECOND}
+#: a third batch (``--set third``), chosen on 2026-12-24 before the count's TC-chatter table
+#: (analysis.plan.EDMD_CHATTER) was filled in from the r = 0.8-0.95 channels of N = 1155, and not
+#: seen by it: strongly inelastic channels of other N, f, L/H and walls at four TC times (the
+#: ninth entry), a deep r = 0.82 plug among them
+ROWS_THIRD = [
+    ("r = 0.82 f = 0.55 L/H = 1.5", "edmd", 0.82, 0.55, 2000, 1.5, "rough", 500.0, 1e-4),
+    ("less dense r = 0.8 f = 0.35 L/H = 2", "edmd", 0.8, 0.35, 1500, 2.0, "rough", 800.0,
+     1e-4),
+    ("r = 0.85 f = 0.5 N = 4000 tc = 1e-5", "edmd", 0.85, 0.5, 4000, 1.25, "rough", 300.0,
+     1e-5),
+    ("bounce-back r = 0.88 f = 0.65 L/H = 1", "edmd", 0.88, 0.65, 1155, 1.0, "bounce-back",
+     600.0, 1e-4),
+    ("r = 0.8 f = 0.6 L/H = 2 tc = 1e-3", "edmd", 0.8, 0.6, 2500, 2.0, "rough", 500.0, 1e-3),
+    ("r = 0.83 f = 0.6 N = 3000 tc = 1e-6", "edmd", 0.83, 0.6, 3000, 1.25, "rough", 300.0,
+     1e-6),
+    ("r = 0.9 f = 0.55 tc = 1e-5", "edmd", 0.9, 0.55, 2000, 1.25, "rough", 600.0, 1e-5),
+    ("deep plug r = 0.82 f = 0.55 N = 8000", "edmd", 0.82, 0.55, 8000, 1.25, "rough", 200.0,
+     1e-4),
+]
+SETS = {"first": ROWS, "second": ROWS_SECOND, "third": ROWS_THIRD}
 
 
 def batch(name: str = "first"):
     """The set's runs as (name, engine, scene, settings)."""
-    return [(n, engine, {"r": r, "f": f, "N": N, "L_over_H": lh, "walls": walls},
-             {"t_end": t_end}) for n, engine, r, f, N, lh, walls, t_end in SETS[name]]
+    out = []
+    for n, engine, r, f, N, lh, walls, t_end, *tc in SETS[name]:
+        settings = {"t_end": t_end} | ({"tc": tc[0]} if tc else {})
+        out.append((n, engine, {"r": r, "f": f, "N": N, "L_over_H": lh, "walls": walls},
+                    settings))
+    return out
 
 
 def children_cpu() -> float:
@@ -86,7 +109,7 @@ def run_edmd(scene: dict, settings: dict, work: Path) -> float:
            "--N", str(scene["N"]), "--L-over-H", str(scene["L_over_H"]),
            "--walls", scene["walls"], "--t-end", str(settings["t_end"]),
            "--sample-interval", str(settings.get("sample_interval", 10.0)), "--seed", "1",
-           "--tc", "1e-4", "--out", str(work / "scene.json")]
+           "--tc", str(settings.get("tc", 1e-4)), "--out", str(work / "scene.json")]
     subprocess.run(cmd, check=True, capture_output=True)
     before = children_cpu()
     out = subprocess.run([PLUGFLOW, "edmd", "run", str(work / "scene.json"), "--out",
@@ -130,12 +153,13 @@ def main(argv=None):
     ap.add_argument("--out", type=Path, default=Path("plan_batch.json"))
     ap.add_argument("--only", nargs="*", help="run only the named rows")
     ap.add_argument("--set", choices=tuple(SETS), default="first",
-                    help="the batch: the first (2026-12-22) or the second (2026-12-24)")
+                    help="the batch: the first (2026-12-22), the second or the third "
+                    "(2026-12-24)")
     a = ap.parse_args(argv)
     rows, ratios = [], []
     print("| run | engine | N | speed | predicted CPU s | measured CPU s | ratio |")
     print("|---|---|---|---|---|---|---|")
-    prefix = "batch" if a.set == "first" else "batch 2"
+    prefix = {"first": "batch", "second": "batch 2", "third": "batch 3"}[a.set]
     for name, engine, scene, settings in batch(a.set):
         if a.only and name not in a.only:
             continue
