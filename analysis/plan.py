@@ -8,8 +8,9 @@ collisions come from the scene's steady hydro state with the scene's wall condit
     Gamma = (L/2) int n(y) omega(y) dy,   omega = 2 sqrt(pi) n d chi(n) sqrt(T / m),
 
 the Enskog collision frequency of 2D hard disks (checked against elastic EDMD boxes within
-0.5-2.5 % at area fractions 0.1-0.65), chi `enskog`'s, over the run less a random start's
-deficit (:func:`collisions_by`).
+0.5-2.5 % at area fractions 0.1-0.65), chi `enskog`'s, times the TC guard's chatter below
+r = 0.95 (:func:`chatter_factor`: the collisions of an inelastic crystal grow as the guard's
+time shrinks, measured), over the run less a random start's deficit (:func:`collisions_by`).
 The rate, collisions per CPU second, is :data:`EDMD_RATE`: the engine's equal-state channel
 benchmark (benchmarks/README.md) at each N, times 0.9, the ratio of a steady channel's
 production rate to that benchmark (1.19-1.26 M/s against 1.38 M/s at N = 6480, measured on the
@@ -165,13 +166,58 @@ EDMD_REF_EVENTS = {"cross": 0.230, "wall": 0.0009, "neighbours": 8.66}
 #: costs with its predictions (the reference's 8.66 disks per prediction: event_rates on the
 #: steady Fig. 1 state's hydro, as the README's ~8.6 of the 3 x 3 cells)
 EDMD_SCAN_SHARE = 0.45
-#: below this restitution the MD's crystal collides more than the count's hydro state
-#: (:func:`count_state`; measured by benchmarks/plan_collisions.py: 0.66 of the collisions at
-#: r = 0.85 and 0.8 in channels of H ~ 37 d, 0.54 in the r = 0.8 crystal of N = 6480 to
-#: t = 800; 0.87-1.01 at r = 0.9-0.95, docs/plan.md): at the hydro's pressure, which is the
-#: MD's, its collisions come at slower approach speeds than its temperature gives molecular
-#: chaos (0.23 of the hydro's temperature at N = 6480). The EDMD estimate says so (``note``)
-INELASTIC_R = 0.9
+#: The TC guard's chatter: the run's pair collisions over the count's (:func:`count_state`,
+#: :func:`collisions_by`), whole runs from a random start, against the channel's width H
+#: (:data:`EDMD_CHATTER_H`), r (:data:`EDMD_CHATTER_R`) and the TC time
+#: (:data:`EDMD_CHATTER_TC`). Measured on 2026-12-24 (`benchmarks/plan_chatter.py --scan`,
+#: 4744 CPU s) in the channels of f = 0.6, L/H = 1.25, rough walls, N = 1155 (H = 36.5 d) and
+#: 4620 (H = 73.0 d), to t = 600; at N = 1155 the mean of two seeds at five points (they
+#: differ by up to 0.24, +- 8 %), at N = 4620 one seed and no tc = 1e-5 run (its column is the
+#: log-midpoint of 1e-6 and 1e-4, i.e. interpolated). Below r = 0.9 the inelastic crystal makes
+#: sequences of ever closer collisions (inelastic collapse) that only the guard ends: at the
+#: same pressure and temperature (within 2 % and 11 %) the r = 0.8 channel of H = 36.5 d makes
+#: 2.3 times as many collisions at tc = 1e-6 as at 1e-3, slow ones (the virial: p fixed, the
+#: count over <v_n>), in the plug; at tc = 1e-3 its count is the hydro state's (1.01). The
+#: deeper crystal chatters far more at small tc (17 times the hydro count at r = 0.8,
+#: tc = 1e-6, H = 73 d) and, where the guard makes half its collisions elastic (tc = 1e-3),
+#: collides less than the hydro state (0.56-0.71). At r = 0.95 the runs give 0.96-0.98, the
+#: count's own error there (the deep plugs of r = 0.95 give 1.01-1.05 at tc = 1e-4), and the
+#: table takes 1. log K is interpolated linearly in log H, r and log10 tc, held at the edges;
+#: outside them (H > 73 d, r < 0.8, tc < 1e-6) the estimate says so (``note``;
+#: docs/plan.md, "The TC guard's chatter")
+EDMD_CHATTER_H = (36.52, 73.04)
+EDMD_CHATTER_R = (0.80, 0.85, 0.90, 0.95)
+EDMD_CHATTER_TC = (1e-6, 1e-5, 1e-4, 1e-3)
+EDMD_CHATTER = (((2.330, 1.903, 1.625, 1.011),
+                 (1.416, 1.405, 1.411, 1.009),
+                 (1.110, 1.076, 1.097, 0.958),
+                 (1.0, 1.0, 1.0, 1.0)),
+                ((16.95, 5.708, 1.922, 0.714),
+                 (3.458, 2.226, 1.433, 0.561),
+                 (1.866, 1.487, 1.185, 0.577),
+                 (1.0, 1.0, 1.0, 1.0)))
+
+
+def chatter_factor(r: float, tc: float, H: float = EDMD_CHATTER_H[0]) -> float:
+    """The run's collisions over the count's hydro state's at restitution ``r``, TC time
+    ``tc`` and channel width ``H`` (d) (:data:`EDMD_CHATTER`; 1 at r >= 0.95)."""
+    from scipy.interpolate import RegularGridInterpolator
+
+    if r >= EDMD_CHATTER_R[-1]:
+        return 1.0
+
+    def held(v, edges):
+        return min(max(v, edges[0]), edges[-1])
+
+    x = (math.log(held(H, EDMD_CHATTER_H)), held(r, EDMD_CHATTER_R),
+         math.log10(held(tc, EDMD_CHATTER_TC)))
+    grid = RegularGridInterpolator((np.log(EDMD_CHATTER_H), EDMD_CHATTER_R,
+                                    np.log10(EDMD_CHATTER_TC)), np.log(EDMD_CHATTER))
+    return float(np.exp(grid(x)))
+
+
+#: the TC time of the EDMD runs where the config gives none (workflow/schemas: edmd.tc)
+EDMD_TC_DEFAULT = 1.0e-4
 #: from a random start (at rest) the collision rate grows as 1 - exp(-t / tau), tau = this
 #: times u_bar / g: the two random starts at L/H = 1.9375 (N = 10044, docs/fig4.md) made by
 #: t = 300-600 (t - D) times their late rate with D = 82-87, i.e. 0.68-0.72 u_bar / g
@@ -540,8 +586,13 @@ def plan(config: dict, cores: int = 2, edmd_speed: float = 1.0,
 def _edmd_run(sc, st: dict, rs: dict, edmd_cfg: dict, speed: float, start: str) -> dict:
     """One EDMD run's predicted cost (the module's docstring): its collisions from the state
     ``st`` over ``rs["t_end"]`` from ``start``, each at the state's cost per collision, plus
-    its start-up, frames and column record; ``note`` below :data:`INELASTIC_R`."""
+    its start-up, frames and column record; the TC guard's chatter (:func:`chatter_factor`)
+    multiplies the pair collisions, and ``note`` says where the table is left."""
+    tc = float(edmd_cfg.get("tc", EDMD_TC_DEFAULT))
+    chatter = chatter_factor(sc.r, tc, sc.H)
+    # the chatter adds pair collisions, not crossings nor wall collisions
     ev = event_rates(st, sc.L, sc.H)
+    ev["pair"] *= chatter
     coll = collisions_by(ev["pair"], rs["t_end"], mean_velocity(st), start)
     frames = rs["t_end"] / rs["frame_interval"]
     samples = rs["t_end"] / column_interval({"walls": sc.walls,
@@ -556,11 +607,21 @@ def _edmd_run(sc, st: dict, rs: dict, edmd_cfg: dict, speed: float, start: str) 
            "events_per_collision": {"cell_crossing": ev["cross"] / ev["pair"],
                                     "wall": ev["wall"] / ev["pair"]},
            "memory_mb": EDMD_MEMORY[0] + EDMD_MEMORY[1] * sc.N / 1e6}
-    if sc.r < INELASTIC_R:
-        out["note"] = (f"r = {sc.r:g} < {INELASTIC_R:g}: the hydro state's collisions are "
-                       "fewer than the run's (0.66 of them at r = 0.85-0.8 in channels of "
-                       "H ~ 37 d, 0.54 in the r = 0.8 crystal of N = 6480, docs/plan.md): "
-                       "a lower bound")
+    out["tc_chatter"] = chatter
+    outside = [w for w, bad in ((f"r = {sc.r:g} < {EDMD_CHATTER_R[0]:g}", sc.r < EDMD_CHATTER_R[0]),
+                                (f"tc = {tc:g} < {EDMD_CHATTER_TC[0]:g}", tc < EDMD_CHATTER_TC[0]),
+                                (f"H = {sc.H:.0f} d > {EDMD_CHATTER_H[-1]:.0f} d",
+                                 sc.H > EDMD_CHATTER_H[-1] * 1.01)) if bad]
+    if outside and sc.r < EDMD_CHATTER_R[-1]:
+        # a more inelastic crystal, a smaller tc, or a deeper crystal at tc <= 1e-4 chatters
+        # more; a deeper one at tc = 1e-3, where the guard makes half its collisions elastic,
+        # less (docs/plan.md, "The TC guard's chatter")
+        lower = sc.r < EDMD_CHATTER_R[0] or tc < EDMD_CHATTER_TC[0] or tc <= 3e-4
+        out["note"] = (f"{' and '.join(outside)}: outside the TC chatter table (measured at "
+                       "H = 37-73 d, r = 0.8-0.95, tc = 1e-6-1e-3), whose edge value "
+                       f"{chatter:.2f} it takes: likely "
+                       + ("a lower bound" if lower else "an upper bound (a deeper crystal "
+                          "chatters less at tc = 1e-3)"))
     return out
 
 

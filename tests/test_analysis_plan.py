@@ -94,19 +94,95 @@ def test_edmd_cost_per_collision_and_transient():
     assert collisions_by(10.0, 50.0, 100.0, start="hydro") == 500.0
 
 
-def test_plan_says_where_its_collision_count_is_low():
-    # below r = 0.9 the MD's crystal collides more than the count's hydro state (docs/plan.md:
-    # 0.54-0.66 of the collisions counted at r = 0.8-0.85): the estimate carries a note; at
-    # 0.9 none
-    from analysis.plan import plan
+def test_plan_counts_the_tc_guards_chatter():
+    # below r = 0.95 the run's collisions are the count's hydro state's times the TC guard's
+    # chatter (analysis.plan.EDMD_CHATTER, measured in the channel of H = 36.5 d: 2.33 at
+    # r = 0.8, tc = 1e-6 against 1.01 at 1e-3): the predicted collisions follow the table's
+    # ratio exactly (the same hydro state, and the chatter adds pair collisions only); the
+    # estimate has a note only outside the table (r < 0.8, tc < 1e-6 or H > 73 d, below
+    # r = 0.95)
+    from analysis.plan import EDMD_CHATTER, plan
 
-    rows = plan({"scenes": [{"r": r, "f": 0.5, "N": 1155, "L_over_H": 1.25} for r in
-                            (0.85, 0.9)], "walls": "rough",
-                 "engines": {"hydro": True, "edmd": True, "lammps": False}})["scenes"]
-    assert "lower bound" in rows[0]["edmd"]["note"] and "note" not in rows[1]["edmd"]
-    for row in rows:  # the events the cost counts, the hydro state's
-        ev = row["edmd"]["events_per_collision"]
-        assert ev["cell_crossing"] > 0 and 0 < ev["wall"] < 0.1
+    def edmd(r, tc, N=1155):
+        return plan({"scenes": [{"r": r, "f": 0.6, "N": N, "L_over_H": 1.25}],
+                     "walls": "rough", "engines": {"hydro": True, "edmd": True, "lammps": False},
+                     "edmd": {"tc": tc}})["scenes"][0]["edmd"]
+
+    fine, coarse = edmd(0.8, 1e-6), edmd(0.8, 1e-3)
+    assert fine["collisions"] / coarse["collisions"] == pytest.approx(
+        EDMD_CHATTER[0][0][0] / EDMD_CHATTER[0][0][3], rel=1e-9)
+    assert fine["cpu_seconds"] > 2.0 * coarse["cpu_seconds"]
+    ev_f, ev_c = fine["events_per_collision"], coarse["events_per_collision"]
+    assert ev_f["cell_crossing"] == pytest.approx(
+        ev_c["cell_crossing"] * EDMD_CHATTER[0][0][3] / EDMD_CHATTER[0][0][0], rel=1e-9)
+    assert "note" not in fine and "note" not in edmd(0.85, 1e-4)
+    assert "lower bound" in edmd(0.75, 1e-4)["note"]
+    assert "lower bound" in edmd(0.8, 1e-7)["note"]
+    assert "H = 115 d > 73 d" in edmd(0.85, 1e-4, N=11500)["note"]
+    assert "note" not in edmd(0.96, 1e-7)  # no chatter at r >= 0.95, whatever tc
+    for row in (fine, coarse):  # the events the cost counts, the hydro state's
+        assert row["events_per_collision"]["cell_crossing"] > 0
+        assert 0 < row["events_per_collision"]["wall"] < 0.1
+
+
+@pytest.mark.parametrize("r, low, high", [(0.8, 1.2, 3.0), (0.95, 0.9, 1.1)])
+def test_the_engines_collisions_grow_as_the_tc_guard_shrinks(tmp_path, r, low, high):
+    # what the chatter table stands on, in the engine itself: a strongly inelastic dense
+    # channel (r = 0.8, f = 0.6, N = 700, H = 28 d) makes more pair collisions per unit time
+    # at tc = 1e-6 than at 1e-3, at the same wall pressure. Measured, last half of t = 150:
+    # 1.41 times at r = 0.8 (2.3 in the N = 1155 channel of the table), 1.01 at r = 0.95; the
+    # pressures within 0.3 % and 1.5 %. The bounds: at r = 0.8 above 1.2, under a broken guard
+    # (tc ignored) 1.00; at r = 0.95, no chatter, within 10 %; the pressure within 3 %, three
+    # times the noise of these short runs
+    import h5py
+    import numpy as np
+
+    from edmd.run import run_scene
+
+    rates, ps = [], []
+    for tc in (1e-3, 1e-6):
+        scene = {"N": 700, "f": 0.6, "L_over_H": 1.25, "r": r, "gravity": 1.0,
+                 "walls": "rough", "t_end": 150.0, "sample_interval": 5.0, "seed": 1,
+                 "tc": tc}
+        out = tmp_path / f"tc{tc:g}.h5"
+        run_scene(scene, out, progress=False)
+        with h5py.File(out, "r") as h5:
+            t = h5["observables/pair_collisions/time"][()]
+            c = h5["observables/pair_collisions/value"][()]
+            i = len(t) // 2
+            rates.append((c[-1] - c[i]) / (t[-1] - t[i]))
+            ps.append(float(np.mean(h5["observables/pressure/value"][()][i + 1:])))
+    assert low < rates[1] / rates[0] < high
+    assert ps[1] == pytest.approx(ps[0], rel=0.03)
+
+
+def test_chatter_table_interpolates_in_r_and_log_tc():
+    # log K trilinear in log H, r and log10 tc between the measured nodes (the factor grows
+    # by orders of magnitude: 2.3 to 17 from H = 36.5 to 73 d at r = 0.8, tc = 1e-6), held at
+    # the edges, 1 at r >= 0.95
+    from analysis.plan import (
+        EDMD_CHATTER,
+        EDMD_CHATTER_H,
+        EDMD_CHATTER_R,
+        EDMD_CHATTER_TC,
+        chatter_factor,
+    )
+
+    for k, H in enumerate(EDMD_CHATTER_H):
+        for i, r in enumerate(EDMD_CHATTER_R):
+            for j, tc in enumerate(EDMD_CHATTER_TC):
+                assert chatter_factor(r, tc, H) == pytest.approx(EDMD_CHATTER[k][i][j],
+                                                                 rel=1e-12)
+    t = EDMD_CHATTER[0]
+    mid = chatter_factor(0.825, math.sqrt(1e-6 * 1e-5), EDMD_CHATTER_H[0])
+    assert mid == pytest.approx(math.prod(t[i][j] for i in (0, 1) for j in (0, 1)) ** 0.25,
+                                rel=1e-12)
+    H_mid = math.sqrt(EDMD_CHATTER_H[0] * EDMD_CHATTER_H[1])
+    assert chatter_factor(0.8, 1e-4, H_mid) == pytest.approx(
+        math.sqrt(EDMD_CHATTER[0][0][2] * EDMD_CHATTER[1][0][2]), rel=1e-12)
+    assert chatter_factor(0.7, 1e-8, 10.0) == chatter_factor(0.8, 1e-6, EDMD_CHATTER_H[0])
+    assert chatter_factor(0.8, 1.0, 500.0) == chatter_factor(0.8, 1e-3, EDMD_CHATTER_H[1])
+    assert chatter_factor(0.97, 1e-6) == 1.0 == chatter_factor(1.0, 0.0)
 
 
 def test_collisions_counted_with_the_crystals_measured_dissipation():

@@ -1,0 +1,128 @@
+"""The TC guard's chatter: the EDMD's pair collisions against the count's hydro state at
+restitutions r = 0.8-0.95 and TC times tc = 1e-6-1e-3 (analysis.plan.EDMD_CHATTER).
+
+Usage:
+  .venv/bin/python benchmarks/plan_chatter.py --scan DIR [--jobs 2] [--json]  # run, then read
+  .venv/bin/python benchmarks/plan_chatter.py RUN.h5 [RUN.h5 ...] [--json]
+
+``--scan`` makes the measurement's runs in DIR (skipping those already there; ``--jobs`` at
+once): the channels of f = 0.6, L/H = 1.25, rough walls, N = 1155 and 4620, from a random
+start to t = 600 (:data:`SCAN`: r, tc, seed 1 and a second seed at five points of N = 1155),
+each `plugflow edmd make-scene` and `plugflow edmd run`. Per run it prints the run's whole pair
+collisions over the plan's count of the same run without the chatter factor
+(`analysis.plan.plan` on the run's scene and settings, divided by its ``tc_chatter``): the
+measured factor, beside the table's; the wall pressure and the temperature over the run's
+last half (the hydro state is the same at every tc: both should barely move), the fraction of
+collisions the TC guard made elastic, and the ratio of the MD's collisions per unit time in
+the central fifth of the channel (|y| < 0.1 H) as a share of the channel's (where the extra
+collisions are).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+
+PLUGFLOW = str(Path(sys.executable).with_name("plugflow"))
+SCENE = {"f": 0.6, "L_over_H": 1.25, "walls": "rough"}
+#: (r, tc, seed, N): the measured points of analysis.plan.EDMD_CHATTER, the channel of
+#: N = 1155 (H = 36.5 d) and, one seed and without tc = 1e-5, the one of N = 4620 (H = 73.0 d)
+SCAN = ([(r, tc, 1, 1155) for r in (0.8, 0.85, 0.9) for tc in (1e-6, 1e-5, 1e-4, 1e-3)]
+        + [(0.95, tc, 1, 1155) for tc in (1e-6, 1e-4, 1e-3)]
+        + [(r, tc, 2, 1155) for r in (0.8, 0.85) for tc in (1e-5, 1e-4)]
+        + [(0.9, 1e-4, 2, 1155)]
+        + [(r, tc, 1, 4620) for r in (0.8, 0.85, 0.9) for tc in (1e-6, 1e-4, 1e-3)])
+
+
+def make(root: Path, r: float, tc: float, seed: int, N: int, t_end: float = 600.0) -> Path:
+    work = root / f"N{N}_r{r:g}_tc{tc:g}_seed{seed}"
+    traj = work / "traj.h5"
+    if traj.exists():
+        return traj
+    work.mkdir(parents=True, exist_ok=True)
+    subprocess.run([PLUGFLOW, "edmd", "make-scene", "--r", str(r), "--f", str(SCENE["f"]),
+                    "--N", str(N), "--L-over-H", str(SCENE["L_over_H"]),
+                    "--walls", SCENE["walls"], "--t-end", str(t_end), "--sample-interval",
+                    "10", "--seed", str(seed), "--tc", str(tc), "--out",
+                    str(work / "scene.json")], check=True, capture_output=True)
+    part = work / "traj.part.h5"
+    subprocess.run([PLUGFLOW, "edmd", "run", str(work / "scene.json"), "--out", str(part),
+                    "--quiet"], check=True, capture_output=True)
+    part.rename(traj)  # a run cut short leaves no traj.h5 behind
+    return traj
+
+
+def measure(path) -> dict:
+    import h5py
+
+    from analysis.plan import plan
+
+    with h5py.File(path, "r") as h5:
+        sc = json.loads(h5["parameters"].attrs["scene"])
+        summ = json.loads(h5["parameters"].attrs["summary"])
+        obs = h5["observables"]
+        t = obs["pair_collisions/time"][()]
+        i0 = len(t) // 2
+        p = float(np.mean(obs["pressure/value"][()][i0 + 1:]))
+        temp = float(np.mean(obs["temperature/value"][()][i0 + 1:]))
+        bins = obs["bins_collisions/value"][()]
+    per = bins[-1] - bins[i0]  # the last half's collisions per bin of y
+    nb = len(per)
+    lo, hi = round(0.4 * nb), nb - round(0.4 * nb)  # the central fifth, |y| < 0.1 H
+    cfg = {"scenes": [{k: sc[k] for k in ("r", "f", "N", "L_over_H")}], "walls": sc["walls"],
+           "engines": {"hydro": True, "edmd": True, "lammps": False},
+           "edmd": {"t_end": sc["t_end"], "sample_interval": sc["sample_interval"],
+                    "tc": sc["tc"]}}
+    e = plan(cfg)["scenes"][0]["edmd"]
+    hydro = e["collisions"] / e["tc_chatter"]
+    return {"run": str(path), "r": sc["r"], "tc": sc["tc"], "seed": sc["seed"],
+            "N": sc["N"], "f": sc["f"], "t_end": sc["t_end"],
+            "collisions": summ["collisions"], "counted": hydro,
+            "factor": summ["collisions"] / hydro, "table": e["tc_chatter"],
+            "pressure": p, "temperature": temp,
+            "tc_elastic_fraction": summ["tc_elastic_fraction"],
+            "centre_share": float(per[lo:hi].sum() / max(per.sum(), 1e-300))}
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("runs", nargs="*", type=Path)
+    ap.add_argument("--scan", type=Path, help="make the scan's runs in this directory first")
+    ap.add_argument("--jobs", type=int, default=1, help="runs at once with --scan")
+    ap.add_argument("--json", action="store_true")
+    a = ap.parse_args(argv)
+    paths = list(a.runs)
+    if a.scan is not None:
+        from concurrent.futures import ThreadPoolExecutor
+
+        def one(i):
+            r, tc, seed, N = SCAN[i]
+            print(f"run {i + 1}/{len(SCAN)}: N = {N}, r = {r:g}, tc = {tc:g}, seed {seed}",
+                  file=sys.stderr, flush=True)
+            return make(a.scan, r, tc, seed, N)
+
+        with ThreadPoolExecutor(max(a.jobs, 1)) as pool:
+            paths += list(pool.map(one, range(len(SCAN))))
+    if not paths:
+        ap.error("give trajectories or --scan DIR")
+    rows = sorted((measure(p) for p in paths), key=lambda m: (m["r"], m["tc"], m["seed"]))
+    if a.json:
+        print(json.dumps({"runs": rows}, indent=1))
+        return
+    print("| r | tc | seed | N | f | t_end | collisions | measured factor | table | p | T "
+          "| TC-elastic | centre share |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for m in rows:
+        print(f"| {m['r']:g} | {m['tc']:g} | {m['seed']} | {m['N']} | {m['f']:g} "
+              f"| {m['t_end']:g} | {m['collisions']:.4g} | {m['factor']:.3f} "
+              f"| {m['table']:.3f} | {m['pressure']:.2f} | {m['temperature']:.2f} "
+              f"| {m['tc_elastic_fraction']:.4f} | {m['centre_share']:.3f} |")
+
+
+if __name__ == "__main__":
+    main()
