@@ -2,7 +2,7 @@
 scenes the model was not built on, each run alone on the machine.
 
 Usage: .venv/bin/python benchmarks/plan_batch.py [--out batch.json] [--only NAME ...]
-           [--set first|second|third]
+           [--set first|second|third|fourth]
 
 For each run of :data:`BATCH` (EDMD and LAMMPS, N = 800-10044, f = 0.2-0.7, r = 0.8-0.99,
 both wall kinds for the EDMD, L/H = 1-3): `plugflow plan --calibrate`'s measurement
@@ -86,7 +86,23 @@ ROWS_THIRD = [
     ("deep plug r = 0.82 f = 0.55 N = 8000", "edmd", 0.82, 0.55, 8000, 1.25, "rough", 200.0,
      1e-4),
 ]
-SETS = {"first": ROWS, "second": ROWS_SECOND, "third": ROWS_THIRD}
+#: a fourth batch (``--set fourth``), chosen on 2026-12-24 after the chatter table was complete
+#: (its widths H = 36.5 and 73 d) and not seen by it: channels of H = 50-71 d between the
+#: table's widths, r = 0.8-0.9, tc = 1e-6-1e-3, both walls
+ROWS_FOURTH = [
+    ("r = 0.85 f = 0.55 N = 2500 tc = 1e-5", "edmd", 0.85, 0.55, 2500, 1.25, "rough", 400.0,
+     1e-5),
+    ("bounce-back r = 0.8 f = 0.65 L/H = 1", "edmd", 0.8, 0.65, 2000, 1.0, "bounce-back",
+     400.0, 1e-4),
+    ("r = 0.87 f = 0.6 L/H = 1.5 tc = 1e-6", "edmd", 0.87, 0.6, 3500, 1.5, "rough", 300.0,
+     1e-6),
+    ("r = 0.9 f = 0.55 N = 4000 tc = 1e-3", "edmd", 0.9, 0.55, 4000, 1.25, "rough", 300.0,
+     1e-3),
+    ("r = 0.8 f = 0.5 N = 1800 tc = 1e-5", "edmd", 0.8, 0.5, 1800, 1.25, "rough", 500.0, 1e-5),
+    ("r = 0.84 f = 0.6 N = 2200 tc = 3e-5", "edmd", 0.84, 0.6, 2200, 1.25, "rough", 500.0,
+     3e-5),
+]
+SETS = {"first": ROWS, "second": ROWS_SECOND, "third": ROWS_THIRD, "fourth": ROWS_FOURTH}
 
 
 def batch(name: str = "first"):
@@ -153,13 +169,14 @@ def main(argv=None):
     ap.add_argument("--out", type=Path, default=Path("plan_batch.json"))
     ap.add_argument("--only", nargs="*", help="run only the named rows")
     ap.add_argument("--set", choices=tuple(SETS), default="first",
-                    help="the batch: the first (2026-12-22), the second or the third "
+                    help="the batch: the first (2026-12-22), the second, third or fourth "
                     "(2026-12-24)")
     a = ap.parse_args(argv)
     rows, ratios = [], []
     print("| run | engine | N | speed | predicted CPU s | measured CPU s | ratio |")
     print("|---|---|---|---|---|---|---|")
-    prefix = {"first": "batch", "second": "batch 2", "third": "batch 3"}[a.set]
+    prefix = {"first": "batch", "second": "batch 2", "third": "batch 3",
+              "fourth": "batch 4"}[a.set]
     for name, engine, scene, settings in batch(a.set):
         if a.only and name not in a.only:
             continue
