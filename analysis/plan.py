@@ -167,8 +167,9 @@ EDMD_REF_EVENTS = {"cross": 0.230, "wall": 0.0009, "neighbours": 8.66}
 #: steady Fig. 1 state's hydro, as the README's ~8.6 of the 3 x 3 cells)
 EDMD_SCAN_SHARE = 0.45
 #: The TC guard's chatter: the run's pair collisions over the count's (:func:`count_state`,
-#: :func:`collisions_by`), whole runs from a random start, against the channel's width H
-#: (:data:`EDMD_CHATTER_H`), r (:data:`EDMD_CHATTER_R`) and the TC time
+#: :func:`collisions_by`), whole runs from a random start, against the depth of the crystal
+#: (the count state's plug width; the table's channels of width :data:`EDMD_CHATTER_H`, whose
+#: plugs are :data:`EDMD_CHATTER_PLUG`), r (:data:`EDMD_CHATTER_R`) and the TC time
 #: (:data:`EDMD_CHATTER_TC`). Measured on 2026-12-24 (`benchmarks/plan_chatter.py --scan`,
 #: 4744 CPU s) in the channels of f = 0.6, L/H = 1.25, rough walls, N = 1155 (H = 36.5 d) and
 #: 4620 (H = 73.0 d), to t = 600; at N = 1155 the mean of two seeds at five points (they
@@ -182,9 +183,9 @@ EDMD_SCAN_SHARE = 0.45
 #: tc = 1e-6, H = 73 d) and, where the guard makes half its collisions elastic (tc = 1e-3),
 #: collides less than the hydro state (0.56-0.71). At r = 0.95 the runs give 0.96-0.98, the
 #: count's own error there (the deep plugs of r = 0.95 give 1.01-1.05 at tc = 1e-4), and the
-#: table takes 1. log K is interpolated linearly in log H, r and log10 tc, held at the edges;
-#: outside them (H > 73 d, r < 0.8, tc < 1e-6) the estimate says so (``note``;
-#: docs/plan.md, "The TC guard's chatter")
+#: table takes 1. log K is interpolated linearly in the depth coordinate, r and log10 tc, and
+#: held at the edges; outside them (r < 0.8, tc < 1e-6, a plug narrower or deeper than the
+#: table's at that r) the estimate says so (``note``; docs/plan.md, "The TC guard's chatter")
 EDMD_CHATTER_H = (36.52, 73.04)
 EDMD_CHATTER_R = (0.80, 0.85, 0.90, 0.95)
 EDMD_CHATTER_TC = (1e-6, 1e-5, 1e-4, 1e-3)
@@ -196,11 +197,31 @@ EDMD_CHATTER = (((2.330, 1.903, 1.625, 1.011),
                  (3.458, 2.226, 1.433, 0.561),
                  (1.866, 1.487, 1.185, 0.577),
                  (1.0, 1.0, 1.0, 1.0)))
+#: the plug widths (d) of the table's channels (:data:`EDMD_CHATTER_H`) at each r of
+#: :data:`EDMD_CHATTER_R`: the count state's (`count_state(Scene(r, 0.6, N, 1.25), "auto")
+#: ["plug_width"]`, N = 1155 and 4620; tests/test_analysis_plan.py recomputes them). The chatter
+#: is the plug's, so its depth is the plug's, not the channel's: a channel of f = 0.5 has a
+#: narrower plug than one of f = 0.6 at the same H (the fourth batch's r = 0.8, f = 0.5,
+#: N = 1800 run made 2.06 times the hydro count; the width H gave 3.12, its plug 2.18)
+EDMD_CHATTER_PLUG = ((14.515, 13.825, 12.679, 9.558),
+                     (34.350, 33.287, 31.620, 28.402))
 
 
-def chatter_factor(r: float, tc: float, H: float = EDMD_CHATTER_H[0]) -> float:
+def chatter_depth(r: float, plug_width: float) -> float:
+    """The chatter table's depth coordinate of a plug of ``plug_width`` (d) at restitution
+    ``r``: 0 at the narrow channel's plug, 1 at the wide one's (:data:`EDMD_CHATTER_PLUG`,
+    interpolated linearly in r), linear in log plug_width; not held (-inf without a plug)."""
+    rr = min(max(r, EDMD_CHATTER_R[0]), EDMD_CHATTER_R[-1])
+    w0, w1 = (math.log(float(np.interp(rr, EDMD_CHATTER_R, row))) for row in EDMD_CHATTER_PLUG)
+    if plug_width <= 0:
+        return -math.inf
+    return (math.log(plug_width) - w0) / (w1 - w0)
+
+
+def chatter_factor(r: float, tc: float, plug_width: float = EDMD_CHATTER_PLUG[0][0]) -> float:
     """The run's collisions over the count's hydro state's at restitution ``r``, TC time
-    ``tc`` and channel width ``H`` (d) (:data:`EDMD_CHATTER`; 1 at r >= 0.95)."""
+    ``tc`` and the count state's plug width ``plug_width`` (d) (:data:`EDMD_CHATTER`, at the
+    depth :func:`chatter_depth`, held at the table's edges; 1 at r >= 0.95)."""
     from scipy.interpolate import RegularGridInterpolator
 
     if r >= EDMD_CHATTER_R[-1]:
@@ -209,10 +230,10 @@ def chatter_factor(r: float, tc: float, H: float = EDMD_CHATTER_H[0]) -> float:
     def held(v, edges):
         return min(max(v, edges[0]), edges[-1])
 
-    x = (math.log(held(H, EDMD_CHATTER_H)), held(r, EDMD_CHATTER_R),
+    x = (held(chatter_depth(r, plug_width), (0.0, 1.0)), held(r, EDMD_CHATTER_R),
          math.log10(held(tc, EDMD_CHATTER_TC)))
-    grid = RegularGridInterpolator((np.log(EDMD_CHATTER_H), EDMD_CHATTER_R,
-                                    np.log10(EDMD_CHATTER_TC)), np.log(EDMD_CHATTER))
+    grid = RegularGridInterpolator(((0.0, 1.0), EDMD_CHATTER_R, np.log10(EDMD_CHATTER_TC)),
+                                   np.log(EDMD_CHATTER))
     return float(np.exp(grid(x)))
 
 
@@ -363,7 +384,8 @@ def hydro_state(scene, closure: str, boundary: str, tol: float = PLAN_TOL):
         return None
     Hh = hp["H"]
     return {"y": s.y * Hh, "n": s.n * N_MAX, "u": s.u(hp["eps"]) * math.sqrt(Hh),
-            "T": s.T(hp["eps"]) * Hh, "plug": bool(s.plug_width > 0)}
+            "T": s.T(hp["eps"]) * Hh, "plug": bool(s.plug_width > 0),
+            "plug_width": float(s.plug_width) * Hh}
 
 
 def count_state(scene, boundary: str, fallback=None, tol: float = PLAN_TOL):
@@ -589,7 +611,8 @@ def _edmd_run(sc, st: dict, rs: dict, edmd_cfg: dict, speed: float, start: str) 
     its start-up, frames and column record; the TC guard's chatter (:func:`chatter_factor`)
     multiplies the pair collisions, and ``note`` says where the table is left."""
     tc = float(edmd_cfg.get("tc", EDMD_TC_DEFAULT))
-    chatter = chatter_factor(sc.r, tc, sc.H)
+    plug = float(st.get("plug_width", 0.0))
+    chatter = chatter_factor(sc.r, tc, plug)
     # the chatter adds pair collisions, not crossings nor wall collisions
     ev = event_rates(st, sc.L, sc.H)
     ev["pair"] *= chatter
@@ -608,21 +631,40 @@ def _edmd_run(sc, st: dict, rs: dict, edmd_cfg: dict, speed: float, start: str) 
                                     "wall": ev["wall"] / ev["pair"]},
            "memory_mb": EDMD_MEMORY[0] + EDMD_MEMORY[1] * sc.N / 1e6}
     out["tc_chatter"] = chatter
-    outside = [w for w, bad in ((f"r = {sc.r:g} < {EDMD_CHATTER_R[0]:g}", sc.r < EDMD_CHATTER_R[0]),
-                                (f"tc = {tc:g} < {EDMD_CHATTER_TC[0]:g}", tc < EDMD_CHATTER_TC[0]),
-                                (f"H = {sc.H:.0f} d > {EDMD_CHATTER_H[-1]:.0f} d",
-                                 sc.H > EDMD_CHATTER_H[-1] * 1.01)) if bad]
-    if outside and sc.r < EDMD_CHATTER_R[-1]:
-        # a more inelastic crystal, a smaller tc, or a deeper crystal at tc <= 1e-4 chatters
-        # more; a deeper one at tc = 1e-3, where the guard makes half its collisions elastic,
-        # less (docs/plan.md, "The TC guard's chatter")
-        lower = sc.r < EDMD_CHATTER_R[0] or tc < EDMD_CHATTER_TC[0] or tc <= 3e-4
-        out["note"] = (f"{' and '.join(outside)}: outside the TC chatter table (measured at "
-                       "H = 37-73 d, r = 0.8-0.95, tc = 1e-6-1e-3), whose edge value "
-                       f"{chatter:.2f} it takes: likely "
-                       + ("a lower bound" if lower else "an upper bound (a deeper crystal "
-                          "chatters less at tc = 1e-3)"))
+    if sc.r < EDMD_CHATTER_R[-1]:
+        out.update(_chatter_note(sc.r, tc, plug, chatter))
     return out
+
+
+def _chatter_note(r: float, tc: float, plug: float, chatter: float) -> dict:
+    """``{"note": ...}`` where the chatter table is left (r < 0.8, tc < 1e-6, a plug narrower
+    or deeper than the table's at that r), saying which way its edge value likely errs: a more
+    inelastic crystal, a smaller tc or a deeper crystal at tc <= 1e-4 chatters more, a
+    narrower one less; at tc = 1e-3, where the guard makes half the deep crystal's collisions
+    elastic, the deeper crystal collides less and the narrow one as its hydro state
+    (docs/plan.md, "The TC guard's chatter")."""
+    depth = chatter_depth(r, plug)
+    small_tc = tc <= 3e-4
+    outside = []
+    if r < EDMD_CHATTER_R[0]:
+        outside.append((f"r = {r:g} < {EDMD_CHATTER_R[0]:g}", +1))
+    if tc < EDMD_CHATTER_TC[0]:
+        outside.append((f"tc = {tc:g} < {EDMD_CHATTER_TC[0]:g}", +1))
+    if depth > 1.0 + 0.01:
+        outside.append((f"a plug of {plug:.0f} d, deeper than the table's", +1 if small_tc else -1))
+    elif depth < -0.01:
+        outside.append(("no plug" if plug <= 0 else f"a plug of {plug:.0f} d, narrower than "
+                        "the table's", -1 if small_tc else 0))
+    if not outside:
+        return {}
+    signs = {s for _, s in outside}
+    bound = ("a lower bound" if signs == {+1} else "an upper bound" if signs == {-1}
+             else "near it" if signs == {0} else "of unknown sign")
+    w0, w1 = (float(np.interp(min(max(r, EDMD_CHATTER_R[0]), EDMD_CHATTER_R[-1]),
+                              EDMD_CHATTER_R, row)) for row in EDMD_CHATTER_PLUG)
+    return {"note": f"{' and '.join(w for w, _ in outside)}: outside the TC chatter table "
+                    f"(measured at r = 0.8-0.95, tc = 1e-6-1e-3, plugs of {w0:.0f}-{w1:.0f} d "
+                    f"at this r), whose edge value {chatter:.2f} it takes: likely {bound}"}
 
 
 def _other_jobs(config: dict, scene, state, row: dict) -> float:

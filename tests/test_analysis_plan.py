@@ -99,12 +99,12 @@ def test_plan_counts_the_tc_guards_chatter():
     # chatter (analysis.plan.EDMD_CHATTER, measured in the channel of H = 36.5 d: 2.33 at
     # r = 0.8, tc = 1e-6 against 1.01 at 1e-3): the predicted collisions follow the table's
     # ratio exactly (the same hydro state, and the chatter adds pair collisions only); the
-    # estimate has a note only outside the table (r < 0.8, tc < 1e-6 or H > 73 d, below
-    # r = 0.95)
+    # estimate has a note only outside the table (r < 0.8, tc < 1e-6, a plug narrower or
+    # deeper than the table's channels' at that r; below r = 0.95)
     from analysis.plan import EDMD_CHATTER, plan
 
-    def edmd(r, tc, N=1155):
-        return plan({"scenes": [{"r": r, "f": 0.6, "N": N, "L_over_H": 1.25}],
+    def edmd(r, tc, N=1155, f=0.6):
+        return plan({"scenes": [{"r": r, "f": f, "N": N, "L_over_H": 1.25}],
                      "walls": "rough", "engines": {"hydro": True, "edmd": True, "lammps": False},
                      "edmd": {"tc": tc}})["scenes"][0]["edmd"]
 
@@ -118,7 +118,15 @@ def test_plan_counts_the_tc_guards_chatter():
     assert "note" not in fine and "note" not in edmd(0.85, 1e-4)
     assert "lower bound" in edmd(0.75, 1e-4)["note"]
     assert "lower bound" in edmd(0.8, 1e-7)["note"]
-    assert "H = 115 d > 73 d" in edmd(0.85, 1e-4, N=11500)["note"]
+    deep = edmd(0.85, 1e-4, N=11500)["note"]
+    assert "deeper than the table's" in deep and "lower bound" in deep
+    assert "narrower than the table's" in edmd(0.85, 1e-4, f=0.5)["note"]
+    assert "no plug" in edmd(0.9, 1e-4, f=0.3)["note"]
+    # the depth is the plug's, not the channel's: at the same H (49.9 d), r and tc, the
+    # narrower plug of f = 0.5 (16 d against 23 d) chatters less than f = 0.6's (2.18 against
+    # 3.16; the run of f = 0.5 made 2.06 times the hydro count, docs/plan.md)
+    thin, thick = edmd(0.8, 1e-5, N=1800, f=0.5), edmd(0.8, 1e-5, N=2160)
+    assert thin["tc_chatter"] < 0.8 * thick["tc_chatter"]
     assert "note" not in edmd(0.96, 1e-7)  # no chatter at r >= 0.95, whatever tc
     for row in (fine, coarse):  # the events the cost counts, the hydro state's
         assert row["events_per_collision"]["cell_crossing"] > 0
@@ -156,33 +164,56 @@ def test_the_engines_collisions_grow_as_the_tc_guard_shrinks(tmp_path, r, low, h
     assert ps[1] == pytest.approx(ps[0], rel=0.03)
 
 
-def test_chatter_table_interpolates_in_r_and_log_tc():
-    # log K trilinear in log H, r and log10 tc between the measured nodes (the factor grows
+def test_chatter_table_interpolates_in_depth_r_and_log_tc():
+    # log K trilinear in the depth coordinate (log of the plug width, 0 and 1 at the table's
+    # channels' plugs at that r), r and log10 tc between the measured nodes (the factor grows
     # by orders of magnitude: 2.3 to 17 from H = 36.5 to 73 d at r = 0.8, tc = 1e-6), held at
     # the edges, 1 at r >= 0.95
     from analysis.plan import (
         EDMD_CHATTER,
-        EDMD_CHATTER_H,
+        EDMD_CHATTER_PLUG,
         EDMD_CHATTER_R,
         EDMD_CHATTER_TC,
+        chatter_depth,
         chatter_factor,
     )
 
-    for k, H in enumerate(EDMD_CHATTER_H):
+    for k in (0, 1):
         for i, r in enumerate(EDMD_CHATTER_R):
+            assert chatter_depth(r, EDMD_CHATTER_PLUG[k][i]) == pytest.approx(k, abs=1e-12)
             for j, tc in enumerate(EDMD_CHATTER_TC):
-                assert chatter_factor(r, tc, H) == pytest.approx(EDMD_CHATTER[k][i][j],
-                                                                 rel=1e-12)
+                assert chatter_factor(r, tc, EDMD_CHATTER_PLUG[k][i]) == pytest.approx(
+                    EDMD_CHATTER[k][i][j], rel=1e-12)
     t = EDMD_CHATTER[0]
-    mid = chatter_factor(0.825, math.sqrt(1e-6 * 1e-5), EDMD_CHATTER_H[0])
+    w_mid = 0.5 * (EDMD_CHATTER_PLUG[0][0] + EDMD_CHATTER_PLUG[0][1])  # the plug at r = 0.825
+    mid = chatter_factor(0.825, math.sqrt(1e-6 * 1e-5), w_mid)
     assert mid == pytest.approx(math.prod(t[i][j] for i in (0, 1) for j in (0, 1)) ** 0.25,
                                 rel=1e-12)
-    H_mid = math.sqrt(EDMD_CHATTER_H[0] * EDMD_CHATTER_H[1])
-    assert chatter_factor(0.8, 1e-4, H_mid) == pytest.approx(
+    W_mid = math.sqrt(EDMD_CHATTER_PLUG[0][0] * EDMD_CHATTER_PLUG[1][0])
+    assert chatter_depth(0.8, W_mid) == pytest.approx(0.5, rel=1e-12)
+    assert chatter_factor(0.8, 1e-4, W_mid) == pytest.approx(
         math.sqrt(EDMD_CHATTER[0][0][2] * EDMD_CHATTER[1][0][2]), rel=1e-12)
-    assert chatter_factor(0.7, 1e-8, 10.0) == chatter_factor(0.8, 1e-6, EDMD_CHATTER_H[0])
-    assert chatter_factor(0.8, 1.0, 500.0) == chatter_factor(0.8, 1e-3, EDMD_CHATTER_H[1])
+    # held: a narrower plug, or none, takes the narrow channel's value; a deeper one the wide's
+    narrow = chatter_factor(0.8, 1e-6, EDMD_CHATTER_PLUG[0][0])
+    assert chatter_factor(0.7, 1e-8, 5.0) == narrow == chatter_factor(0.8, 1e-6, 0.0)
+    assert chatter_factor(0.8, 1.0, 500.0) == chatter_factor(0.8, 1e-3, EDMD_CHATTER_PLUG[1][0])
     assert chatter_factor(0.97, 1e-6) == 1.0 == chatter_factor(1.0, 0.0)
+
+
+@pytest.mark.slow
+def test_chatter_tables_plug_widths_are_the_count_states():
+    # EDMD_CHATTER_PLUG is the count state's plug width of the table's channels (f = 0.6,
+    # L/H = 1.25, rough walls, N = 1155 and 4620); a change of the count's closure or walls
+    # moves them, and then the depth coordinate no longer points at the runs the table holds.
+    # 1e-3 relative: the solve's tolerance (PLAN_TOL) moves the width by less, and the table
+    # keeps 5 digits
+    from analysis.plan import EDMD_CHATTER_PLUG, EDMD_CHATTER_R, count_state
+    from plugflow.scene import Scene
+
+    for k, N in enumerate((1155, 4620)):
+        for i in (0, 2):  # r = 0.8 and 0.9
+            st = count_state(Scene(EDMD_CHATTER_R[i], 0.6, N, 1.25, walls="rough"), "auto")
+            assert st["plug_width"] == pytest.approx(EDMD_CHATTER_PLUG[k][i], rel=1e-3)
 
 
 def test_collisions_counted_with_the_crystals_measured_dissipation():
