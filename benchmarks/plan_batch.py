@@ -2,7 +2,7 @@
 scenes the model was not built on, each run alone on the machine.
 
 Usage: .venv/bin/python benchmarks/plan_batch.py [--out batch.json] [--only NAME ...]
-           [--set first|second|third|fourth]
+           [--set first|second|third|fourth|fifth]
 
 For each run of :data:`BATCH` (EDMD and LAMMPS, N = 800-10044, f = 0.2-0.7, r = 0.8-0.99,
 both wall kinds for the EDMD, L/H = 1-3): `plugflow plan --calibrate`'s measurement
@@ -102,7 +102,28 @@ ROWS_FOURTH = [
     ("r = 0.84 f = 0.6 N = 2200 tc = 3e-5", "edmd", 0.84, 0.6, 2200, 1.25, "rough", 500.0,
      3e-5),
 ]
-SETS = {"first": ROWS, "second": ROWS_SECOND, "third": ROWS_THIRD, "fourth": ROWS_FOURTH}
+#: a fifth batch (``--set fifth``), chosen on 2026-12-24 after the chatter table's depth became
+#: the count state's plug width (analysis.plan.chatter_depth) and before any run of them:
+#: plugs narrower than the table's or none (the edge the table holds), plugs of f != 0.6 between
+#: its widths, r and tc between its nodes (r = 0.81-0.92, tc = 3e-4), a deeper plug, a dense
+#: narrow channel, a long one, both walls
+ROWS_FIFTH = [
+    ("no plug r = 0.8 f = 0.25 L/H = 2", "edmd", 0.8, 0.25, 1500, 2.0, "rough", 1000.0, 1e-4),
+    ("r = 0.82 f = 0.45 N = 3000 tc = 1e-6", "edmd", 0.82, 0.45, 3000, 1.25, "rough", 300.0,
+     1e-6),
+    ("bounce-back r = 0.87 f = 0.65 L/H = 1.5 tc = 1e-5", "edmd", 0.87, 0.65, 2000, 1.5,
+     "bounce-back", 600.0, 1e-5),
+    ("dense r = 0.8 f = 0.7 N = 1500", "edmd", 0.8, 0.7, 1500, 1.25, "rough", 500.0, 1e-4),
+    ("r = 0.92 f = 0.55 N = 3500 tc = 1e-6", "edmd", 0.92, 0.55, 3500, 1.25, "rough", 300.0,
+     1e-6),
+    ("r = 0.83 f = 0.5 N = 5000 tc = 3e-4", "edmd", 0.83, 0.5, 5000, 1.25, "rough", 250.0,
+     3e-4),
+    ("long r = 0.86 f = 0.6 L/H = 3", "edmd", 0.86, 0.6, 3000, 3.0, "rough", 600.0, 1e-4),
+    ("deeper r = 0.81 f = 0.55 N = 6000 tc = 1e-5", "edmd", 0.81, 0.55, 6000, 1.25, "rough",
+     150.0, 1e-5),
+]
+SETS = {"first": ROWS, "second": ROWS_SECOND, "third": ROWS_THIRD, "fourth": ROWS_FOURTH,
+        "fifth": ROWS_FIFTH}
 
 
 def batch(name: str = "first"):
@@ -169,14 +190,14 @@ def main(argv=None):
     ap.add_argument("--out", type=Path, default=Path("plan_batch.json"))
     ap.add_argument("--only", nargs="*", help="run only the named rows")
     ap.add_argument("--set", choices=tuple(SETS), default="first",
-                    help="the batch: the first (2026-12-22), the second, third or fourth "
+                    help="the batch: the first (2026-12-22), the second to fifth "
                     "(2026-12-24)")
     a = ap.parse_args(argv)
     rows, ratios = [], []
     print("| run | engine | N | speed | predicted CPU s | measured CPU s | ratio |")
     print("|---|---|---|---|---|---|---|")
     prefix = {"first": "batch", "second": "batch 2", "third": "batch 3",
-              "fourth": "batch 4"}[a.set]
+              "fourth": "batch 4", "fifth": "batch 5"}[a.set]
     for name, engine, scene, settings in batch(a.set):
         if a.only and name not in a.only:
             continue
