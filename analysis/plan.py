@@ -171,10 +171,12 @@ EDMD_SCAN_SHARE = 0.45
 #: (the count state's plug width; the table's channels of width :data:`EDMD_CHATTER_H`, whose
 #: plugs are :data:`EDMD_CHATTER_PLUG`), r (:data:`EDMD_CHATTER_R`) and the TC time
 #: (:data:`EDMD_CHATTER_TC`). Measured on 2026-12-24 (`benchmarks/plan_chatter.py --scan`,
-#: 4744 CPU s) in the channels of f = 0.6, L/H = 1.25, rough walls, N = 1155 (H = 36.5 d) and
-#: 4620 (H = 73.0 d), to t = 600; at N = 1155 the mean of two seeds at five points (they
-#: differ by up to 0.24, +- 8 %), at N = 4620 one seed and no tc = 1e-5 run (its column is the
-#: log-midpoint of 1e-6 and 1e-4, i.e. interpolated). Below r = 0.9 the inelastic crystal makes
+#: 38 runs, 6768 CPU s; the row r = 0.825 added after the third to fifth batches, whose
+#: r = 0.82-0.83 channels at tc = 1e-6 lay at 1.34-1.51) in the channels of f = 0.6,
+#: L/H = 1.25, rough walls, N = 1155 (H = 36.5 d) and 4620 (H = 73.0 d), to t = 600; at
+#: N = 1155 the mean of two seeds at seven points (they differ by up to 0.27, +- 9 %), at
+#: N = 4620 one seed and no tc = 1e-5 run (its column is the log-midpoint of 1e-6 and 1e-4,
+#: i.e. interpolated). Below r = 0.9 the inelastic crystal makes
 #: sequences of ever closer collisions (inelastic collapse) that only the guard ends: at the
 #: same pressure and temperature (within 2 % and 11 %) the r = 0.8 channel of H = 36.5 d makes
 #: 2.3 times as many collisions at tc = 1e-6 as at 1e-3, slow ones (the virial: p fixed, the
@@ -187,13 +189,15 @@ EDMD_SCAN_SHARE = 0.45
 #: held at the edges; outside them (r < 0.8, tc < 1e-6, a plug narrower or deeper than the
 #: table's at that r) the estimate says so (``note``; docs/plan.md, "The TC guard's chatter")
 EDMD_CHATTER_H = (36.52, 73.04)
-EDMD_CHATTER_R = (0.80, 0.85, 0.90, 0.95)
+EDMD_CHATTER_R = (0.80, 0.825, 0.85, 0.90, 0.95)
 EDMD_CHATTER_TC = (1e-6, 1e-5, 1e-4, 1e-3)
 EDMD_CHATTER = (((2.330, 1.903, 1.625, 1.011),
+                 (1.732, 1.630, 1.550, 0.999),
                  (1.416, 1.405, 1.411, 1.009),
                  (1.110, 1.076, 1.097, 0.958),
                  (1.0, 1.0, 1.0, 1.0)),
                 ((16.95, 5.708, 1.922, 0.714),
+                 (6.900, 3.518, 1.794, 0.599),
                  (3.458, 2.226, 1.433, 0.561),
                  (1.866, 1.487, 1.185, 0.577),
                  (1.0, 1.0, 1.0, 1.0)))
@@ -203,8 +207,8 @@ EDMD_CHATTER = (((2.330, 1.903, 1.625, 1.011),
 #: is the plug's, so its depth is the plug's, not the channel's: a channel of f = 0.5 has a
 #: narrower plug than one of f = 0.6 at the same H (the fourth batch's r = 0.8, f = 0.5,
 #: N = 1800 run made 2.06 times the hydro count; the width H gave 3.12, its plug 2.18)
-EDMD_CHATTER_PLUG = ((14.515, 13.825, 12.679, 9.558),
-                     (34.350, 33.287, 31.620, 28.402))
+EDMD_CHATTER_PLUG = ((14.515, 14.204, 13.825, 12.679, 9.558),
+                     (34.350, 33.871, 33.287, 31.620, 28.402))
 
 
 def chatter_depth(r: float, plug_width: float) -> float:
@@ -663,8 +667,8 @@ def _chatter_note(r: float, tc: float, plug: float, chatter: float) -> dict:
     w0, w1 = (float(np.interp(min(max(r, EDMD_CHATTER_R[0]), EDMD_CHATTER_R[-1]),
                               EDMD_CHATTER_R, row)) for row in EDMD_CHATTER_PLUG)
     return {"note": f"{' and '.join(w for w, _ in outside)}: outside the TC chatter table "
-                    f"(measured at r = 0.8-0.95, tc = 1e-6-1e-3, plugs of {w0:.0f}-{w1:.0f} d "
-                    f"at this r), whose edge value {chatter:.2f} it takes: likely {bound}"}
+                    f"(r = 0.8-0.95, tc = 1e-6-1e-3, plugs of {w0:.0f}-{w1:.0f} d at this r); "
+                    f"its edge value {chatter:.2f} is likely {bound}"}
 
 
 def _other_jobs(config: dict, scene, state, row: dict) -> float:

@@ -185,8 +185,9 @@ def test_chatter_table_interpolates_in_depth_r_and_log_tc():
                 assert chatter_factor(r, tc, EDMD_CHATTER_PLUG[k][i]) == pytest.approx(
                     EDMD_CHATTER[k][i][j], rel=1e-12)
     t = EDMD_CHATTER[0]
-    w_mid = 0.5 * (EDMD_CHATTER_PLUG[0][0] + EDMD_CHATTER_PLUG[0][1])  # the plug at r = 0.825
-    mid = chatter_factor(0.825, math.sqrt(1e-6 * 1e-5), w_mid)
+    r_mid = 0.5 * (EDMD_CHATTER_R[0] + EDMD_CHATTER_R[1])
+    w_mid = 0.5 * (EDMD_CHATTER_PLUG[0][0] + EDMD_CHATTER_PLUG[0][1])  # the plug at r_mid
+    mid = chatter_factor(r_mid, math.sqrt(1e-6 * 1e-5), w_mid)
     assert mid == pytest.approx(math.prod(t[i][j] for i in (0, 1) for j in (0, 1)) ** 0.25,
                                 rel=1e-12)
     W_mid = math.sqrt(EDMD_CHATTER_PLUG[0][0] * EDMD_CHATTER_PLUG[1][0])
@@ -211,7 +212,7 @@ def test_chatter_tables_plug_widths_are_the_count_states():
     from plugflow.scene import Scene
 
     for k, N in enumerate((1155, 4620)):
-        for i in (0, 2):  # r = 0.8 and 0.9
+        for i in (EDMD_CHATTER_R.index(0.8), EDMD_CHATTER_R.index(0.9)):
             st = count_state(Scene(EDMD_CHATTER_R[i], 0.6, N, 1.25, walls="rough"), "auto")
             assert st["plug_width"] == pytest.approx(EDMD_CHATTER_PLUG[k][i], rel=1e-3)
 
