@@ -2,7 +2,7 @@
 scenes the model was not built on, each run alone on the machine.
 
 Usage: .venv/bin/python benchmarks/plan_batch.py [--out batch.json] [--only NAME ...]
-           [--set first|second|third|fourth|fifth]
+           [--set first|second|third|fourth|fifth|sixth]
 
 For each run of :data:`BATCH` (EDMD and LAMMPS, N = 800-10044, f = 0.2-0.7, r = 0.8-0.99,
 both wall kinds for the EDMD, L/H = 1-3): `plugflow plan --calibrate`'s measurement
@@ -122,8 +122,27 @@ ROWS_FIFTH = [
     ("deeper r = 0.81 f = 0.55 N = 6000 tc = 1e-5", "edmd", 0.81, 0.55, 6000, 1.25, "rough",
      150.0, 1e-5),
 ]
+#: a sixth batch (``--set sixth``), chosen on 2026-12-24 after the chatter table's row r = 0.825
+#: and before any run of them: r = 0.8-0.94 between the table's rows, tc between its columns
+#: (3e-6), plugs between its widths at f = 0.5-0.65, a narrow plug of f = 0.3, both walls
+ROWS_SIXTH = [
+    ("r = 0.84 f = 0.55 N = 3500 tc = 1e-6", "edmd", 0.84, 0.55, 3500, 1.25, "rough", 250.0,
+     1e-6),
+    ("bounce-back r = 0.815 f = 0.6 N = 2500", "edmd", 0.815, 0.6, 2500, 1.25, "bounce-back",
+     400.0, 1e-4),
+    ("narrow plug r = 0.85 f = 0.3 L/H = 1.5 tc = 1e-5", "edmd", 0.85, 0.3, 2000, 1.5, "rough",
+     800.0, 1e-5),
+    ("r = 0.83 f = 0.65 N = 4000 L/H = 2 tc = 1e-5", "edmd", 0.83, 0.65, 4000, 2.0, "rough",
+     250.0, 1e-5),
+    ("r = 0.88 f = 0.5 N = 5000 tc = 1e-6", "edmd", 0.88, 0.5, 5000, 1.25, "rough", 250.0,
+     1e-6),
+    ("r = 0.8 f = 0.55 N = 2000 tc = 3e-6", "edmd", 0.8, 0.55, 2000, 1.25, "rough", 400.0,
+     3e-6),
+    ("r = 0.94 f = 0.6 N = 2500 tc = 1e-5", "edmd", 0.94, 0.6, 2500, 1.25, "rough", 500.0,
+     1e-5),
+]
 SETS = {"first": ROWS, "second": ROWS_SECOND, "third": ROWS_THIRD, "fourth": ROWS_FOURTH,
-        "fifth": ROWS_FIFTH}
+        "fifth": ROWS_FIFTH, "sixth": ROWS_SIXTH}
 
 
 def batch(name: str = "first"):
@@ -190,14 +209,14 @@ def main(argv=None):
     ap.add_argument("--out", type=Path, default=Path("plan_batch.json"))
     ap.add_argument("--only", nargs="*", help="run only the named rows")
     ap.add_argument("--set", choices=tuple(SETS), default="first",
-                    help="the batch: the first (2026-12-22), the second to fifth "
+                    help="the batch: the first (2026-12-22), the second to sixth "
                     "(2026-12-24)")
     a = ap.parse_args(argv)
     rows, ratios = [], []
     print("| run | engine | N | speed | predicted CPU s | measured CPU s | ratio |")
     print("|---|---|---|---|---|---|---|")
     prefix = {"first": "batch", "second": "batch 2", "third": "batch 3",
-              "fourth": "batch 4", "fifth": "batch 5"}[a.set]
+              "fourth": "batch 4", "fifth": "batch 5", "sixth": "batch 6"}[a.set]
     for name, engine, scene, settings in batch(a.set):
         if a.only and name not in a.only:
             continue
