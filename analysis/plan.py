@@ -167,34 +167,43 @@ EDMD_REF_EVENTS = {"cross": 0.230, "wall": 0.0009, "neighbours": 8.66}
 #: steady Fig. 1 state's hydro, as the README's ~8.6 of the 3 x 3 cells)
 EDMD_SCAN_SHARE = 0.45
 #: The TC guard's chatter: the run's pair collisions over the count's (:func:`count_state`,
-#: :func:`collisions_by`), whole runs from a random start, against the depth of the crystal
-#: (the count state's plug width; the table's channels of width :data:`EDMD_CHATTER_H`, whose
-#: plugs are :data:`EDMD_CHATTER_PLUG`), r (:data:`EDMD_CHATTER_R`) and the TC time
-#: (:data:`EDMD_CHATTER_TC`). Measured on 2026-12-24 (`benchmarks/plan_chatter.py --scan`,
-#: 38 runs, 6768 CPU s; the row r = 0.825 added after the third to fifth batches, whose
-#: r = 0.82-0.83 channels at tc = 1e-6 lay at 1.34-1.51) in the channels of f = 0.6,
-#: L/H = 1.25, rough walls, N = 1155 (H = 36.5 d) and 4620 (H = 73.0 d), to t = 600; at
-#: N = 1155 the mean of two seeds at seven points (they differ by up to 0.27, +- 9 %), at
-#: N = 4620 one seed and no tc = 1e-5 run (its column is the log-midpoint of 1e-6 and 1e-4,
-#: i.e. interpolated). Below r = 0.9 the inelastic crystal makes
-#: sequences of ever closer collisions (inelastic collapse) that only the guard ends: at the
-#: same pressure and temperature (within 2 % and 11 %) the r = 0.8 channel of H = 36.5 d makes
-#: 2.3 times as many collisions at tc = 1e-6 as at 1e-3, slow ones (the virial: p fixed, the
-#: count over <v_n>), in the plug; at tc = 1e-3 its count is the hydro state's (1.01). The
-#: deeper crystal chatters far more at small tc (17 times the hydro count at r = 0.8,
-#: tc = 1e-6, H = 73 d) and, where the guard makes half its collisions elastic (tc = 1e-3),
-#: collides less than the hydro state (0.56-0.71). At r = 0.95 the runs give 0.96-0.98, the
-#: count's own error there (the deep plugs of r = 0.95 give 1.01-1.05 at tc = 1e-4), and the
-#: table takes 1. log K is interpolated linearly in the depth coordinate, r and log10 tc, and
-#: held at the edges; outside them (r < 0.8, tc < 1e-6, a plug narrower or deeper than the
-#: table's at that r) the estimate says so (``note``; docs/plan.md, "The TC guard's chatter")
-EDMD_CHATTER_H = (36.52, 73.04)
+#: :func:`collisions_by`), whole runs from a random start, against the depth of the crystal (the
+#: count state's plug width; the table's channels of width :data:`EDMD_CHATTER_H`, whose plugs are
+#: :data:`EDMD_CHATTER_PLUG`), r (:data:`EDMD_CHATTER_R`) and the TC time (:data:`EDMD_CHATTER_TC`).
+#: Measured on 2026-12-24 (`benchmarks/plan_chatter.py --scan`, 50 runs, 7904 CPU s; the row r =
+#: 0.825 added after the third to fifth batches, whose r = 0.82-0.83 channels at tc = 1e-6 lay at
+#: 1.34-1.51, and the middle width after the sixth, whose mid-depth plugs lay at 1.37-1.75) in the
+#: channels of f = 0.6, L/H = 1.25, rough walls, N = 1155, 2310 and 4620 (:data:`EDMD_CHATTER_N`, H
+#: = 36.5, 51.6 and 73.0 d), to t = 600; at N = 1155 the mean of two seeds at seven points (they
+#: differ by up to 0.27, +- 9 %), at the wider two one seed and no tc = 1e-5 run (its column is the
+#: log-midpoint of 1e-6 and 1e-4, i.e. interpolated). The factor is not smooth in the depth: at r =
+#: 0.8 and tc = 1e-4 it is 1.63, 1.34 and 1.92 at the three widths, and at tc = 1e-6 2.33, 2.72 and
+#: 16.9; how much of that is one seed's crystal at the wider two is not measured. Below r = 0.9 the
+#: inelastic crystal makes sequences of ever closer collisions (inelastic collapse) that only the
+#: guard ends: at the same pressure and temperature (within 2 % and 11 %) the r = 0.8 channel of H =
+#: 36.5 d makes 2.3 times as many collisions at tc = 1e-6 as at 1e-3, slow ones (the virial: p
+#: fixed, the count over <v_n>), in the plug; at tc = 1e-3 its count is the hydro state's (1.01).
+#: The deeper crystal chatters far more at small tc (17 times the hydro count at r = 0.8, tc = 1e-6,
+#: H = 73 d) and, where the guard makes half its collisions elastic (tc = 1e-3), collides less than
+#: the hydro state (0.56-0.71). At r = 0.95 the runs give 0.96-0.98, the count's own error there
+#: (the deep plugs of r = 0.95 give 1.01-1.05 at tc = 1e-4), and the table takes 1. log K is
+#: interpolated linearly in the depth coordinate, r and log10 tc, and held at the edges; outside
+#: them (r < 0.8, tc < 1e-6, a plug narrower or deeper than the table's at that r) the estimate says
+#: so (``note``; docs/plan.md, "The TC guard's chatter")
+#: the table's channels: N disks of f = 0.6, L/H = 1.25, rough walls, and their widths H (d)
+EDMD_CHATTER_N = (1155, 2310, 4620)
+EDMD_CHATTER_H = (36.52, 51.65, 73.04)
 EDMD_CHATTER_R = (0.80, 0.825, 0.85, 0.90, 0.95)
 EDMD_CHATTER_TC = (1e-6, 1e-5, 1e-4, 1e-3)
 EDMD_CHATTER = (((2.330, 1.903, 1.625, 1.011),
                  (1.732, 1.630, 1.550, 0.999),
                  (1.416, 1.405, 1.411, 1.009),
                  (1.110, 1.076, 1.097, 0.958),
+                 (1.0, 1.0, 1.0, 1.0)),
+                ((2.716, 1.907, 1.339, 0.737),
+                 (2.984, 1.939, 1.260, 0.653),
+                 (2.264, 1.663, 1.221, 0.763),
+                 (1.247, 1.239, 1.232, 0.891),
                  (1.0, 1.0, 1.0, 1.0)),
                 ((16.95, 5.708, 1.922, 0.714),
                  (6.900, 3.518, 1.794, 0.599),
@@ -208,18 +217,27 @@ EDMD_CHATTER = (((2.330, 1.903, 1.625, 1.011),
 #: narrower plug than one of f = 0.6 at the same H (the fourth batch's r = 0.8, f = 0.5,
 #: N = 1800 run made 2.06 times the hydro count; the width H gave 3.12, its plug 2.18)
 EDMD_CHATTER_PLUG = ((14.515, 14.204, 13.825, 12.679, 9.558),
+                     (22.531, 22.142, 21.674, 20.350, 17.627),
                      (34.350, 33.871, 33.287, 31.620, 28.402))
+
+
+def chatter_plugs(r: float) -> list:
+    """The plug widths (d) of the chatter table's channels at restitution ``r``
+    (:data:`EDMD_CHATTER_PLUG`, interpolated linearly in r, held at the table's r)."""
+    rr = min(max(r, EDMD_CHATTER_R[0]), EDMD_CHATTER_R[-1])
+    return [float(np.interp(rr, EDMD_CHATTER_R, row)) for row in EDMD_CHATTER_PLUG]
 
 
 def chatter_depth(r: float, plug_width: float) -> float:
     """The chatter table's depth coordinate of a plug of ``plug_width`` (d) at restitution
-    ``r``: 0 at the narrow channel's plug, 1 at the wide one's (:data:`EDMD_CHATTER_PLUG`,
-    interpolated linearly in r), linear in log plug_width; not held (-inf without a plug)."""
-    rr = min(max(r, EDMD_CHATTER_R[0]), EDMD_CHATTER_R[-1])
-    w0, w1 = (math.log(float(np.interp(rr, EDMD_CHATTER_R, row))) for row in EDMD_CHATTER_PLUG)
+    ``r``: k at the plug of the table's k-th channel (:func:`chatter_plugs`), linear in log
+    plug_width between them and beyond the end ones; not held (-inf without a plug)."""
     if plug_width <= 0:
         return -math.inf
-    return (math.log(plug_width) - w0) / (w1 - w0)
+    w = np.log(chatter_plugs(r))
+    x = math.log(plug_width)
+    k = int(np.clip(np.searchsorted(w, x) - 1, 0, len(w) - 2))
+    return k + (x - w[k]) / (w[k + 1] - w[k])
 
 
 def chatter_factor(r: float, tc: float, plug_width: float = EDMD_CHATTER_PLUG[0][0]) -> float:
@@ -234,9 +252,10 @@ def chatter_factor(r: float, tc: float, plug_width: float = EDMD_CHATTER_PLUG[0]
     def held(v, edges):
         return min(max(v, edges[0]), edges[-1])
 
-    x = (held(chatter_depth(r, plug_width), (0.0, 1.0)), held(r, EDMD_CHATTER_R),
+    depths = tuple(float(k) for k in range(len(EDMD_CHATTER_PLUG)))
+    x = (held(chatter_depth(r, plug_width), depths), held(r, EDMD_CHATTER_R),
          math.log10(held(tc, EDMD_CHATTER_TC)))
-    grid = RegularGridInterpolator(((0.0, 1.0), EDMD_CHATTER_R, np.log10(EDMD_CHATTER_TC)),
+    grid = RegularGridInterpolator((depths, EDMD_CHATTER_R, np.log10(EDMD_CHATTER_TC)),
                                    np.log(EDMD_CHATTER))
     return float(np.exp(grid(x)))
 
@@ -654,7 +673,7 @@ def _chatter_note(r: float, tc: float, plug: float, chatter: float) -> dict:
         outside.append((f"r = {r:g} < {EDMD_CHATTER_R[0]:g}", +1))
     if tc < EDMD_CHATTER_TC[0]:
         outside.append((f"tc = {tc:g} < {EDMD_CHATTER_TC[0]:g}", +1))
-    if depth > 1.0 + 0.01:
+    if depth > len(EDMD_CHATTER_PLUG) - 1 + 0.01:
         outside.append((f"a plug of {plug:.0f} d, deeper than the table's", +1 if small_tc else -1))
     elif depth < -0.01:
         outside.append(("no plug" if plug <= 0 else f"a plug of {plug:.0f} d, narrower than "
@@ -664,8 +683,8 @@ def _chatter_note(r: float, tc: float, plug: float, chatter: float) -> dict:
     signs = {s for _, s in outside}
     bound = ("a lower bound" if signs == {+1} else "an upper bound" if signs == {-1}
              else "near it" if signs == {0} else "of unknown sign")
-    w0, w1 = (float(np.interp(min(max(r, EDMD_CHATTER_R[0]), EDMD_CHATTER_R[-1]),
-                              EDMD_CHATTER_R, row)) for row in EDMD_CHATTER_PLUG)
+    plugs = chatter_plugs(r)
+    w0, w1 = plugs[0], plugs[-1]
     return {"note": f"{' and '.join(w for w, _ in outside)}: outside the TC chatter table "
                     f"(r = 0.8-0.95, tc = 1e-6-1e-3, plugs of {w0:.0f}-{w1:.0f} d at this r); "
                     f"its edge value {chatter:.2f} is likely {bound}"}

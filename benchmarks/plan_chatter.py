@@ -6,7 +6,7 @@ Usage:
   .venv/bin/python benchmarks/plan_chatter.py RUN.h5 [RUN.h5 ...] [--json]
 
 ``--scan`` makes the measurement's runs in DIR (skipping those already there; ``--jobs`` at
-once): the channels of f = 0.6, L/H = 1.25, rough walls, N = 1155 and 4620, from a random
+once): the channels of f = 0.6, L/H = 1.25, rough walls, N = 1155, 2310 and 4620, from a random
 start to t = 600 (:data:`SCAN`: r, tc, seed 1 and a second seed at seven points of N = 1155),
 each `plugflow edmd make-scene` and `plugflow edmd run`. Per run it prints the run's whole pair
 collisions over the plan's count of the same run without the chatter factor
@@ -32,7 +32,8 @@ PLUGFLOW = str(Path(sys.executable).with_name("plugflow"))
 SCENE = {"f": 0.6, "L_over_H": 1.25, "walls": "rough"}
 #: (r, tc, seed, N): the measured points of analysis.plan.EDMD_CHATTER, the channel of
 #: N = 1155 (H = 36.5 d) and, one seed and without tc = 1e-5, the one of N = 4620 (H = 73.0 d);
-#: the row r = 0.825 added after the first 29 runs (the longest run first)
+#: the row r = 0.825 added after the first 29 runs (the longest run first), the channel of
+#: N = 2310 (H = 51.6 d, the middle depth) after the sixth batch
 SCAN = ([(r, tc, 1, 1155) for r in (0.8, 0.85, 0.9) for tc in (1e-6, 1e-5, 1e-4, 1e-3)]
         + [(0.95, tc, 1, 1155) for tc in (1e-6, 1e-4, 1e-3)]
         + [(r, tc, 2, 1155) for r in (0.8, 0.85) for tc in (1e-5, 1e-4)]
@@ -40,7 +41,8 @@ SCAN = ([(r, tc, 1, 1155) for r in (0.8, 0.85, 0.9) for tc in (1e-6, 1e-5, 1e-4,
         + [(r, tc, 1, 4620) for r in (0.8, 0.85, 0.9) for tc in (1e-6, 1e-4, 1e-3)]
         + [(0.825, tc, 1, 4620) for tc in (1e-6, 1e-4, 1e-3)]
         + [(0.825, tc, 1, 1155) for tc in (1e-6, 1e-5, 1e-4, 1e-3)]
-        + [(0.825, tc, 2, 1155) for tc in (1e-5, 1e-4)])
+        + [(0.825, tc, 2, 1155) for tc in (1e-5, 1e-4)]
+        + [(r, tc, 1, 2310) for r in (0.8, 0.825, 0.85, 0.9) for tc in (1e-6, 1e-4, 1e-3)])
 
 
 def make(root: Path, r: float, tc: float, seed: int, N: int, t_end: float = 600.0) -> Path:

@@ -122,11 +122,21 @@ def test_plan_counts_the_tc_guards_chatter():
     assert "deeper than the table's" in deep and "lower bound" in deep
     assert "narrower than the table's" in edmd(0.85, 1e-4, f=0.5)["note"]
     assert "no plug" in edmd(0.9, 1e-4, f=0.3)["note"]
-    # the depth is the plug's, not the channel's: at the same H (49.9 d), r and tc, the
-    # narrower plug of f = 0.5 (16 d against 23 d) chatters less than f = 0.6's (2.18 against
-    # 3.16; the run of f = 0.5 made 2.06 times the hydro count, docs/plan.md)
-    thin, thick = edmd(0.8, 1e-5, N=1800, f=0.5), edmd(0.8, 1e-5, N=2160)
-    assert thin["tc_chatter"] < 0.8 * thick["tc_chatter"]
+    # the depth is the plug's, not the channel's: at the same H (49.9 d) the plug of f = 0.5
+    # (16 d) is narrower than f = 0.6's (22 d), and each estimate takes its own plug's factor;
+    # at tc = 1e-6, where the table grows with depth at r = 0.8 (2.33, 2.72, 16.9), the
+    # narrower plug chatters less
+    from analysis.plan import chatter_depth, chatter_factor, count_state
+    from plugflow.scene import Scene
+
+    depths = []
+    for N, f in ((1800, 0.5), (2160, 0.6)):
+        w = count_state(Scene(0.8, f, N, 1.25, walls="rough"), "auto")["plug_width"]
+        assert edmd(0.8, 1e-5, N=N, f=f)["tc_chatter"] == pytest.approx(
+            chatter_factor(0.8, 1e-5, w), rel=1e-12)
+        depths.append(chatter_depth(0.8, w))
+    assert depths[0] < depths[1] - 0.5
+    assert edmd(0.8, 1e-6, N=1800, f=0.5)["tc_chatter"] < edmd(0.8, 1e-6, N=2160)["tc_chatter"]
     assert "note" not in edmd(0.96, 1e-7)  # no chatter at r >= 0.95, whatever tc
     for row in (fine, coarse):  # the events the cost counts, the hydro state's
         assert row["events_per_collision"]["cell_crossing"] > 0
@@ -178,7 +188,7 @@ def test_chatter_table_interpolates_in_depth_r_and_log_tc():
         chatter_factor,
     )
 
-    for k in (0, 1):
+    for k in range(len(EDMD_CHATTER_PLUG)):
         for i, r in enumerate(EDMD_CHATTER_R):
             assert chatter_depth(r, EDMD_CHATTER_PLUG[k][i]) == pytest.approx(k, abs=1e-12)
             for j, tc in enumerate(EDMD_CHATTER_TC):
@@ -197,21 +207,22 @@ def test_chatter_table_interpolates_in_depth_r_and_log_tc():
     # held: a narrower plug, or none, takes the narrow channel's value; a deeper one the wide's
     narrow = chatter_factor(0.8, 1e-6, EDMD_CHATTER_PLUG[0][0])
     assert chatter_factor(0.7, 1e-8, 5.0) == narrow == chatter_factor(0.8, 1e-6, 0.0)
-    assert chatter_factor(0.8, 1.0, 500.0) == chatter_factor(0.8, 1e-3, EDMD_CHATTER_PLUG[1][0])
+    assert chatter_factor(0.8, 1.0, 500.0) == chatter_factor(0.8, 1e-3, EDMD_CHATTER_PLUG[-1][0])
     assert chatter_factor(0.97, 1e-6) == 1.0 == chatter_factor(1.0, 0.0)
 
 
 @pytest.mark.slow
 def test_chatter_tables_plug_widths_are_the_count_states():
     # EDMD_CHATTER_PLUG is the count state's plug width of the table's channels (f = 0.6,
-    # L/H = 1.25, rough walls, N = 1155 and 4620); a change of the count's closure or walls
+    # L/H = 1.25, rough walls, EDMD_CHATTER_N); a change of the count's closure or walls
     # moves them, and then the depth coordinate no longer points at the runs the table holds.
     # 1e-3 relative: the solve's tolerance (PLAN_TOL) moves the width by less, and the table
     # keeps 5 digits
-    from analysis.plan import EDMD_CHATTER_PLUG, EDMD_CHATTER_R, count_state
+    from analysis.plan import EDMD_CHATTER_N, EDMD_CHATTER_PLUG, EDMD_CHATTER_R, count_state
     from plugflow.scene import Scene
 
-    for k, N in enumerate((1155, 4620)):
+    assert len(EDMD_CHATTER_N) == len(EDMD_CHATTER_PLUG)
+    for k, N in enumerate(EDMD_CHATTER_N):
         for i in (EDMD_CHATTER_R.index(0.8), EDMD_CHATTER_R.index(0.9)):
             st = count_state(Scene(EDMD_CHATTER_R[i], 0.6, N, 1.25, walls="rough"), "auto")
             assert st["plug_width"] == pytest.approx(EDMD_CHATTER_PLUG[k][i], rel=1e-3)
