@@ -2,7 +2,7 @@
 scenes the model was not built on, each run alone on the machine.
 
 Usage: .venv/bin/python benchmarks/plan_batch.py [--out batch.json] [--only NAME ...]
-           [--set first|second|third|fourth|fifth|sixth]
+           [--set first|second|...|seventh]
 
 For each run of :data:`BATCH` (EDMD and LAMMPS, N = 800-10044, f = 0.2-0.7, r = 0.8-0.99,
 both wall kinds for the EDMD, L/H = 1-3): `plugflow plan --calibrate`'s measurement
@@ -141,8 +141,24 @@ ROWS_SIXTH = [
     ("r = 0.94 f = 0.6 N = 2500 tc = 1e-5", "edmd", 0.94, 0.6, 2500, 1.25, "rough", 500.0,
      1e-5),
 ]
+#: a seventh batch (``--set seventh``), chosen on 2026-12-24 after the chatter table's middle
+#: width (N = 2310) and before any run of them: plugs on both sides of it at r = 0.8-0.9,
+#: tc = 1e-6-1e-4, f = 0.5-0.62, a deeper plug than the table's, both walls
+ROWS_SEVENTH = [
+    ("r = 0.81 f = 0.6 N = 2800 tc = 1e-6", "edmd", 0.81, 0.6, 2800, 1.25, "rough", 250.0,
+     1e-6),
+    ("bounce-back r = 0.845 f = 0.5 N = 3000", "edmd", 0.845, 0.5, 3000, 1.25, "bounce-back",
+     300.0, 1e-4),
+    ("r = 0.87 f = 0.55 N = 2600 tc = 1e-6", "edmd", 0.87, 0.55, 2600, 1.25, "rough", 300.0,
+     1e-6),
+    ("r = 0.8 f = 0.62 N = 3600", "edmd", 0.8, 0.62, 3600, 1.25, "rough", 200.0, 1e-4),
+    ("r = 0.83 f = 0.5 N = 2000 L/H = 1.5 tc = 1e-5", "edmd", 0.83, 0.5, 2000, 1.5, "rough",
+     500.0, 1e-5),
+    ("deep r = 0.9 f = 0.6 N = 6000 tc = 1e-5", "edmd", 0.9, 0.6, 6000, 1.25, "rough", 150.0,
+     1e-5),
+]
 SETS = {"first": ROWS, "second": ROWS_SECOND, "third": ROWS_THIRD, "fourth": ROWS_FOURTH,
-        "fifth": ROWS_FIFTH, "sixth": ROWS_SIXTH}
+        "fifth": ROWS_FIFTH, "sixth": ROWS_SIXTH, "seventh": ROWS_SEVENTH}
 
 
 def batch(name: str = "first"):
@@ -209,14 +225,15 @@ def main(argv=None):
     ap.add_argument("--out", type=Path, default=Path("plan_batch.json"))
     ap.add_argument("--only", nargs="*", help="run only the named rows")
     ap.add_argument("--set", choices=tuple(SETS), default="first",
-                    help="the batch: the first (2026-12-22), the second to sixth "
+                    help="the batch: the first (2026-12-22), the second to seventh "
                     "(2026-12-24)")
     a = ap.parse_args(argv)
     rows, ratios = [], []
     print("| run | engine | N | speed | predicted CPU s | measured CPU s | ratio |")
     print("|---|---|---|---|---|---|---|")
     prefix = {"first": "batch", "second": "batch 2", "third": "batch 3",
-              "fourth": "batch 4", "fifth": "batch 5", "sixth": "batch 6"}[a.set]
+              "fourth": "batch 4", "fifth": "batch 5", "sixth": "batch 6",
+              "seventh": "batch 7"}[a.set]
     for name, engine, scene, settings in batch(a.set):
         if a.only and name not in a.only:
             continue
