@@ -681,13 +681,14 @@ def _chatter_note(r: float, tc: float, plug: float, chatter: float) -> dict:
     if not outside:
         return {}
     signs = {s for _, s in outside}
-    bound = ("a lower bound" if signs == {+1} else "an upper bound" if signs == {-1}
-             else "near it" if signs == {0} else "of unknown sign")
+    bound = ("likely a lower bound" if signs == {+1} else "likely an upper bound"
+             if signs == {-1} else "likely close" if signs == {0}
+             else "no bound (its causes pull both ways)")
     plugs = chatter_plugs(r)
     w0, w1 = plugs[0], plugs[-1]
     return {"note": f"{' and '.join(w for w, _ in outside)}: outside the TC chatter table "
                     f"(r = 0.8-0.95, tc = 1e-6-1e-3, plugs of {w0:.0f}-{w1:.0f} d at this r); "
-                    f"its edge value {chatter:.2f} is likely {bound}"}
+                    f"its edge value {chatter:.2f} is {bound}"}
 
 
 def _other_jobs(config: dict, scene, state, row: dict) -> float:
