@@ -212,10 +212,10 @@ EDMD_CHATTER = (((2.330, 1.903, 1.625, 1.011),
                  (1.0, 1.0, 1.0, 1.0)))
 #: the plug widths (d) of the table's channels (:data:`EDMD_CHATTER_H`) at each r of
 #: :data:`EDMD_CHATTER_R`: the count state's (`count_state(Scene(r, 0.6, N, 1.25), "auto")
-#: ["plug_width"]`, N = 1155 and 4620; tests/test_analysis_plan.py recomputes them). The chatter
-#: is the plug's, so its depth is the plug's, not the channel's: a channel of f = 0.5 has a
-#: narrower plug than one of f = 0.6 at the same H (the fourth batch's r = 0.8, f = 0.5,
-#: N = 1800 run made 2.06 times the hydro count; the width H gave 3.12, its plug 2.18)
+#: ["plug_width"]`, N of :data:`EDMD_CHATTER_N`; tests/test_analysis_plan.py recomputes them).
+#: The chatter is the plug's, so its depth is the plug's, not the channel's: a channel of
+#: f = 0.5 has a narrower plug than one of f = 0.6 at the same H (the fourth batch's r = 0.8,
+#: f = 0.5, N = 1800 run made 2.06 times the hydro count; the width H gave 3.12, its plug 2.18)
 EDMD_CHATTER_PLUG = ((14.515, 14.204, 13.825, 12.679, 9.558),
                      (22.531, 22.142, 21.674, 20.350, 17.627),
                      (34.350, 33.871, 33.287, 31.620, 28.402))
@@ -680,7 +680,8 @@ def _chatter_note(r: float, tc: float, plug: float, chatter: float) -> dict:
                         "the table's", -1 if small_tc else 0))
     if not outside:
         return {}
-    signs = {s for _, s in outside}
+    # a cause that leaves the edge value close does not tip the others' direction
+    signs = {s for _, s in outside if s != 0} or {0}
     bound = ("likely a lower bound" if signs == {+1} else "likely an upper bound"
              if signs == {-1} else "likely close" if signs == {0}
              else "no bound (its causes pull both ways)")

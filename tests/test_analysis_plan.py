@@ -122,6 +122,9 @@ def test_plan_counts_the_tc_guards_chatter():
     assert "deeper than the table's" in deep and "lower bound" in deep
     assert "narrower than the table's" in edmd(0.85, 1e-4, f=0.5)["note"]
     assert "no plug" in edmd(0.9, 1e-4, f=0.3)["note"]
+    # a narrow plug at tc = 1e-3 leaves the edge value close, and r < 0.8 still says lower
+    mixed = edmd(0.75, 1e-3, f=0.3)["note"]
+    assert "narrower than the table's" in mixed and "lower bound" in mixed
     # the depth is the plug's, not the channel's: at the same H (49.9 d) the plug of f = 0.5
     # (16 d) is narrower than f = 0.6's (22 d), and each estimate takes its own plug's factor;
     # at tc = 1e-6, where the table grows with depth at r = 0.8 (2.33, 2.72, 16.9), the
