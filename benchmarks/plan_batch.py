@@ -231,9 +231,8 @@ def main(argv=None):
     rows, ratios = [], []
     print("| run | engine | N | speed | predicted CPU s | measured CPU s | ratio |")
     print("|---|---|---|---|---|---|---|")
-    prefix = {"first": "batch", "second": "batch 2", "third": "batch 3",
-              "fourth": "batch 4", "fifth": "batch 5", "sixth": "batch 6",
-              "seventh": "batch 7"}[a.set]
+    k = list(SETS).index(a.set)  # the rows' names in plan_runs.json: "batch", "batch 2", ...
+    prefix = "batch" if k == 0 else f"batch {k + 1}"
     for name, engine, scene, settings in batch(a.set):
         if a.only and name not in a.only:
             continue
