@@ -2,7 +2,7 @@
 scenes the model was not built on, each run alone on the machine.
 
 Usage: .venv/bin/python benchmarks/plan_batch.py [--out batch.json] [--only NAME ...]
-           [--set first|second|...|seventh]
+           [--set first|second|...|eighth]
 
 For each run of :data:`BATCH` (EDMD and LAMMPS, N = 800-10044, f = 0.2-0.7, r = 0.8-0.99,
 both wall kinds for the EDMD, L/H = 1-3): `plugflow plan --calibrate`'s measurement
@@ -157,8 +157,28 @@ ROWS_SEVENTH = [
     ("deep r = 0.9 f = 0.6 N = 6000 tc = 1e-5", "edmd", 0.9, 0.6, 6000, 1.25, "rough", 150.0,
      1e-5),
 ]
+#: an eighth batch (``--set eighth``), chosen on 2026-12-24 before the chatter table's second
+#: seeds of the wider channels and their measured tc = 1e-5 column, and before any run of them:
+#: plugs between the middle and the wide width at r = 0.8-0.86 and tc = 1e-6-1e-5 (where the
+#: sixth batch missed), L/H = 1.5 and 2, bounce-back walls at tc = 3e-6, and r = 0.9
+ROWS_EIGHTH = [
+    ("r = 0.82 f = 0.6 N = 3200 tc = 1e-6", "edmd", 0.82, 0.6, 3200, 1.25, "rough", 200.0,
+     1e-6),
+    ("r = 0.85 f = 0.55 N = 4200 tc = 1e-5", "edmd", 0.85, 0.55, 4200, 1.25, "rough", 200.0,
+     1e-5),
+    ("r = 0.8 f = 0.58 N = 4000 tc = 1e-5", "edmd", 0.8, 0.58, 4000, 1.25, "rough", 150.0,
+     1e-5),
+    ("r = 0.835 f = 0.6 N = 5000 L/H = 1.5 tc = 1e-6", "edmd", 0.835, 0.6, 5000, 1.5, "rough",
+     150.0, 1e-6),
+    ("bounce-back r = 0.86 f = 0.65 N = 3000 tc = 3e-6", "edmd", 0.86, 0.65, 3000, 1.25,
+     "bounce-back", 250.0, 3e-6),
+    ("r = 0.9 f = 0.5 N = 2500 tc = 1e-5", "edmd", 0.9, 0.5, 2500, 1.25, "rough", 600.0, 1e-5),
+    ("r = 0.8 f = 0.6 N = 1600 L/H = 2 tc = 1e-6", "edmd", 0.8, 0.6, 1600, 2.0, "rough", 400.0,
+     1e-6),
+]
 SETS = {"first": ROWS, "second": ROWS_SECOND, "third": ROWS_THIRD, "fourth": ROWS_FOURTH,
-        "fifth": ROWS_FIFTH, "sixth": ROWS_SIXTH, "seventh": ROWS_SEVENTH}
+        "fifth": ROWS_FIFTH, "sixth": ROWS_SIXTH, "seventh": ROWS_SEVENTH,
+        "eighth": ROWS_EIGHTH}
 
 
 def batch(name: str = "first"):
@@ -225,7 +245,7 @@ def main(argv=None):
     ap.add_argument("--out", type=Path, default=Path("plan_batch.json"))
     ap.add_argument("--only", nargs="*", help="run only the named rows")
     ap.add_argument("--set", choices=tuple(SETS), default="first",
-                    help="the batch: the first (2026-12-22), the second to seventh "
+                    help="the batch: the first (2026-12-22), the second to eighth "
                     "(2026-12-24)")
     a = ap.parse_args(argv)
     rows, ratios = [], []

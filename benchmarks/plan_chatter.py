@@ -34,7 +34,9 @@ SCENE = {"f": 0.6, "L_over_H": 1.25, "walls": "rough"}
 #: N = 1155 (H = 36.5 d) and, one seed and without tc = 1e-5, the one of N = 4620 (H = 73.0 d);
 #: the row r = 0.825 added after the first 29 runs (the longest run first), the channel of
 #: N = 2310 (H = 51.6 d, the middle depth) after the sixth batch, and a second seed of the wide
-#: channel at tc = 1e-6 (r = 0.825, 0.85) after the seventh, to measure its scatter
+#: channel at tc = 1e-6 (r = 0.825, 0.85) after the seventh, to measure its scatter; then
+#: more seeds at tc = 1e-6 of the wider two (N = 4620: r = 0.8 seed 2, r = 0.825 seed 3;
+#: N = 2310: r = 0.8-0.85 seed 2) and their tc = 1e-5 column, measured instead of interpolated
 SCAN = ([(r, tc, 1, 1155) for r in (0.8, 0.85, 0.9) for tc in (1e-6, 1e-5, 1e-4, 1e-3)]
         + [(0.95, tc, 1, 1155) for tc in (1e-6, 1e-4, 1e-3)]
         + [(r, tc, 2, 1155) for r in (0.8, 0.85) for tc in (1e-5, 1e-4)]
@@ -44,7 +46,11 @@ SCAN = ([(r, tc, 1, 1155) for r in (0.8, 0.85, 0.9) for tc in (1e-6, 1e-5, 1e-4,
         + [(0.825, tc, 1, 1155) for tc in (1e-6, 1e-5, 1e-4, 1e-3)]
         + [(0.825, tc, 2, 1155) for tc in (1e-5, 1e-4)]
         + [(r, tc, 1, 2310) for r in (0.8, 0.825, 0.85, 0.9) for tc in (1e-6, 1e-4, 1e-3)]
-        + [(r, 1e-6, 2, 4620) for r in (0.825, 0.85)])
+        + [(r, 1e-6, 2, 4620) for r in (0.825, 0.85)]
+        + [(0.8, 1e-6, 2, 4620), (0.825, 1e-6, 3, 4620)]
+        + [(r, 1e-5, 1, 4620) for r in (0.8, 0.825, 0.85, 0.9)]
+        + [(r, 1e-6, 2, 2310) for r in (0.8, 0.825, 0.85)]
+        + [(r, 1e-5, 1, 2310) for r in (0.8, 0.825, 0.85, 0.9)])
 
 
 def make(root: Path, r: float, tc: float, seed: int, N: int, t_end: float = 600.0) -> Path:
