@@ -170,46 +170,65 @@ EDMD_SCAN_SHARE = 0.45
 #: :func:`collisions_by`), whole runs from a random start, against the depth of the crystal (the
 #: count state's plug width; the table's channels of width :data:`EDMD_CHATTER_H`, whose plugs are
 #: :data:`EDMD_CHATTER_PLUG`), r (:data:`EDMD_CHATTER_R`) and the TC time (:data:`EDMD_CHATTER_TC`).
-#: Measured on 2026-12-24 (`benchmarks/plan_chatter.py --scan`, 50 runs, 7904 CPU s; the row r =
-#: 0.825 added after the third to fifth batches, whose r = 0.82-0.83 channels at tc = 1e-6 lay at
-#: 1.34-1.51, and the middle width after the sixth, whose mid-depth plugs lay at 1.37-1.75) in the
+#: Measured on 2026-12-24 (`benchmarks/plan_chatter.py --scan`, 65 runs, 14 990 CPU s; the row
+#: r = 0.825 added after the third to fifth batches, whose r = 0.82-0.83 channels at tc = 1e-6 lay
+#: at 1.34-1.51, the middle width after the sixth, whose mid-depth plugs lay at 1.37-1.75, and the
+#: wider two's second seeds at tc = 1e-6 and their tc = 1e-5 column after the seventh) in the
 #: channels of f = 0.6, L/H = 1.25, rough walls, N = 1155, 2310 and 4620 (:data:`EDMD_CHATTER_N`, H
-#: = 36.5, 51.6 and 73.0 d), to t = 600; at N = 1155 the mean of two seeds at seven points (they
-#: differ by up to 0.27, +- 9 %), at the wider two one seed and no tc = 1e-5 run (its column is the
-#: log-midpoint of 1e-6 and 1e-4, i.e. interpolated). The factor is not smooth in the depth: at r =
-#: 0.8 and tc = 1e-4 it is 1.63, 1.34 and 1.92 at the three widths, and at tc = 1e-6 2.33, 2.72 and
-#: 16.9; how much of that is one seed's crystal at the wider two is not measured. Below r = 0.9 the
-#: inelastic crystal makes sequences of ever closer collisions (inelastic collapse) that only the
-#: guard ends: at the same pressure and temperature (within 2 % and 11 %) the r = 0.8 channel of H =
-#: 36.5 d makes 2.3 times as many collisions at tc = 1e-6 as at 1e-3, slow ones (the virial: p
-#: fixed, the count over <v_n>), in the plug; at tc = 1e-3 its count is the hydro state's (1.01).
-#: The deeper crystal chatters far more at small tc (17 times the hydro count at r = 0.8, tc = 1e-6,
-#: H = 73 d) and, where the guard makes half its collisions elastic (tc = 1e-3), collides less than
-#: the hydro state (0.56-0.71). At r = 0.95 the runs give 0.96-0.98, the count's own error there
-#: (the deep plugs of r = 0.95 give 1.01-1.05 at tc = 1e-4), and the table takes 1. log K is
-#: interpolated linearly in the depth coordinate, r and log10 tc, and held at the edges; outside
-#: them (r < 0.8, tc < 1e-6, a plug narrower or deeper than the table's at that r) the estimate says
-#: so (``note``; docs/plan.md, "The TC guard's chatter")
+#: = 36.5, 51.6 and 73.0 d), to t = 600; each entry the mean of the seeds run there (two at seven
+#: points of N = 1155 and at r = 0.8-0.85, tc = 1e-6 of the wider two, three at r = 0.825 of N =
+#: 4620; one elsewhere; :data:`EDMD_CHATTER_SEEDS`). The deep crystal's count is not one number:
+#: its collision rate settles on one of several levels, and two seeds of the r = 0.8, tc = 1e-6
+#: channel of H = 73 d made 16.9 and 6.9 times the hydro count at the same pressure (the band of
+#: :data:`EDMD_CHATTER_SCATTER`). Below r = 0.9 the inelastic crystal makes sequences of ever
+#: closer collisions (inelastic collapse) that only the guard ends: at the same pressure and
+#: temperature (within 2 % and 11 %) the r = 0.8 channel of H = 36.5 d makes 2.3 times as many
+#: collisions at tc = 1e-6 as at 1e-3, slow ones (the virial: p fixed, the count over <v_n>), in
+#: the plug; at tc = 1e-3 its count is the hydro state's (1.01). The deeper crystal chatters far
+#: more at small tc and, where the guard makes half its collisions elastic (tc = 1e-3), collides
+#: less than the hydro state (0.56-0.71). At r = 0.95 the runs give 0.96-0.98, the count's own
+#: error there (the deep plugs of r = 0.95 give 1.01-1.05 at tc = 1e-4), and the table takes 1.
+#: log K is interpolated linearly in the depth coordinate, r and log10 tc, and held at the edges;
+#: outside them (r < 0.8, tc < 1e-6, a plug narrower or deeper than the table's at that r) the
+#: estimate says so (``note``; docs/plan.md, "The TC guard's chatter")
 #: the table's channels: N disks of f = 0.6, L/H = 1.25, rough walls, and their widths H (d)
 EDMD_CHATTER_N = (1155, 2310, 4620)
 EDMD_CHATTER_H = (36.52, 51.65, 73.04)
 EDMD_CHATTER_R = (0.80, 0.825, 0.85, 0.90, 0.95)
 EDMD_CHATTER_TC = (1e-6, 1e-5, 1e-4, 1e-3)
 EDMD_CHATTER = (((2.330, 1.903, 1.625, 1.011),
-                 (1.732, 1.630, 1.550, 0.999),
+                 (1.732, 1.629, 1.550, 0.999),
                  (1.416, 1.405, 1.411, 1.009),
                  (1.110, 1.076, 1.097, 0.958),
                  (1.0, 1.0, 1.0, 1.0)),
-                ((2.716, 1.907, 1.339, 0.737),
-                 (2.984, 1.939, 1.260, 0.653),
-                 (2.264, 1.663, 1.221, 0.763),
-                 (1.247, 1.239, 1.232, 0.891),
+                ((3.217, 2.655, 1.339, 0.737),
+                 (2.592, 2.314, 1.260, 0.653),
+                 (2.212, 1.874, 1.221, 0.763),
+                 (1.247, 1.347, 1.232, 0.891),
                  (1.0, 1.0, 1.0, 1.0)),
-                ((16.95, 5.708, 1.922, 0.714),
-                 (6.900, 3.518, 1.794, 0.599),
-                 (3.458, 2.226, 1.433, 0.561),
-                 (1.866, 1.487, 1.185, 0.577),
+                ((11.93, 4.427, 1.922, 0.714),
+                 (5.100, 3.840, 1.794, 0.599),
+                 (3.421, 2.390, 1.433, 0.561),
+                 (1.866, 1.438, 1.185, 0.577),
                  (1.0, 1.0, 1.0, 1.0)))
+#: the factors of each seed where the table's entry is the mean of more than one:
+#: {(N, r, tc): (seed 1, seed 2, ...)} (`benchmarks/plan_chatter.py --scan`, 2026-12-24)
+EDMD_CHATTER_SEEDS = {
+    (1155, 0.8, 1e-5): (1.775, 2.031), (1155, 0.8, 1e-4): (1.690, 1.561),
+    (1155, 0.825, 1e-5): (1.493, 1.766), (1155, 0.825, 1e-4): (1.661, 1.439),
+    (1155, 0.85, 1e-5): (1.453, 1.357), (1155, 0.85, 1e-4): (1.533, 1.289),
+    (1155, 0.9, 1e-4): (1.129, 1.065),
+    (2310, 0.8, 1e-6): (2.716, 3.717), (2310, 0.825, 1e-6): (2.984, 2.200),
+    (2310, 0.85, 1e-6): (2.264, 2.159),
+    (4620, 0.8, 1e-6): (16.951, 6.911), (4620, 0.825, 1e-6): (6.900, 3.767, 4.634),
+    (4620, 0.85, 1e-6): (3.458, 3.385),
+}
+#: (a, s): one run's chatter lies within K / b to K b of the table's K, ln b = max(a, s |ln K|):
+#: the smallest band of that form that holds every seed of :data:`EDMD_CHATTER_SEEDS` about its
+#: mean (a from the r = 0.85, tc = 1e-4 seeds of N = 1155, s from the r = 0.8, tc = 1e-6 ones of
+#: N = 4620: 6.91 against their mean 11.93). An envelope of 13 entries of two or three seeds,
+#: so a lower bound on the scatter of more seeds; at tc = 1e-3 and r = 0.9 it is not measured
+EDMD_CHATTER_SCATTER = (0.09, 0.22)
 #: the plug widths (d) of the table's channels (:data:`EDMD_CHATTER_H`) at each r of
 #: :data:`EDMD_CHATTER_R`: the count state's (`count_state(Scene(r, 0.6, N, 1.25), "auto")
 #: ["plug_width"]`, N of :data:`EDMD_CHATTER_N`; tests/test_analysis_plan.py recomputes them).
