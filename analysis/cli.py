@@ -390,8 +390,8 @@ def cmd_plan(args) -> int:
     else:
         for r in data["scenes"]:
             sc = r["scene"]
-            parts = [f"{e} {r[e]['cpu_seconds'] / 60:.3g} CPU min, {r[e]['memory_mb']:.0f} MB"
-                     + _plan_errors(r[e])
+            parts = [f"{e} {r[e]['cpu_seconds'] / 60:.3g} CPU min{_plan_band(r[e])}, "
+                     f"{r[e]['memory_mb']:.0f} MB" + _plan_errors(r[e])
                      for e in ("edmd", "lammps") if e in r and r[e]["cpu_seconds"] is not None]
             if "edmd_plug" in r and r["edmd_plug"]["cpu_seconds"] is not None:
                 parts.insert(1, f"edmd from a plug {r['edmd_plug']['cpu_seconds'] / 60:.3g} "
@@ -414,6 +414,15 @@ def cmd_plan(args) -> int:
               f"more than --max-cpu-hours {args.max_cpu_hours:g}", file=sys.stderr)
         return 2
     return 0
+
+
+def _plan_band(est: dict) -> str:
+    """`` (LO-HI by the TC chatter's scatter)`` where one run's cost may lie more than 25 %
+    from the estimate (``cpu_seconds_range``, analysis.plan.chatter_band), else ``""``."""
+    lo, hi = est.get("cpu_seconds_range") or (est["cpu_seconds"], est["cpu_seconds"])
+    if hi <= 1.25 * est["cpu_seconds"] and lo >= est["cpu_seconds"] / 1.25:
+        return ""
+    return f" ({lo / 60:.3g}-{hi / 60:.3g} by the TC chatter's scatter)"
 
 
 def cmd_settings(args) -> int:

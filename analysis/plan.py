@@ -647,33 +647,50 @@ def plan(config: dict, cores: int = 2, edmd_speed: float = 1.0,
             "edmd_speed": edmd_speed, "lammps_speed": lammps_speed}
 
 
+def chatter_band(chatter: float) -> tuple:
+    """The range one run's chatter factor may take about the table's ``chatter``
+    (:data:`EDMD_CHATTER_SCATTER`): (chatter / b, chatter b), ln b = max(a, s |ln chatter|)."""
+    a, s = EDMD_CHATTER_SCATTER
+    b = math.exp(max(a, s * abs(math.log(chatter))))
+    return chatter / b, chatter * b
+
+
 def _edmd_run(sc, st: dict, rs: dict, edmd_cfg: dict, speed: float, start: str) -> dict:
     """One EDMD run's predicted cost (the module's docstring): its collisions from the state
     ``st`` over ``rs["t_end"]`` from ``start``, each at the state's cost per collision, plus
     its start-up, frames and column record; the TC guard's chatter (:func:`chatter_factor`)
-    multiplies the pair collisions, and ``note`` says where the table is left."""
+    multiplies the pair collisions, ``cpu_seconds_range`` is the cost at the ends of its band
+    (:func:`chatter_band`), and ``note`` says where the table is left."""
     tc = float(edmd_cfg.get("tc", EDMD_TC_DEFAULT))
     plug = float(st.get("plug_width", 0.0))
     chatter = chatter_factor(sc.r, tc, plug)
-    # the chatter adds pair collisions, not crossings nor wall collisions
-    ev = event_rates(st, sc.L, sc.H)
-    ev["pair"] *= chatter
-    coll = collisions_by(ev["pair"], rs["t_end"], mean_velocity(st), start)
     frames = rs["t_end"] / rs["frame_interval"]
     samples = rs["t_end"] / column_interval({"walls": sc.walls,
                                              "sample_interval": rs["frame_interval"],
                                              "column_interval": edmd_cfg.get("column_interval")})
-    per = edmd_cost_factor(ev, sc.walls) / edmd_rate(sc.N)
-    # the start-up, frames and column record are the same process's work on the same machine:
-    # the day's speed divides them too (EDMD_FRAME_SECONDS)
-    out = {"cpu_seconds": (coll * per + 1.0 + EDMD_FRAME_SECONDS * frames
-                           + EDMD_COLUMN_SECONDS * samples) / speed,
+
+    def cost(k: float):
+        # the chatter adds pair collisions, not crossings nor wall collisions
+        ev = event_rates(st, sc.L, sc.H)
+        ev["pair"] *= k
+        coll = collisions_by(ev["pair"], rs["t_end"], mean_velocity(st), start)
+        per = edmd_cost_factor(ev, sc.walls) / edmd_rate(sc.N)
+        # the start-up, frames and column record are the same process's work on the same
+        # machine: the day's speed divides them too (EDMD_FRAME_SECONDS)
+        return (coll * per + 1.0 + EDMD_FRAME_SECONDS * frames
+                + EDMD_COLUMN_SECONDS * samples) / speed, coll, ev
+
+    cpu, coll, ev = cost(chatter)
+    out = {"cpu_seconds": cpu,
            "collisions": coll,
            "events_per_collision": {"cell_crossing": ev["cross"] / ev["pair"],
                                     "wall": ev["wall"] / ev["pair"]},
            "memory_mb": EDMD_MEMORY[0] + EDMD_MEMORY[1] * sc.N / 1e6}
     out["tc_chatter"] = chatter
     if sc.r < EDMD_CHATTER_R[-1]:
+        band = chatter_band(chatter)
+        out["tc_chatter_range"] = list(band)
+        out["cpu_seconds_range"] = [cost(k)[0] for k in band]
         out.update(_chatter_note(sc.r, tc, plug, chatter))
     return out
 

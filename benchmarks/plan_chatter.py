@@ -6,16 +6,15 @@ Usage:
   .venv/bin/python benchmarks/plan_chatter.py RUN.h5 [RUN.h5 ...] [--json]
 
 ``--scan`` makes the measurement's runs in DIR (skipping those already there; ``--jobs`` at
-once): the channels of f = 0.6, L/H = 1.25, rough walls, N = 1155, 2310 and 4620, from a random
-start to t = 600 (:data:`SCAN`: r, tc, seed 1 and a second seed at seven points of N = 1155),
-each `plugflow edmd make-scene` and `plugflow edmd run`. Per run it prints the run's whole pair
-collisions over the plan's count of the same run without the chatter factor
-(`analysis.plan.plan` on the run's scene and settings, divided by its ``tc_chatter``): the
-measured factor, beside the table's; the wall pressure and the temperature over the run's
-last half (the hydro state is the same at every tc: both should barely move), the fraction of
-collisions the TC guard made elastic, and the ratio of the MD's collisions per unit time in
-the central fifth of the channel (|y| < 0.1 H) as a share of the channel's (where the extra
-collisions are).
+once): the channels of f = 0.6, L/H = 1.25, rough walls, N = 1155, 2310, 3300 and 4620, from a
+random start to t = 600 (:data:`SCAN`: r, tc, seed and N), each `plugflow edmd make-scene`
+and `plugflow edmd run`. Per run it prints the run's whole pair collisions over the plan's
+count of the same run without the chatter factor (`analysis.plan.plan` on the run's scene and
+settings, divided by its ``tc_chatter``): the measured factor, beside the table's; the wall
+pressure and the temperature over the run's last half (the hydro state is the same at every
+tc: both should barely move), the fraction of collisions the TC guard made elastic, and the
+ratio of the MD's collisions per unit time in the central fifth of the channel (|y| < 0.1 H)
+as a share of the channel's (where the extra collisions are).
 """
 
 from __future__ import annotations
@@ -36,7 +35,9 @@ SCENE = {"f": 0.6, "L_over_H": 1.25, "walls": "rough"}
 #: N = 2310 (H = 51.6 d, the middle depth) after the sixth batch, and a second seed of the wide
 #: channel at tc = 1e-6 (r = 0.825, 0.85) after the seventh, to measure its scatter; then
 #: more seeds at tc = 1e-6 of the wider two (N = 4620: r = 0.8 seed 2, r = 0.825 seed 3;
-#: N = 2310: r = 0.8-0.85 seed 2) and their tc = 1e-5 column, measured instead of interpolated
+#: N = 2310: r = 0.8-0.85 seed 2) and their tc = 1e-5 column, measured instead of interpolated;
+#: then a width between the middle and the wide one (N = 3300, H = 61.7 d), after the eighth
+#: batch's plugs there had made 1.6-2.3 times fewer collisions than the table said
 SCAN = ([(r, tc, 1, 1155) for r in (0.8, 0.85, 0.9) for tc in (1e-6, 1e-5, 1e-4, 1e-3)]
         + [(0.95, tc, 1, 1155) for tc in (1e-6, 1e-4, 1e-3)]
         + [(r, tc, 2, 1155) for r in (0.8, 0.85) for tc in (1e-5, 1e-4)]
@@ -50,7 +51,9 @@ SCAN = ([(r, tc, 1, 1155) for r in (0.8, 0.85, 0.9) for tc in (1e-6, 1e-5, 1e-4,
         + [(0.8, 1e-6, 2, 4620), (0.825, 1e-6, 3, 4620)]
         + [(r, 1e-5, 1, 4620) for r in (0.8, 0.825, 0.85, 0.9)]
         + [(r, 1e-6, 2, 2310) for r in (0.8, 0.825, 0.85)]
-        + [(r, 1e-5, 1, 2310) for r in (0.8, 0.825, 0.85, 0.9)])
+        + [(r, 1e-5, 1, 2310) for r in (0.8, 0.825, 0.85, 0.9)]
+        + [(r, tc, 1, 3300) for tc in (1e-6, 1e-5, 1e-4, 1e-3)
+           for r in (0.8, 0.825, 0.85, 0.9)])
 
 
 def make(root: Path, r: float, tc: float, seed: int, N: int, t_end: float = 600.0) -> Path:

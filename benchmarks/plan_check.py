@@ -41,9 +41,9 @@ def enskog_state(scene, boundary, fallback=None, tol=analysis.plan.PLAN_TOL):
 
 def main(path):
     runs = json.loads(Path(path).read_text())["runs"]
-    ratios = []
-    print("| run | engine | N | predicted CPU s | measured CPU s | ratio |")
-    print("|---|---|---|---|---|---|")
+    ratios, calibrated, banded = [], [], []
+    print("| run | engine | N | predicted CPU s | measured CPU s | ratio | chatter range CPU s |")
+    print("|---|---|---|---|---|---|---|")
     for r in runs:
         sc = r["scene"]
         cfg = {"scenes": [{k: sc[k] for k in ("r", "f", "N", "L_over_H")}],
@@ -54,15 +54,33 @@ def main(path):
         # a run measured with the day's calibration (benchmarks/plan_batch.py) is predicted
         # with it; the others at speed 1
         speed = r.get("speed", 1.0)
-        pred = plan(cfg, edmd_speed=speed, lammps_speed=speed)["scenes"][0][r["engine"]][
-            "cpu_seconds"]
+        est = plan(cfg, edmd_speed=speed, lammps_speed=speed)["scenes"][0][r["engine"]]
+        pred = est["cpu_seconds"]
         ratio = pred / r["cpu_seconds"]
         ratios.append(ratio)
+        if "speed" in r:
+            calibrated.append(ratio)
+        band = ""
+        if "cpu_seconds_range" in est:
+            lo, hi = est["cpu_seconds_range"]
+            band = f"{lo:.4g}-{hi:.4g}"
+            banded.append(lo <= r["cpu_seconds"] <= hi)
         print(f"| {r['name']} | {r['engine']} | {sc['N']} | {pred:.4g} | {r['cpu_seconds']:.4g} "
-              f"| {ratio:.3f} |")
-    within = sum(1 / 1.5 <= x <= 1.5 for x in ratios)
+              f"| {ratio:.3f} | {band} |")
+
+    def within(x):
+        return sum(1 / 1.5 <= v <= 1.5 for v in x)
+
     print(f"\n{len(ratios)} runs: ratio {min(ratios):.3f} ... {max(ratios):.3f}, "
-          f"median {sorted(ratios)[len(ratios) // 2]:.3f}; within 1.5: {within}")
+          f"median {sorted(ratios)[len(ratios) // 2]:.3f}; within 1.5: {within(ratios)}")
+    if calibrated:
+        print(f"calibrated (a speed measured just before the run): {within(calibrated)} of "
+              f"{len(calibrated)} within 1.5, ratio {min(calibrated):.3f} ... "
+              f"{max(calibrated):.3f}")
+    if banded:
+        print(f"EDMD below r = 0.95: {sum(banded)} of {len(banded)} measured inside their "
+              "chatter range (the cost at the ends of analysis.plan.chatter_band; the rest of "
+              "the model's error comes on top)")
 
 
 if __name__ == "__main__":

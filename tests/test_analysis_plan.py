@@ -127,7 +127,7 @@ def test_plan_counts_the_tc_guards_chatter():
     assert "narrower than the table's" in mixed and "lower bound" in mixed
     # the depth is the plug's, not the channel's: at the same H (49.9 d) the plug of f = 0.5
     # (16 d) is narrower than f = 0.6's (22 d), and each estimate takes its own plug's factor;
-    # at tc = 1e-6, where the table grows with depth at r = 0.8 (2.33, 2.72, 16.9), the
+    # at tc = 1e-6, where the table grows with depth at r = 0.8 (2.33, 3.22, 11.9), the
     # narrower plug chatters less
     from analysis.plan import chatter_depth, chatter_factor, count_state
     from plugflow.scene import Scene
@@ -144,6 +144,65 @@ def test_plan_counts_the_tc_guards_chatter():
     for row in (fine, coarse):  # the events the cost counts, the hydro state's
         assert row["events_per_collision"]["cell_crossing"] > 0
         assert 0 < row["events_per_collision"]["wall"] < 0.1
+
+
+def test_chatter_table_is_its_seeds_mean_and_its_band_holds_them():
+    # each entry of EDMD_CHATTER with more than one seed is their mean (to the table's 4
+    # figures), and the band of EDMD_CHATTER_SCATTER about it holds every seed (it is their
+    # envelope: a table or band changed without the seeds fails here); the band is never
+    # narrower than +- a, and wider where the chatter is larger
+    from analysis.plan import (
+        EDMD_CHATTER,
+        EDMD_CHATTER_N,
+        EDMD_CHATTER_R,
+        EDMD_CHATTER_SCATTER,
+        EDMD_CHATTER_SEEDS,
+        EDMD_CHATTER_TC,
+        chatter_band,
+    )
+
+    assert len(EDMD_CHATTER_SEEDS) >= 10
+    for (N, r, tc), seeds in EDMD_CHATTER_SEEDS.items():
+        k = EDMD_CHATTER[EDMD_CHATTER_N.index(N)][EDMD_CHATTER_R.index(r)][
+            EDMD_CHATTER_TC.index(tc)]
+        assert len(seeds) >= 2
+        assert k == pytest.approx(sum(seeds) / len(seeds), rel=5e-4)
+        lo, hi = chatter_band(k)
+        assert all(lo * (1 - 1e-3) <= x <= hi * (1 + 1e-3) for x in seeds), (N, r, tc)
+    a = EDMD_CHATTER_SCATTER[0]
+    assert chatter_band(1.0) == pytest.approx((math.exp(-a), math.exp(a)), rel=1e-12)
+    lo, hi = chatter_band(11.93)
+    assert hi / lo > 2.4  # the seeds of r = 0.8, tc = 1e-6, H = 73 d: 16.95 / 6.91 = 2.45
+
+
+def test_plan_gives_the_chatters_band_as_a_cost_range():
+    # below r = 0.95 the EDMD estimate carries the cost at both ends of the chatter's band:
+    # around the estimate, and wider for the deep strongly inelastic crystal at tc = 1e-6
+    # (the seeds 2.45 times apart) than for the narrow one at tc = 1e-4 (+- 9 %). Its ratio
+    # lies between b (only the pair collisions' share of the cost grows with the chatter) and
+    # b^2 (what it would be if the whole cost did: crossings and start-up do not); at r >= 0.95
+    # there is no chatter and no range
+    from analysis.cli import _plan_band
+    from analysis.plan import chatter_band, plan
+
+    def edmd(r, tc, N):
+        return plan({"scenes": [{"r": r, "f": 0.6, "N": N, "L_over_H": 1.25}],
+                     "walls": "rough", "engines": {"hydro": True, "edmd": True, "lammps": False},
+                     "edmd": {"tc": tc}})["scenes"][0]["edmd"]
+
+    deep, narrow = edmd(0.8, 1e-6, 4620), edmd(0.85, 1e-4, 1155)
+    for e in (deep, narrow):
+        lo, hi = e["cpu_seconds_range"]
+        klo, khi = e["tc_chatter_range"]
+        assert (klo, khi) == pytest.approx(chatter_band(e["tc_chatter"]), rel=1e-12)
+        assert lo < e["cpu_seconds"] < hi
+        assert khi / klo > hi / lo > math.sqrt(khi / klo)
+    assert (deep["cpu_seconds_range"][1] / deep["cpu_seconds_range"][0]
+            > 2.0 * narrow["cpu_seconds_range"][1] / narrow["cpu_seconds_range"][0])
+    assert "by the TC chatter's scatter" in _plan_band(deep)
+    assert _plan_band(narrow) == ""  # +- 9 %: within the plain estimate's own spread
+    elastic = edmd(0.96, 1e-6, 1155)
+    assert "cpu_seconds_range" not in elastic and _plan_band(elastic) == ""
 
 
 @pytest.mark.parametrize("r, low, high", [(0.8, 1.2, 3.0), (0.95, 0.9, 1.1)])
