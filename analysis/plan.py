@@ -170,14 +170,16 @@ EDMD_SCAN_SHARE = 0.45
 #: :func:`collisions_by`), whole runs from a random start, against the depth of the crystal (the
 #: count state's plug width; the table's channels of width :data:`EDMD_CHATTER_H`, whose plugs are
 #: :data:`EDMD_CHATTER_PLUG`), r (:data:`EDMD_CHATTER_R`) and the TC time (:data:`EDMD_CHATTER_TC`).
-#: Measured on 2026-12-24 (`benchmarks/plan_chatter.py --scan`, 65 runs, 14 990 CPU s; the row
+#: Measured on 2026-12-24 (`benchmarks/plan_chatter.py --scan`, 81 runs, 17 977 CPU s; the row
 #: r = 0.825 added after the third to fifth batches, whose r = 0.82-0.83 channels at tc = 1e-6 lay
-#: at 1.34-1.51, the middle width after the sixth, whose mid-depth plugs lay at 1.37-1.75, and the
-#: wider two's second seeds at tc = 1e-6 and their tc = 1e-5 column after the seventh) in the
-#: channels of f = 0.6, L/H = 1.25, rough walls, N = 1155, 2310 and 4620 (:data:`EDMD_CHATTER_N`, H
-#: = 36.5, 51.6 and 73.0 d), to t = 600; each entry the mean of the seeds run there (two at seven
-#: points of N = 1155 and at r = 0.8-0.85, tc = 1e-6 of the wider two, three at r = 0.825 of N =
-#: 4620; one elsewhere; :data:`EDMD_CHATTER_SEEDS`). The deep crystal's count is not one number:
+#: at 1.34-1.51, the width of N = 2310 after the sixth, whose mid-depth plugs lay at 1.37-1.75,
+#: the second seeds of N = 2310 and 4620 at tc = 1e-6 and their tc = 1e-5 column after the
+#: seventh, and the width of N = 3300 after the eighth, whose plugs between 2310's and 4620's
+#: made 1.3-1.9 times fewer collisions than the table said) in the channels of f = 0.6, L/H =
+#: 1.25, rough walls, N = 1155, 2310, 3300 and 4620 (:data:`EDMD_CHATTER_N`, H = 36.5, 51.6, 61.7
+#: and 73.0 d), to t = 600; each entry the mean of the seeds run there (two at seven points of
+#: N = 1155 and at r = 0.8-0.85, tc = 1e-6 of N = 2310 and 4620, three at r = 0.825 of N = 4620;
+#: one elsewhere; :data:`EDMD_CHATTER_SEEDS`). The deep crystal's count is not one number:
 #: its collision rate settles on one of several levels, and two seeds of the r = 0.8, tc = 1e-6
 #: channel of H = 73 d made 16.9 and 6.9 times the hydro count at the same pressure (the band of
 #: :data:`EDMD_CHATTER_SCATTER`). Below r = 0.9 the inelastic crystal makes sequences of ever
@@ -192,8 +194,8 @@ EDMD_SCAN_SHARE = 0.45
 #: outside them (r < 0.8, tc < 1e-6, a plug narrower or deeper than the table's at that r) the
 #: estimate says so (``note``; docs/plan.md, "The TC guard's chatter")
 #: the table's channels: N disks of f = 0.6, L/H = 1.25, rough walls, and their widths H (d)
-EDMD_CHATTER_N = (1155, 2310, 4620)
-EDMD_CHATTER_H = (36.52, 51.65, 73.04)
+EDMD_CHATTER_N = (1155, 2310, 3300, 4620)
+EDMD_CHATTER_H = (36.52, 51.65, 61.73, 73.04)
 EDMD_CHATTER_R = (0.80, 0.825, 0.85, 0.90, 0.95)
 EDMD_CHATTER_TC = (1e-6, 1e-5, 1e-4, 1e-3)
 EDMD_CHATTER = (((2.330, 1.903, 1.625, 1.011),
@@ -205,6 +207,11 @@ EDMD_CHATTER = (((2.330, 1.903, 1.625, 1.011),
                  (2.592, 2.314, 1.260, 0.653),
                  (2.212, 1.874, 1.221, 0.763),
                  (1.247, 1.347, 1.232, 0.891),
+                 (1.0, 1.0, 1.0, 1.0)),
+                ((5.846, 2.793, 1.463, 0.552),
+                 (2.861, 2.088, 1.250, 0.485),
+                 (2.498, 1.427, 1.187, 0.566),
+                 (1.602, 1.460, 1.288, 0.736),
                  (1.0, 1.0, 1.0, 1.0)),
                 ((11.93, 4.427, 1.922, 0.714),
                  (5.100, 3.840, 1.794, 0.599),
@@ -237,6 +244,7 @@ EDMD_CHATTER_SCATTER = (0.09, 0.22)
 #: f = 0.5, N = 1800 run made 2.06 times the hydro count; the width H gave 3.12, its plug 2.18)
 EDMD_CHATTER_PLUG = ((14.515, 14.204, 13.825, 12.679, 9.558),
                      (22.531, 22.142, 21.674, 20.350, 17.627),
+                     (28.058, 27.623, 27.096, 25.603, 22.694),
                      (34.350, 33.871, 33.287, 31.620, 28.402))
 
 

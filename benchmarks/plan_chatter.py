@@ -4,6 +4,7 @@ restitutions r = 0.8-0.95 and TC times tc = 1e-6-1e-3 (analysis.plan.EDMD_CHATTE
 Usage:
   .venv/bin/python benchmarks/plan_chatter.py --scan DIR [--jobs 2] [--json]  # run, then read
   .venv/bin/python benchmarks/plan_chatter.py RUN.h5 [RUN.h5 ...] [--json]
+  .venv/bin/python benchmarks/plan_chatter.py RUN.h5 [RUN.h5 ...] --rates 60  # rate against t
 
 ``--scan`` makes the measurement's runs in DIR (skipping those already there; ``--jobs`` at
 once): the channels of f = 0.6, L/H = 1.25, rough walls, N = 1155, 2310, 3300 and 4620, from a
@@ -106,12 +107,28 @@ def measure(path) -> dict:
             "centre_share": float(per[lo:hi].sum() / max(per.sum(), 1e-300))}
 
 
+def window_rates(path, dt: float) -> list:
+    """The run's pair collisions per unit time, in millions, over windows of ``dt`` from t = 0
+    (from its recorded count, `observables/pair_collisions`)."""
+    import h5py
+
+    with h5py.File(path, "r") as h5:
+        t = h5["observables/pair_collisions/time"][()]
+        c = h5["observables/pair_collisions/value"][()]
+    edges = np.arange(0.0, t[-1] + 1e-9, dt)
+    counts = np.interp(edges, t, c)
+    return list(np.diff(counts) / np.diff(edges) / 1e6)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("runs", nargs="*", type=Path)
     ap.add_argument("--scan", type=Path, help="make the scan's runs in this directory first")
     ap.add_argument("--jobs", type=int, default=1, help="runs at once with --scan")
     ap.add_argument("--json", action="store_true")
+    ap.add_argument("--rates", type=float, metavar="DT",
+                    help="print instead each run's pair collisions per unit time (millions) in "
+                    "windows of DT time units (where the chatter settles, and on which level)")
     a = ap.parse_args(argv)
     paths = list(a.runs)
     if a.scan is not None:
@@ -127,6 +144,10 @@ def main(argv=None):
             paths += list(pool.map(one, range(len(SCAN))))
     if not paths:
         ap.error("give trajectories or --scan DIR")
+    if a.rates:
+        for p in paths:
+            print(p.parent.name, " ".join(f"{x:.2f}" for x in window_rates(p, a.rates)))
+        return
     rows = sorted((measure(p) for p in paths), key=lambda m: (m["r"], m["tc"], m["seed"]))
     if a.json:
         print(json.dumps({"runs": rows}, indent=1))

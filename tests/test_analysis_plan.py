@@ -127,7 +127,7 @@ def test_plan_counts_the_tc_guards_chatter():
     assert "narrower than the table's" in mixed and "lower bound" in mixed
     # the depth is the plug's, not the channel's: at the same H (49.9 d) the plug of f = 0.5
     # (16 d) is narrower than f = 0.6's (22 d), and each estimate takes its own plug's factor;
-    # at tc = 1e-6, where the table grows with depth at r = 0.8 (2.33, 3.22, 11.9), the
+    # at tc = 1e-6, where the table grows with depth at r = 0.8 (2.33, 3.22, 5.85, 11.9), the
     # narrower plug chatters less
     from analysis.plan import chatter_depth, chatter_factor, count_state
     from plugflow.scene import Scene
