@@ -2,7 +2,7 @@
 scenes the model was not built on, each run alone on the machine.
 
 Usage: .venv/bin/python benchmarks/plan_batch.py [--out batch.json] [--only NAME ...]
-           [--set first|second|...|eighth]
+           [--set first|second|...|ninth]
 
 For each run of :data:`BATCH` (EDMD and LAMMPS, N = 800-10044, f = 0.2-0.7, r = 0.8-0.99,
 both wall kinds for the EDMD, L/H = 1-3): `plugflow plan --calibrate`'s measurement
@@ -176,9 +176,23 @@ ROWS_EIGHTH = [
     ("r = 0.8 f = 0.6 N = 1600 L/H = 2 tc = 1e-6", "edmd", 0.8, 0.6, 1600, 2.0, "rough", 400.0,
      1e-6),
 ]
+#: a ninth batch (``--set ninth``), chosen on 2026-12-24 after the chatter table's width of
+#: N = 3300 and before any run of them: plugs about that width at r = 0.8-0.88, tc = 1e-6-1e-4,
+#: f = 0.5-0.6, L/H = 1.5, bounce-back walls, tc between the columns (3e-5)
+ROWS_NINTH = [
+    ("r = 0.8 f = 0.6 N = 3000 tc = 1e-6", "edmd", 0.8, 0.6, 3000, 1.25, "rough", 200.0, 1e-6),
+    ("r = 0.825 f = 0.55 N = 3800 tc = 1e-5", "edmd", 0.825, 0.55, 3800, 1.25, "rough", 200.0,
+     1e-5),
+    ("r = 0.85 f = 0.6 N = 3400 L/H = 1.5 tc = 1e-6", "edmd", 0.85, 0.6, 3400, 1.5, "rough",
+     200.0, 1e-6),
+    ("bounce-back r = 0.81 f = 0.6 N = 3300", "edmd", 0.81, 0.6, 3300, 1.25, "bounce-back",
+     300.0, 1e-4),
+    ("r = 0.88 f = 0.6 N = 4400 tc = 1e-6", "edmd", 0.88, 0.6, 4400, 1.25, "rough", 200.0, 1e-6),
+    ("r = 0.84 f = 0.5 N = 2400 tc = 3e-5", "edmd", 0.84, 0.5, 2400, 1.25, "rough", 400.0, 3e-5),
+]
 SETS = {"first": ROWS, "second": ROWS_SECOND, "third": ROWS_THIRD, "fourth": ROWS_FOURTH,
         "fifth": ROWS_FIFTH, "sixth": ROWS_SIXTH, "seventh": ROWS_SEVENTH,
-        "eighth": ROWS_EIGHTH}
+        "eighth": ROWS_EIGHTH, "ninth": ROWS_NINTH}
 
 
 def batch(name: str = "first"):
@@ -245,7 +259,7 @@ def main(argv=None):
     ap.add_argument("--out", type=Path, default=Path("plan_batch.json"))
     ap.add_argument("--only", nargs="*", help="run only the named rows")
     ap.add_argument("--set", choices=tuple(SETS), default="first",
-                    help="the batch: the first (2026-12-22), the second to eighth "
+                    help="the batch: the first (2026-12-22), the second to ninth "
                     "(2026-12-24)")
     a = ap.parse_args(argv)
     rows, ratios = [], []
