@@ -38,7 +38,7 @@ SCENE = {"f": 0.6, "L_over_H": 1.25, "walls": "rough"}
 #: more seeds at tc = 1e-6 of the wider two (N = 4620: r = 0.8 seed 2, r = 0.825 seed 3;
 #: N = 2310: r = 0.8-0.85 seed 2) and their tc = 1e-5 column, measured instead of interpolated;
 #: then a width between the middle and the wide one (N = 3300, H = 61.7 d), after the eighth
-#: batch's plugs there had made 1.6-2.3 times fewer collisions than the table said
+#: batch's plugs there had made 1.3-1.9 times fewer collisions than the table said
 SCAN = ([(r, tc, 1, 1155) for r in (0.8, 0.85, 0.9) for tc in (1e-6, 1e-5, 1e-4, 1e-3)]
         + [(0.95, tc, 1, 1155) for tc in (1e-6, 1e-4, 1e-3)]
         + [(r, tc, 2, 1155) for r in (0.8, 0.85) for tc in (1e-5, 1e-4)]
