@@ -676,12 +676,12 @@ def _edmd_run(sc, st: dict, rs: dict, edmd_cfg: dict, speed: float, start: str) 
     samples = rs["t_end"] / column_interval({"walls": sc.walls,
                                              "sample_interval": rs["frame_interval"],
                                              "column_interval": edmd_cfg.get("column_interval")})
+    hydro_ev, u_bar = event_rates(st, sc.L, sc.H), mean_velocity(st)
 
     def cost(k: float):
         # the chatter adds pair collisions, not crossings nor wall collisions
-        ev = event_rates(st, sc.L, sc.H)
-        ev["pair"] *= k
-        coll = collisions_by(ev["pair"], rs["t_end"], mean_velocity(st), start)
+        ev = dict(hydro_ev, pair=hydro_ev["pair"] * k)
+        coll = collisions_by(ev["pair"], rs["t_end"], u_bar, start)
         per = edmd_cost_factor(ev, sc.walls) / edmd_rate(sc.N)
         # the start-up, frames and column record are the same process's work on the same
         # machine: the day's speed divides them too (EDMD_FRAME_SECONDS)
