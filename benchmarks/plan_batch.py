@@ -2,7 +2,7 @@
 scenes the model was not built on, each run alone on the machine.
 
 Usage: .venv/bin/python benchmarks/plan_batch.py [--out batch.json] [--only NAME ...]
-           [--set first|second|...|ninth]
+           [--set first|second|...|tenth]
 
 For each run of :data:`BATCH` (EDMD and LAMMPS, N = 800-10044, f = 0.2-0.7, r = 0.8-0.99,
 both wall kinds for the EDMD, L/H = 1-3): `plugflow plan --calibrate`'s measurement
@@ -190,9 +190,30 @@ ROWS_NINTH = [
     ("r = 0.88 f = 0.6 N = 4400 tc = 1e-6", "edmd", 0.88, 0.6, 4400, 1.25, "rough", 200.0, 1e-6),
     ("r = 0.84 f = 0.5 N = 2400 tc = 3e-5", "edmd", 0.84, 0.5, 2400, 1.25, "rough", 400.0, 3e-5),
 ]
+#: a tenth batch (``--set tenth``), chosen on 2026-12-24 after the bounce-back scan
+#: (benchmarks/plan_chatter.py --walls bounce-back) and before the cost's range was fitted
+#: (analysis.plan.EDMD_COST_SCATTER): its check, on every kind of scene the range speaks for
+#: (a deep crystal at tc = 1e-6, bounce-back plugs, tc between the nodes, the floor at
+#: r >= 0.95 and a nearly elastic bounce-back channel)
+ROWS_TENTH = [
+    ("r = 0.8 f = 0.6 N = 4200 tc = 1e-6", "edmd", 0.8, 0.6, 4200, 1.25, "rough", 150.0, 1e-6),
+    ("bounce-back r = 0.83 f = 0.6 N = 2800", "edmd", 0.83, 0.6, 2800, 1.25, "bounce-back",
+     400.0, 1e-4),
+    ("bounce-back r = 0.85 f = 0.55 N = 3600 tc = 1e-5", "edmd", 0.85, 0.55, 3600, 1.25,
+     "bounce-back", 300.0, 1e-5),
+    ("r = 0.86 f = 0.6 N = 4300 tc = 1e-6", "edmd", 0.86, 0.6, 4300, 1.25, "rough", 150.0, 1e-6),
+    ("r = 0.9 f = 0.5 N = 3000", "edmd", 0.9, 0.5, 3000, 1.25, "rough", 800.0, 1e-4),
+    ("r = 0.95 f = 0.6 N = 5000", "edmd", 0.95, 0.6, 5000, 1.25, "rough", 500.0, 1e-4),
+    ("r = 0.82 f = 0.65 N = 2000 L/H = 2 tc = 3e-6", "edmd", 0.82, 0.65, 2000, 2.0, "rough",
+     600.0, 3e-6),
+    ("bounce-back r = 0.97 f = 0.5 N = 2000 L/H = 1.5", "edmd", 0.97, 0.5, 2000, 1.5,
+     "bounce-back", 1200.0, 1e-4),
+    ("r = 0.815 f = 0.62 N = 3900 tc = 1e-5", "edmd", 0.815, 0.62, 3900, 1.25, "rough", 200.0,
+     1e-5),
+]
 SETS = {"first": ROWS, "second": ROWS_SECOND, "third": ROWS_THIRD, "fourth": ROWS_FOURTH,
         "fifth": ROWS_FIFTH, "sixth": ROWS_SIXTH, "seventh": ROWS_SEVENTH,
-        "eighth": ROWS_EIGHTH, "ninth": ROWS_NINTH}
+        "eighth": ROWS_EIGHTH, "ninth": ROWS_NINTH, "tenth": ROWS_TENTH}
 
 
 def batch(name: str = "first"):
@@ -259,7 +280,7 @@ def main(argv=None):
     ap.add_argument("--out", type=Path, default=Path("plan_batch.json"))
     ap.add_argument("--only", nargs="*", help="run only the named rows")
     ap.add_argument("--set", choices=tuple(SETS), default="first",
-                    help="the batch: the first (2026-12-22), the second to ninth "
+                    help="the batch: the first (2026-12-22), the second to tenth "
                     "(2026-12-24)")
     a = ap.parse_args(argv)
     rows, ratios = [], []

@@ -7,7 +7,8 @@ Usage:
   .venv/bin/python benchmarks/plan_chatter.py RUN.h5 [RUN.h5 ...] --rates 60  # rate against t
 
 ``--scan`` makes the measurement's runs in DIR (skipping those already there; ``--jobs`` at
-once): the channels of f = 0.6, L/H = 1.25, rough walls, N = 1155, 2310, 3300 and 4620, from a
+once): the channels of f = 0.6, L/H = 1.25, rough walls, N = 1155, 2310, 3300 and 4620
+(``--walls bounce-back``: those of :data:`SCAN_BOUNCE_BACK` between bounce-back walls), from a
 random start to t = 600 (:data:`SCAN`: r, tc, seed and N), each `plugflow edmd make-scene`
 and `plugflow edmd run`. Per run it prints the run's whole pair collisions over the plan's
 count of the same run without the chatter factor (`analysis.plan.plan` on the run's scene and
@@ -55,17 +56,24 @@ SCAN = ([(r, tc, 1, 1155) for r in (0.8, 0.85, 0.9) for tc in (1e-6, 1e-5, 1e-4,
         + [(r, 1e-5, 1, 2310) for r in (0.8, 0.825, 0.85, 0.9)]
         + [(r, tc, 1, 3300) for tc in (1e-6, 1e-5, 1e-4, 1e-3)
            for r in (0.8, 0.825, 0.85, 0.9)])
+#: the same channels between bounce-back walls (``--walls bounce-back``), measured after the
+#: batches' bounce-back channels at r = 0.8-0.85, tc = 1e-4 had made 1.16-1.44 times the
+#: collisions the rough walls' table gave (batches 4, 6, 7 and 9): the middle width first
+SCAN_BOUNCE_BACK = [(r, 1e-4, 1, N) for N in (2310, 1155, 3300, 4620)
+                    for r in (0.8, 0.85, 0.825, 0.9)]
 
 
-def make(root: Path, r: float, tc: float, seed: int, N: int, t_end: float = 600.0) -> Path:
-    work = root / f"N{N}_r{r:g}_tc{tc:g}_seed{seed}"
+def make(root: Path, r: float, tc: float, seed: int, N: int, t_end: float = 600.0,
+         walls: str = "rough") -> Path:
+    tag = "" if walls == "rough" else "_" + walls
+    work = root / f"N{N}_r{r:g}_tc{tc:g}_seed{seed}{tag}"
     traj = work / "traj.h5"
     if traj.exists():
         return traj
     work.mkdir(parents=True, exist_ok=True)
     subprocess.run([PLUGFLOW, "edmd", "make-scene", "--r", str(r), "--f", str(SCENE["f"]),
                     "--N", str(N), "--L-over-H", str(SCENE["L_over_H"]),
-                    "--walls", SCENE["walls"], "--t-end", str(t_end), "--sample-interval",
+                    "--walls", walls, "--t-end", str(t_end), "--sample-interval",
                     "10", "--seed", str(seed), "--tc", str(tc), "--out",
                     str(work / "scene.json")], check=True, capture_output=True)
     part = work / "traj.part.h5"
@@ -99,7 +107,7 @@ def measure(path) -> dict:
     e = plan(cfg)["scenes"][0]["edmd"]
     hydro = e["collisions"] / e["tc_chatter"]
     return {"run": str(path), "r": sc["r"], "tc": sc["tc"], "seed": sc["seed"],
-            "N": sc["N"], "f": sc["f"], "t_end": sc["t_end"],
+            "N": sc["N"], "f": sc["f"], "t_end": sc["t_end"], "walls": sc["walls"],
             "collisions": summ["collisions"], "counted": hydro,
             "factor": summ["collisions"] / hydro, "table": e["tc_chatter"],
             "pressure": p, "temperature": temp,
@@ -125,6 +133,8 @@ def main(argv=None):
     ap.add_argument("runs", nargs="*", type=Path)
     ap.add_argument("--scan", type=Path, help="make the scan's runs in this directory first")
     ap.add_argument("--jobs", type=int, default=1, help="runs at once with --scan")
+    ap.add_argument("--walls", choices=("rough", "bounce-back"), default="rough",
+                    help="the scan's walls with --scan (bounce-back: SCAN_BOUNCE_BACK)")
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--rates", type=float, metavar="DT",
                     help="print instead each run's pair collisions per unit time (millions) in "
@@ -134,14 +144,16 @@ def main(argv=None):
     if a.scan is not None:
         from concurrent.futures import ThreadPoolExecutor
 
+        scan = SCAN if a.walls == "rough" else SCAN_BOUNCE_BACK
+
         def one(i):
-            r, tc, seed, N = SCAN[i]
-            print(f"run {i + 1}/{len(SCAN)}: N = {N}, r = {r:g}, tc = {tc:g}, seed {seed}",
-                  file=sys.stderr, flush=True)
-            return make(a.scan, r, tc, seed, N)
+            r, tc, seed, N = scan[i]
+            print(f"run {i + 1}/{len(scan)}: N = {N}, r = {r:g}, tc = {tc:g}, seed {seed}, "
+                  f"{a.walls} walls", file=sys.stderr, flush=True)
+            return make(a.scan, r, tc, seed, N, walls=a.walls)
 
         with ThreadPoolExecutor(max(a.jobs, 1)) as pool:
-            paths += list(pool.map(one, range(len(SCAN))))
+            paths += list(pool.map(one, range(len(scan))))
     if not paths:
         ap.error("give trajectories or --scan DIR")
     if a.rates:
@@ -152,11 +164,11 @@ def main(argv=None):
     if a.json:
         print(json.dumps({"runs": rows}, indent=1))
         return
-    print("| r | tc | seed | N | f | t_end | collisions | measured factor | table | p | T "
+    print("| r | tc | seed | N | f | walls | t_end | collisions | measured factor | table | p | T "
           "| TC-elastic | centre share |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for m in rows:
-        print(f"| {m['r']:g} | {m['tc']:g} | {m['seed']} | {m['N']} | {m['f']:g} "
+        print(f"| {m['r']:g} | {m['tc']:g} | {m['seed']} | {m['N']} | {m['f']:g} | {m['walls']} "
               f"| {m['t_end']:g} | {m['collisions']:.4g} | {m['factor']:.3f} "
               f"| {m['table']:.3f} | {m['pressure']:.2f} | {m['temperature']:.2f} "
               f"| {m['tc_elastic_fraction']:.4f} | {m['centre_share']:.3f} |")
