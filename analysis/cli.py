@@ -417,12 +417,13 @@ def cmd_plan(args) -> int:
 
 
 def _plan_band(est: dict) -> str:
-    """`` (LO-HI by the TC chatter's scatter)`` where one run's cost may lie more than 25 %
-    from the estimate (``cpu_seconds_range``, analysis.plan.chatter_band), else ``""``."""
-    lo, hi = est.get("cpu_seconds_range") or (est["cpu_seconds"], est["cpu_seconds"])
-    if hi <= 1.25 * est["cpu_seconds"] and lo >= est["cpu_seconds"] / 1.25:
+    """`` (95 % range LO-HI)``, the cost model's measured range for one run
+    (``cpu_seconds_range``, analysis.plan.cost_sigma) in CPU minutes, where the estimate has
+    one (the EDMD's), else ``""``."""
+    if "cpu_seconds_range" not in est:
         return ""
-    return f" ({lo / 60:.3g}-{hi / 60:.3g} by the TC chatter's scatter)"
+    lo, hi = est["cpu_seconds_range"]
+    return f" (95 % range {lo / 60:.3g}-{hi / 60:.3g})"
 
 
 def cmd_settings(args) -> int:

@@ -248,6 +248,57 @@ EDMD_CHATTER_PLUG = ((14.515, 14.204, 13.825, 12.679, 9.558),
                      (34.350, 33.871, 33.287, 31.620, 28.402))
 
 
+#: The chatter sets in after the flow: the crystal forms, then its collapsing chains grow, so a
+#: run that ends early has made a smaller share of its chatter than the table's runs to t = 600
+#: (:data:`EDMD_CHATTER`). The table's factor had its runs ended at each t of
+#: :data:`EDMD_CHATTER_T` (their collisions by t over the count of a run to t), over the factor
+#: at t = 600: per N of :data:`EDMD_CHATTER_N`, r of :data:`EDMD_CHATTER_R` below 0.95 and tc of
+#: :data:`EDMD_CHATTER_TC`, the seeds' means at t = 100, 150, 200, 300 and 400 (1 at 600;
+#: `benchmarks/plan_chatter.py RUN.h5 ... --early` on the table's 81 runs, 2026-12-24). The
+#: median is 0.92 at t = 100, 0.97 at 150 and 1.00 from 300; 15 of the 64 lie more than 10 %
+#: from 1 at t = 150 and none at 400. The deepest, r = 0.8 at tc = 1e-6 of H = 73 d, has made
+#: 0.51 of its factor by t = 100 and 0.61 by 150 (its seed that reached 16.9 was at 7.2). From
+#: a random start only; held at t = 600 beyond it (the chatter may still grow: unmeasured) and
+#: at t = 100 before it, and the t = 600 value for runs from a hydro or plug start
+EDMD_CHATTER_T = (100.0, 150.0, 200.0, 300.0, 400.0, 600.0)
+EDMD_CHATTER_EARLY = ((  # N = 1155: r, then tc = 1e-6-1e-3
+                       ((0.769, 0.878, 0.944, 0.989, 1.031), (0.774, 0.903, 0.956, 1.014, 1.024),
+                        (0.892, 0.932, 0.971, 0.997, 1.022), (0.957, 1.021, 1.031, 1.022, 1.005)),
+                       ((0.799, 0.823, 0.842, 0.908, 0.974), (0.803, 0.840, 0.874, 0.898, 0.959),
+                        (0.869, 0.991, 1.011, 1.012, 1.002), (1.016, 1.010, 1.011, 1.009, 1.014)),
+                       ((1.004, 1.011, 0.981, 0.977, 0.975), (0.985, 1.017, 1.037, 1.029, 1.013),
+                        (0.925, 0.960, 0.976, 0.992, 1.000), (1.020, 0.994, 0.972, 0.989, 0.999)),
+                       ((0.986, 1.002, 1.008, 0.993, 1.013), (1.021, 1.013, 1.007, 1.005, 1.004),
+                        (0.964, 0.974, 0.976, 0.992, 0.989), (0.999, 0.999, 0.994, 0.990, 1.003))),
+                      (  # N = 2310: r, then tc = 1e-6-1e-3
+                       ((0.932, 0.962, 0.935, 0.930, 1.035), (0.829, 0.851, 0.913, 0.979, 0.991),
+                        (0.777, 0.863, 0.917, 0.974, 0.989), (0.845, 0.917, 0.949, 0.977, 0.990)),
+                       ((0.952, 0.968, 0.948, 0.966, 0.999), (0.817, 0.959, 0.979, 1.010, 0.978),
+                        (0.987, 1.042, 1.086, 1.038, 1.020), (0.995, 1.019, 1.004, 0.995, 0.998)),
+                       ((0.805, 0.889, 0.940, 0.981, 0.991), (0.855, 0.880, 0.913, 1.021, 1.040),
+                        (1.066, 1.116, 1.156, 1.135, 1.067), (0.979, 0.976, 0.976, 0.978, 0.990)),
+                       ((1.001, 1.060, 1.092, 1.102, 1.058), (0.898, 0.947, 0.978, 1.006, 1.002),
+                        (0.958, 0.982, 0.986, 0.976, 1.002), (1.016, 1.013, 1.010, 1.005, 1.002))),
+                      (  # N = 3300: r, then tc = 1e-6-1e-3
+                       ((0.622, 0.800, 0.869, 0.932, 0.973), (0.771, 0.879, 0.905, 0.961, 0.999),
+                        (0.808, 0.919, 0.928, 0.968, 0.985), (0.917, 0.953, 0.983, 1.004, 0.998)),
+                       ((0.722, 0.971, 0.971, 0.976, 1.001), (0.811, 0.906, 0.949, 0.991, 1.012),
+                        (0.813, 0.940, 1.002, 1.014, 1.004), (1.015, 1.074, 1.047, 1.023, 1.009)),
+                       ((0.906, 1.010, 1.045, 1.128, 1.058), (0.897, 0.942, 0.959, 0.987, 1.000),
+                        (0.955, 0.968, 0.988, 0.987, 0.995), (0.989, 1.000, 1.012, 1.007, 1.001)),
+                       ((0.775, 0.880, 0.923, 0.966, 0.986), (1.029, 1.067, 1.049, 1.036, 1.013),
+                        (0.938, 1.004, 1.040, 1.062, 1.021), (1.069, 1.078, 1.065, 1.044, 1.032))),
+                      (  # N = 4620: r, then tc = 1e-6-1e-3
+                       ((0.506, 0.612, 0.708, 0.858, 0.913), (0.861, 0.913, 0.975, 1.042, 1.018),
+                        (0.831, 0.883, 0.933, 0.939, 0.952), (0.938, 0.981, 1.003, 1.007, 1.001)),
+                       ((1.012, 1.149, 1.140, 1.069, 1.041), (0.805, 0.903, 0.947, 0.957, 0.978),
+                        (0.831, 0.915, 0.949, 0.981, 0.990), (0.998, 1.032, 1.045, 1.054, 1.033)),
+                       ((0.887, 1.037, 1.107, 1.179, 1.087), (0.921, 0.984, 0.977, 1.031, 1.014),
+                        (0.836, 0.879, 0.903, 0.941, 1.015), (1.041, 1.046, 1.034, 1.042, 1.026)),
+                       ((0.770, 0.901, 0.976, 0.999, 0.976), (0.970, 1.065, 1.116, 1.106, 1.063),
+                        (0.877, 0.931, 0.952, 1.007, 0.991), (1.061, 1.077, 1.064, 1.077, 1.064))))
+
+
 def chatter_plugs(r: float) -> list:
     """The plug widths (d) of the chatter table's channels at restitution ``r``
     (:data:`EDMD_CHATTER_PLUG`, interpolated linearly in r, held at the table's r)."""
@@ -267,10 +318,12 @@ def chatter_depth(r: float, plug_width: float) -> float:
     return k + (x - w[k]) / (w[k + 1] - w[k])
 
 
-def chatter_factor(r: float, tc: float, plug_width: float = EDMD_CHATTER_PLUG[0][0]) -> float:
+def chatter_factor(r: float, tc: float, plug_width: float = EDMD_CHATTER_PLUG[0][0],
+                   t_end: float = EDMD_CHATTER_T[-1]) -> float:
     """The run's collisions over the count's hydro state's at restitution ``r``, TC time
-    ``tc`` and the count state's plug width ``plug_width`` (d) (:data:`EDMD_CHATTER`, at the
-    depth :func:`chatter_depth`, held at the table's edges; 1 at r >= 0.95)."""
+    ``tc``, the count state's plug width ``plug_width`` (d) and, from a random start, the run's
+    length ``t_end`` (:data:`EDMD_CHATTER`, :data:`EDMD_CHATTER_EARLY`; at the depth
+    :func:`chatter_depth`, held at the table's edges; 1 at r >= 0.95)."""
     from scipy.interpolate import RegularGridInterpolator
 
     if r >= EDMD_CHATTER_R[-1]:
@@ -281,9 +334,12 @@ def chatter_factor(r: float, tc: float, plug_width: float = EDMD_CHATTER_PLUG[0]
 
     depths = tuple(float(k) for k in range(len(EDMD_CHATTER_PLUG)))
     x = (held(chatter_depth(r, plug_width), depths), held(r, EDMD_CHATTER_R),
-         math.log10(held(tc, EDMD_CHATTER_TC)))
-    grid = RegularGridInterpolator((depths, EDMD_CHATTER_R, np.log10(EDMD_CHATTER_TC)),
-                                   np.log(EDMD_CHATTER))
+         math.log10(held(tc, EDMD_CHATTER_TC)), held(t_end, EDMD_CHATTER_T))
+    early = np.ones(np.shape(EDMD_CHATTER) + (len(EDMD_CHATTER_T),))
+    early[:, :-1, :, :-1] = EDMD_CHATTER_EARLY  # r = 0.95: no chatter at any length
+    grid = RegularGridInterpolator(
+        (depths, EDMD_CHATTER_R, np.log10(EDMD_CHATTER_TC), EDMD_CHATTER_T),
+        np.log(EDMD_CHATTER)[..., None] + np.log(early))
     return float(np.exp(grid(x)))
 
 
@@ -655,6 +711,42 @@ def plan(config: dict, cores: int = 2, edmd_speed: float = 1.0,
             "edmd_speed": edmd_speed, "lammps_speed": lammps_speed}
 
 
+#: The cost model's own scatter, measured: ln(predicted / measured CPU s) of one EDMD run is
+#: taken normal about 0 with the standard deviation sigma = sqrt(s0^2 + (s ln K)^2 + b^2)
+#: (:func:`cost_sigma`), K the run's chatter factor (:func:`chatter_factor`): s0 the scatter
+#: of the cost per collision and of the count, s the chatter's, which grows with it, b the
+#: bounce-back plug's (:data:`EDMD_BOUNCE_BACK_SCATTER`). (s0, s) is the maximum-likelihood fit
+#: to the calibrated EDMD runs of benchmarks/plan_runs.json (`benchmarks/plan_check.py --fit`:
+#: the 78 of the first to tenth batches, 2026-12-24, with the chatter's growth of
+#: :data:`EDMD_CHATTER_EARLY`), scenes the model was not built on but whose misses moved the
+#: chatter table (docs/plan.md, "The cost's range"), so a batch run after the fit is its check
+EDMD_COST_SCATTER = (0.137, 0.188)
+#: (b, r1, r2): the chatter's extra scatter between bounce-back walls, b at r <= r1, falling
+#: linearly to 0 at r2. The table's channels between bounce-back walls at tc = 1e-4 made
+#: 0.69-1.87 times the rough walls' table at their count state's plug (12 runs of r = 0.8-0.85,
+#: N = 1155-4620: ln ratio mean 0.04, rms 0.235; the rough walls' seeds there scatter by 0.09,
+#: and sqrt(0.235^2 - 0.09^2) = 0.22) and 0.95-1.05 at r = 0.9 (4 runs; `benchmarks/
+#: plan_chatter.py --scan DIR --walls bounce-back`, 2026-12-24). Their collision rate jumps
+#: between levels (at N = 3300, r = 0.85 from 0.42 to 0.80 million per unit time at t = 240)
+#: while the flow's mean velocity and temperature stay (78 and 22-24): the plug's chatter,
+#: not a change of the flow. No bias, so no correction of K: a wider range
+EDMD_BOUNCE_BACK_SCATTER = (0.22, 0.85, 0.90)
+#: ``cpu_seconds_range`` is the estimate times exp(-+ z sigma): z = 2, the normal's 95 % range
+EDMD_COST_Z = 2.0
+
+
+def cost_sigma(chatter: float, r: float = 1.0, walls: str = "rough") -> float:
+    """The standard deviation of ln(predicted / measured CPU s) of one EDMD run whose chatter
+    factor is ``chatter``, at restitution ``r`` between ``walls`` (:data:`EDMD_COST_SCATTER`,
+    :data:`EDMD_BOUNCE_BACK_SCATTER`)."""
+    s0, s = EDMD_COST_SCATTER
+    b = 0.0
+    if walls == "bounce-back":
+        b0, r1, r2 = EDMD_BOUNCE_BACK_SCATTER
+        b = b0 * min(max((r2 - r) / (r2 - r1), 0.0), 1.0)
+    return math.sqrt(s0 ** 2 + (s * math.log(chatter)) ** 2 + b ** 2)
+
+
 def chatter_band(chatter: float) -> tuple:
     """The range one run's chatter factor may take about the table's ``chatter``
     (:data:`EDMD_CHATTER_SCATTER`): (chatter / b, chatter b), ln b = max(a, s |ln chatter|)."""
@@ -667,38 +759,39 @@ def _edmd_run(sc, st: dict, rs: dict, edmd_cfg: dict, speed: float, start: str) 
     """One EDMD run's predicted cost (the module's docstring): its collisions from the state
     ``st`` over ``rs["t_end"]`` from ``start``, each at the state's cost per collision, plus
     its start-up, frames and column record; the TC guard's chatter (:func:`chatter_factor`)
-    multiplies the pair collisions, ``cpu_seconds_range`` is the cost at the ends of its band
-    (:func:`chatter_band`), and ``note`` says where the table is left."""
+    multiplies the pair collisions, ``tc_chatter_range`` is the band of its seeds
+    (:func:`chatter_band`), ``cpu_seconds_range`` the cost model's measured 95 % range
+    (:func:`cost_sigma`), and ``note`` says where the table is left."""
     tc = float(edmd_cfg.get("tc", EDMD_TC_DEFAULT))
     plug = float(st.get("plug_width", 0.0))
-    chatter = chatter_factor(sc.r, tc, plug)
+    # the chatter's growth counts from a random start; from a hydro or plug start the table's
+    # factor at t = 600 (EDMD_CHATTER_EARLY)
+    chatter = chatter_factor(sc.r, tc, plug,
+                             rs["t_end"] if start == "random" else EDMD_CHATTER_T[-1])
     frames = rs["t_end"] / rs["frame_interval"]
     samples = rs["t_end"] / column_interval({"walls": sc.walls,
                                              "sample_interval": rs["frame_interval"],
                                              "column_interval": edmd_cfg.get("column_interval")})
-    hydro_ev, u_bar = event_rates(st, sc.L, sc.H), mean_velocity(st)
-
-    def cost(k: float):
-        # the chatter adds pair collisions, not crossings nor wall collisions
-        ev = dict(hydro_ev, pair=hydro_ev["pair"] * k)
-        coll = collisions_by(ev["pair"], rs["t_end"], u_bar, start)
-        per = edmd_cost_factor(ev, sc.walls) / edmd_rate(sc.N)
-        # the start-up, frames and column record are the same process's work on the same
-        # machine: the day's speed divides them too (EDMD_FRAME_SECONDS)
-        return (coll * per + 1.0 + EDMD_FRAME_SECONDS * frames
-                + EDMD_COLUMN_SECONDS * samples) / speed, coll, ev
-
-    cpu, coll, ev = cost(chatter)
+    # the chatter adds pair collisions, not crossings nor wall collisions
+    ev = event_rates(st, sc.L, sc.H)
+    ev["pair"] *= chatter
+    coll = collisions_by(ev["pair"], rs["t_end"], mean_velocity(st), start)
+    per = edmd_cost_factor(ev, sc.walls) / edmd_rate(sc.N)
+    # the start-up, frames and column record are the same process's work on the same machine:
+    # the day's speed divides them too (EDMD_FRAME_SECONDS)
+    cpu = (coll * per + 1.0 + EDMD_FRAME_SECONDS * frames
+           + EDMD_COLUMN_SECONDS * samples) / speed
     out = {"cpu_seconds": cpu,
            "collisions": coll,
            "events_per_collision": {"cell_crossing": ev["cross"] / ev["pair"],
                                     "wall": ev["wall"] / ev["pair"]},
            "memory_mb": EDMD_MEMORY[0] + EDMD_MEMORY[1] * sc.N / 1e6}
     out["tc_chatter"] = chatter
+    sigma = cost_sigma(chatter, sc.r, sc.walls)
+    out["cpu_seconds_range"] = [cpu * math.exp(-EDMD_COST_Z * sigma),
+                                cpu * math.exp(EDMD_COST_Z * sigma)]
     if sc.r < EDMD_CHATTER_R[-1]:
-        band = chatter_band(chatter)
-        out["tc_chatter_range"] = list(band)
-        out["cpu_seconds_range"] = [cost(k)[0] for k in band]
+        out["tc_chatter_range"] = list(chatter_band(chatter))
         out.update(_chatter_note(sc.r, tc, plug, chatter))
     return out
 

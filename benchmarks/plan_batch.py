@@ -2,7 +2,7 @@
 scenes the model was not built on, each run alone on the machine.
 
 Usage: .venv/bin/python benchmarks/plan_batch.py [--out batch.json] [--only NAME ...]
-           [--set first|second|...|tenth]
+           [--set first|second|...|eleventh]
 
 For each run of :data:`BATCH` (EDMD and LAMMPS, N = 800-10044, f = 0.2-0.7, r = 0.8-0.99,
 both wall kinds for the EDMD, L/H = 1-3): `plugflow plan --calibrate`'s measurement
@@ -211,9 +211,29 @@ ROWS_TENTH = [
     ("r = 0.815 f = 0.62 N = 3900 tc = 1e-5", "edmd", 0.815, 0.62, 3900, 1.25, "rough", 200.0,
      1e-5),
 ]
+#: an eleventh batch (``--set eleventh``), chosen on 2026-12-24 after the chatter's growth with
+#: the run's length (analysis.plan.EDMD_CHATTER_EARLY) and the cost's range refitted with it,
+#: and before any of them ran: short runs of deep crystals at tc = 1e-6 and 1e-5, where the
+#: growth matters, bounce-back plugs, the default tc at r = 0.85, a nearly elastic bounce-back
+#: channel
+ROWS_ELEVENTH = [
+    ("r = 0.8 f = 0.6 N = 4400 tc = 1e-6", "edmd", 0.8, 0.6, 4400, 1.25, "rough", 120.0, 1e-6),
+    ("r = 0.825 f = 0.6 N = 3600 tc = 1e-6", "edmd", 0.825, 0.6, 3600, 1.25, "rough", 200.0,
+     1e-6),
+    ("r = 0.81 f = 0.58 N = 4600 tc = 1e-5", "edmd", 0.81, 0.58, 4600, 1.25, "rough", 150.0,
+     1e-5),
+    ("bounce-back r = 0.8 f = 0.6 N = 2400", "edmd", 0.8, 0.6, 2400, 1.25, "bounce-back",
+     400.0, 1e-4),
+    ("r = 0.85 f = 0.6 N = 2800", "edmd", 0.85, 0.6, 2800, 1.25, "rough", 300.0, 1e-4),
+    ("r = 0.9 f = 0.6 N = 4000 tc = 1e-6", "edmd", 0.9, 0.6, 4000, 1.25, "rough", 200.0, 1e-6),
+    ("r = 0.8 f = 0.6 N = 1800 tc = 1e-6", "edmd", 0.8, 0.6, 1800, 1.25, "rough", 400.0, 1e-6),
+    ("bounce-back r = 0.93 f = 0.45 N = 3000", "edmd", 0.93, 0.45, 3000, 1.25, "bounce-back",
+     1200.0, 1e-4),
+]
 SETS = {"first": ROWS, "second": ROWS_SECOND, "third": ROWS_THIRD, "fourth": ROWS_FOURTH,
         "fifth": ROWS_FIFTH, "sixth": ROWS_SIXTH, "seventh": ROWS_SEVENTH,
-        "eighth": ROWS_EIGHTH, "ninth": ROWS_NINTH, "tenth": ROWS_TENTH}
+        "eighth": ROWS_EIGHTH, "ninth": ROWS_NINTH, "tenth": ROWS_TENTH,
+        "eleventh": ROWS_ELEVENTH}
 
 
 def batch(name: str = "first"):
@@ -280,7 +300,7 @@ def main(argv=None):
     ap.add_argument("--out", type=Path, default=Path("plan_batch.json"))
     ap.add_argument("--only", nargs="*", help="run only the named rows")
     ap.add_argument("--set", choices=tuple(SETS), default="first",
-                    help="the batch: the first (2026-12-22), the second to tenth "
+                    help="the batch: the first (2026-12-22), the second to eleventh "
                     "(2026-12-24)")
     a = ap.parse_args(argv)
     rows, ratios = [], []

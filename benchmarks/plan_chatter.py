@@ -5,6 +5,7 @@ Usage:
   .venv/bin/python benchmarks/plan_chatter.py --scan DIR [--jobs 2] [--json]  # run, then read
   .venv/bin/python benchmarks/plan_chatter.py RUN.h5 [RUN.h5 ...] [--json]
   .venv/bin/python benchmarks/plan_chatter.py RUN.h5 [RUN.h5 ...] --rates 60  # rate against t
+  .venv/bin/python benchmarks/plan_chatter.py RUN.h5 [RUN.h5 ...] --early  # factor against t_end
 
 ``--scan`` makes the measurement's runs in DIR (skipping those already there; ``--jobs`` at
 once): the channels of f = 0.6, L/H = 1.25, rough walls, N = 1155, 2310, 3300 and 4620
@@ -115,6 +116,35 @@ def measure(path) -> dict:
             "centre_share": float(per[lo:hi].sum() / max(per.sum(), 1e-300))}
 
 
+#: the run lengths of analysis.plan.EDMD_CHATTER_EARLY
+EARLY_T = (100.0, 150.0, 200.0, 300.0, 400.0, 600.0)
+_U_BAR = {}
+
+
+def early_factors(path, counted: float) -> list:
+    """The run's chatter factor had it ended at each t of :data:`EARLY_T` (its pair collisions
+    by t over the plan's count of a run to t, ``counted`` being the count of the run's own
+    length): the count of a run to t is ``counted`` times collisions_by(1, t) / collisions_by(1,
+    t_end), the random start's deficit with the count state's mean velocity."""
+    import h5py
+
+    from analysis.errors import mean_velocity
+    from analysis.plan import collisions_by, count_state
+    from plugflow.scene import Scene
+
+    with h5py.File(path, "r") as h5:
+        sc = json.loads(h5["parameters"].attrs["scene"])
+        t = h5["observables/pair_collisions/time"][()]
+        c = h5["observables/pair_collisions/value"][()]
+    key = tuple(sc[k] for k in ("r", "f", "N", "L_over_H", "walls"))
+    if key not in _U_BAR:
+        _U_BAR[key] = mean_velocity(count_state(Scene(*key), "auto"))
+    u_bar = _U_BAR[key]
+    full = collisions_by(1.0, sc["t_end"], u_bar)
+    return [float(np.interp(x, t, c)) / (counted * collisions_by(1.0, x, u_bar) / full)
+            for x in EARLY_T]
+
+
 def window_rates(path, dt: float) -> list:
     """The run's pair collisions per unit time, in millions, over windows of ``dt`` from t = 0
     (from its recorded count, `observables/pair_collisions`)."""
@@ -139,6 +169,10 @@ def main(argv=None):
     ap.add_argument("--rates", type=float, metavar="DT",
                     help="print instead each run's pair collisions per unit time (millions) in "
                     "windows of DT time units (where the chatter settles, and on which level)")
+    ap.add_argument("--early", action="store_true",
+                    help="print instead, per (N, r, tc), the seeds' mean factor had the runs "
+                    "ended at t = 100-600, over the mean at t = 600 (analysis.plan."
+                    "EDMD_CHATTER_EARLY)")
     a = ap.parse_args(argv)
     paths = list(a.runs)
     if a.scan is not None:
@@ -156,6 +190,22 @@ def main(argv=None):
             paths += list(pool.map(one, range(len(scan))))
     if not paths:
         ap.error("give trajectories or --scan DIR")
+    if a.early:
+        # per (N, r, tc) the seeds' mean factor at each t over their mean at the last t (the
+        # table's, t = 600): analysis.plan.EDMD_CHATTER_EARLY
+        groups = {}
+        for p in paths:
+            m = measure(p)
+            groups.setdefault((m["N"], m["r"], m["tc"], m["walls"]), []).append(
+                early_factors(p, m["counted"]))
+        print("| N | r | tc | walls | seeds | " + " | ".join(f"t = {x:g}" for x in EARLY_T)
+              + " |")
+        print("|---" * (5 + len(EARLY_T)) + "|")
+        for (N, r, tc, walls), ks in sorted(groups.items()):
+            mean = np.mean(ks, axis=0)
+            print(f"| {N} | {r:g} | {tc:g} | {walls} | {len(ks)} | "
+                  + " | ".join(f"{v / mean[-1]:.3f}" for v in mean) + " |")
+        return
     if a.rates:
         for p in paths:
             print(p.parent.name, " ".join(f"{x:.2f}" for x in window_rates(p, a.rates)))

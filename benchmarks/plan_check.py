@@ -1,9 +1,13 @@
 """The cost model of `plugflow plan` (analysis/plan.py) against measured runs.
 
 Usage: .venv/bin/python benchmarks/plan_check.py [benchmarks/plan_runs.json]
-           [--count plan|enskog|free-volume]
-Prints, per run, the predicted and the measured CPU seconds and their ratio, then the spread
-and how many lie within a factor 1.5. ``--count``: the collisions counted on the plan's state
+           [--count plan|enskog|free-volume] [--fit]
+Prints, per run, the predicted and the measured CPU seconds and their ratio, then the spread,
+how many lie within a factor 1.5 and how many EDMD runs inside their predicted 95 % range
+(``cpu_seconds_range``). ``--fit``: the maximum-likelihood (s0, s) of the cost model's scatter
+(analysis.plan.EDMD_COST_SCATTER: ln(predicted / measured) normal about 0 with variance
+s0^2 + (s ln K)^2, K the run's chatter factor) over the calibrated EDMD runs, and how many of
+them the fitted range would hold. ``--count``: the collisions counted on the plan's state
 (`enskog` with the crystal's measured G, analysis.plan.COUNT_G; the default), on the plain
 `enskog` state, or on it with the hard-disk crystal's free-volume contact value above area
 fraction 0.70 (the model until 2026-12-24; docs/plan.md).
@@ -41,8 +45,8 @@ def enskog_state(scene, boundary, fallback=None, tol=analysis.plan.PLAN_TOL):
 
 def main(path):
     runs = json.loads(Path(path).read_text())["runs"]
-    ratios, calibrated, banded = [], [], []
-    print("| run | engine | N | predicted CPU s | measured CPU s | ratio | chatter range CPU s |")
+    ratios, calibrated, banded, fit = [], [], [], []
+    print("| run | engine | N | predicted CPU s | measured CPU s | ratio | 95 % range CPU s |")
     print("|---|---|---|---|---|---|---|")
     for r in runs:
         sc = r["scene"]
@@ -60,11 +64,13 @@ def main(path):
         ratios.append(ratio)
         if "speed" in r:
             calibrated.append(ratio)
+            if r["engine"] == "edmd":
+                fit.append((ratio, est["tc_chatter"], sc["r"], sc["walls"]))
         band = ""
         if "cpu_seconds_range" in est:
             lo, hi = est["cpu_seconds_range"]
             band = f"{lo:.4g}-{hi:.4g}"
-            banded.append(lo <= r["cpu_seconds"] <= hi)
+            banded.append((lo <= r["cpu_seconds"] <= hi, "speed" in r))
         print(f"| {r['name']} | {r['engine']} | {sc['N']} | {pred:.4g} | {r['cpu_seconds']:.4g} "
               f"| {ratio:.3f} | {band} |")
 
@@ -78,9 +84,36 @@ def main(path):
               f"{len(calibrated)} within 1.5, ratio {min(calibrated):.3f} ... "
               f"{max(calibrated):.3f}")
     if banded:
-        print(f"EDMD below r = 0.95: {sum(banded)} of {len(banded)} measured inside their "
-              "chatter range (the cost at the ends of analysis.plan.chatter_band; the rest of "
-              "the model's error comes on top)")
+        cal = [inside for inside, c in banded if c]
+        print(f"EDMD: {sum(i for i, _ in banded)} of {len(banded)} measured inside their "
+              f"predicted 95 % range (cpu_seconds_range); of the calibrated {sum(cal)} of "
+              f"{len(cal)}")
+    return fit
+
+
+def fit_scatter(fit):
+    """The maximum-likelihood (s0, s) of ln(ratio) ~ normal(0, s0^2 + (s ln K)^2 + b^2) over
+    the runs ``fit`` (ratio, K, r, walls; b the bounce-back term of analysis.plan.cost_sigma,
+    held), printed with how many lie within 1 and 2 standard deviations."""
+    from scipy.optimize import minimize
+
+    y = np.log([f[0] for f in fit])
+    k = np.log([f[1] for f in fit])
+    b2 = np.array([analysis.plan.cost_sigma(1.0, r, w) ** 2
+                   - analysis.plan.cost_sigma(1.0) ** 2 for _, _, r, w in fit])
+
+    def nll(p):
+        var = np.exp(2 * p[0]) + (np.exp(p[1]) * k) ** 2 + b2
+        return 0.5 * np.sum(y ** 2 / var + np.log(var))
+
+    res = minimize(nll, np.log([0.15, 0.2]), method="Nelder-Mead",
+                   options={"xatol": 1e-6, "fatol": 1e-9})
+    s0, s = np.exp(res.x)
+    z = np.abs(y) / np.sqrt(s0 ** 2 + (s * k) ** 2 + b2)
+    print(f"\nfit over {len(fit)} calibrated EDMD runs: s0 = {s0:.3f}, s = {s:.3f} "
+          f"(analysis.plan.EDMD_COST_SCATTER = {analysis.plan.EDMD_COST_SCATTER}); within "
+          f"1 sigma {int(np.sum(z <= 1))}, within 2 sigma {int(np.sum(z <= 2))}, largest "
+          f"|ln ratio| / sigma {z.max():.2f}")
 
 
 if __name__ == "__main__":
@@ -88,9 +121,13 @@ if __name__ == "__main__":
     ap.add_argument("runs", nargs="?", default=Path(__file__).with_name("plan_runs.json"))
     ap.add_argument("--count", choices=("plan", "enskog", "free-volume"), default="plan",
                     help="the state and contact value the collisions are counted with")
+    ap.add_argument("--fit", action="store_true",
+                    help="fit the cost model's scatter (analysis.plan.EDMD_COST_SCATTER)")
     args = ap.parse_args()
     if args.count != "plan":
         analysis.plan.count_state = enskog_state
     if args.count == "free-volume":
         analysis.plan._chi_cost = free_volume_chi
-    main(args.runs)
+    pairs = main(args.runs)
+    if args.fit:
+        fit_scatter(pairs)

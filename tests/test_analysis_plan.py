@@ -175,34 +175,53 @@ def test_chatter_table_is_its_seeds_mean_and_its_band_holds_them():
     assert hi / lo > 2.4  # the seeds of r = 0.8, tc = 1e-6, H = 73 d: 16.95 / 6.91 = 2.45
 
 
-def test_plan_gives_the_chatters_band_as_a_cost_range():
-    # below r = 0.95 the EDMD estimate carries the cost at both ends of the chatter's band:
-    # around the estimate, and wider for the deep strongly inelastic crystal at tc = 1e-6
-    # (the seeds 2.45 times apart) than for the narrow one at tc = 1e-4 (+- 9 %). Its ratio
-    # lies between b (only the pair collisions' share of the cost grows with the chatter) and
-    # b^2 (what it would be if the whole cost did: crossings and start-up do not); at r >= 0.95
-    # there is no chatter and no range
+def test_plan_gives_the_cost_models_measured_range():
+    # every EDMD estimate carries its 95 % range, the estimate times exp(-+ 2 sigma) with
+    # sigma = hypot(s0, s ln K) (analysis.plan.EDMD_COST_SCATTER, fitted to the calibrated
+    # runs by benchmarks/plan_check.py --fit): +- 2 s0 where nothing chatters (r >= 0.95),
+    # wider for the deep strongly inelastic crystal at tc = 1e-6 (K ~ 12, its seeds 2.45 times
+    # apart) than for the narrow one at tc = 1e-4 (K ~ 1.4), and wide enough there to hold
+    # both of its seeds' chatter about the table's mean. Below r = 0.95 the estimate also
+    # carries the chatter's own band (the seeds' envelope), inside the cost's range in ratio:
+    # the seeds of one scene scatter less than the runs of different scenes
     from analysis.cli import _plan_band
-    from analysis.plan import chatter_band, plan
+    from analysis.plan import (
+        EDMD_CHATTER_SEEDS,
+        EDMD_COST_SCATTER,
+        EDMD_COST_Z,
+        chatter_band,
+        plan,
+    )
 
     def edmd(r, tc, N):
         return plan({"scenes": [{"r": r, "f": 0.6, "N": N, "L_over_H": 1.25}],
                      "walls": "rough", "engines": {"hydro": True, "edmd": True, "lammps": False},
                      "edmd": {"tc": tc}})["scenes"][0]["edmd"]
 
-    deep, narrow = edmd(0.8, 1e-6, 4620), edmd(0.85, 1e-4, 1155)
-    for e in (deep, narrow):
+    s0, s = EDMD_COST_SCATTER
+    assert 0.05 < s0 < 0.3 and 0.05 < s < 0.5  # the measured fit (0.136, 0.194), not a guess
+    deep, narrow, elastic = edmd(0.8, 1e-6, 4620), edmd(0.85, 1e-4, 1155), edmd(0.96, 1e-6, 1155)
+    for e in (deep, narrow, elastic):
         lo, hi = e["cpu_seconds_range"]
+        half = 0.5 * math.log(hi / lo)
+        sigma = math.hypot(s0, s * math.log(e["tc_chatter"]))
+        assert half == pytest.approx(EDMD_COST_Z * sigma, rel=1e-9)
+        assert math.log(e["cpu_seconds"] / lo) == pytest.approx(half, rel=1e-9)
+        assert "(95 % range" in _plan_band(e)
+    assert 0.5 * math.log(elastic["cpu_seconds_range"][1] / elastic["cpu_seconds_range"][0]) \
+        == pytest.approx(EDMD_COST_Z * s0, rel=1e-9)
+    assert "tc_chatter_range" not in elastic
+    for e in (deep, narrow):
         klo, khi = e["tc_chatter_range"]
         assert (klo, khi) == pytest.approx(chatter_band(e["tc_chatter"]), rel=1e-12)
-        assert lo < e["cpu_seconds"] < hi
-        assert khi / klo > hi / lo > math.sqrt(khi / klo)
-    assert (deep["cpu_seconds_range"][1] / deep["cpu_seconds_range"][0]
-            > 2.0 * narrow["cpu_seconds_range"][1] / narrow["cpu_seconds_range"][0])
-    assert "by the TC chatter's scatter" in _plan_band(deep)
-    assert _plan_band(narrow) == ""  # +- 9 %: within the plain estimate's own spread
-    elastic = edmd(0.96, 1e-6, 1155)
-    assert "cpu_seconds_range" not in elastic and _plan_band(elastic) == ""
+        assert khi / klo < e["cpu_seconds_range"][1] / e["cpu_seconds_range"][0]
+    width = [math.log(e["cpu_seconds_range"][1] / e["cpu_seconds_range"][0])
+             for e in (deep, narrow, elastic)]
+    assert width[0] > 2.0 * width[1] > 2.0 * width[2]
+    b = math.exp(EDMD_COST_Z * math.hypot(s0, s * math.log(deep["tc_chatter"])))
+    assert deep["tc_chatter"] == pytest.approx(11.93, rel=0.02)  # the table's own channel
+    assert all(deep["tc_chatter"] * b > x > deep["tc_chatter"] / b
+               for x in EDMD_CHATTER_SEEDS[(4620, 0.8, 1e-6)])
 
 
 @pytest.mark.parametrize("r, low, high", [(0.8, 1.2, 3.0), (0.95, 0.9, 1.1)])
@@ -271,6 +290,47 @@ def test_chatter_table_interpolates_in_depth_r_and_log_tc():
     assert chatter_factor(0.7, 1e-8, 5.0) == narrow == chatter_factor(0.8, 1e-6, 0.0)
     assert chatter_factor(0.8, 1.0, 500.0) == chatter_factor(0.8, 1e-3, EDMD_CHATTER_PLUG[-1][0])
     assert chatter_factor(0.97, 1e-6) == 1.0 == chatter_factor(1.0, 0.0)
+
+
+def test_a_short_run_from_rest_has_made_less_of_its_chatter():
+    # the chatter sets in after the flow (EDMD_CHATTER_EARLY: the table's runs' factor had
+    # they ended at t = 100-400, over the factor at 600): at the nodes the factor is the
+    # table's times the early one, linear in t between them, held before t = 100 and after
+    # 600; the deep r = 0.8 crystal at tc = 1e-6 (H = 73 d) has made 0.61 of it by t = 150.
+    # In the estimate it counts from a random start only: a run from a hydro state keeps
+    # the factor at 600 whatever its length
+    from analysis.plan import (
+        EDMD_CHATTER,
+        EDMD_CHATTER_EARLY,
+        EDMD_CHATTER_PLUG,
+        EDMD_CHATTER_R,
+        EDMD_CHATTER_T,
+        EDMD_CHATTER_TC,
+        chatter_factor,
+        plan,
+    )
+
+    w = EDMD_CHATTER_PLUG[3][0]
+    for m, t in enumerate(EDMD_CHATTER_T[:-1]):
+        for i, r in enumerate(EDMD_CHATTER_R[:-1]):
+            for j, tc in enumerate(EDMD_CHATTER_TC):
+                assert chatter_factor(r, tc, EDMD_CHATTER_PLUG[3][i], t) == pytest.approx(
+                    EDMD_CHATTER[3][i][j] * EDMD_CHATTER_EARLY[3][i][j][m], rel=1e-12)
+    deep = [chatter_factor(0.8, 1e-6, w, t) for t in (50.0, 100.0, 125.0, 150.0, 600.0, 2000.0)]
+    assert deep[0] == deep[1] == pytest.approx(11.93 * 0.506, rel=1e-3)
+    assert deep[2] == pytest.approx(math.sqrt(deep[1] * deep[3]), rel=1e-12)  # log-linear in t
+    assert deep[3] / deep[4] == pytest.approx(0.612, rel=1e-3)
+    assert deep[4] == deep[5] == pytest.approx(11.93, rel=1e-3)
+    assert chatter_factor(0.96, 1e-6, w, 100.0) == 1.0
+
+    def edmd(t_end, start):
+        return plan({"scenes": [{"r": 0.8, "f": 0.6, "N": 4620, "L_over_H": 1.25}],
+                     "walls": "rough", "engines": {"hydro": True, "edmd": True, "lammps": False},
+                     "edmd": {"tc": 1e-6, "t_end": t_end, "start": start}}
+                    )["scenes"][0]["edmd"]["tc_chatter"]
+
+    assert edmd(150.0, "random") == pytest.approx(0.612 * edmd(600.0, "random"), rel=2e-3)
+    assert edmd(150.0, "hydro") == pytest.approx(edmd(600.0, "random"), rel=1e-12)
 
 
 @pytest.mark.slow
