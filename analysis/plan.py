@@ -722,15 +722,18 @@ def plan(config: dict, cores: int = 2, edmd_speed: float = 1.0,
 #: chatter table (docs/plan.md, "The cost's range"), so a batch run after the fit is its check
 EDMD_COST_SCATTER = (0.137, 0.188)
 #: (b, r1, r2): the chatter's extra scatter between bounce-back walls, b at r <= r1, falling
-#: linearly to 0 at r2. The table's channels between bounce-back walls at tc = 1e-4 made
-#: 0.69-1.87 times the rough walls' table at their count state's plug (12 runs of r = 0.8-0.85,
-#: N = 1155-4620: ln ratio mean 0.04, rms 0.235; the rough walls' seeds there scatter by 0.09,
-#: and sqrt(0.235^2 - 0.09^2) = 0.22) and 0.95-1.05 at r = 0.9 (4 runs; `benchmarks/
-#: plan_chatter.py --scan DIR --walls bounce-back`, 2026-12-24). Their collision rate jumps
-#: between levels (at N = 3300, r = 0.85 from 0.42 to 0.80 million per unit time at t = 240)
-#: while the flow's mean velocity and temperature stay (78 and 22-24): the plug's chatter,
-#: not a change of the flow. No bias, so no correction of K: a wider range
-EDMD_BOUNCE_BACK_SCATTER = (0.22, 0.85, 0.90)
+#: linearly to 0 at r2: the rms of ln(measured / table factor) of the 23 bounce-back plugs at
+#: r = 0.8-0.85 measured (0.294: the table's 12 channels at tc = 1e-4 to t = 600, rms 0.235 and
+#: mean 0.04, `benchmarks/plan_chatter.py --scan DIR --walls bounce-back`; four more seeds about
+#: N = 2400 to t = 400; the seven calibrated batch runs, mean 0.32), less the rough walls' seed
+#: scatter there (0.09) in quadrature: sqrt(0.294^2 - 0.09^2) = 0.28; at r = 0.9 the table's
+#: channels lie within 0.95-1.05 (rms 0.037). Seeds of one scene span 1.42-2.82 (r = 0.8,
+#: N = 2400, tc = 1e-4, t = 400). Their collision rate jumps between levels (at N = 3300,
+#: r = 0.85 from 0.42 to 0.80 million per unit time at t = 240) while the flow's mean velocity
+#: and temperature stay (78 and 21-25): the plug's chatter, not a change of the flow. K is not
+#: corrected: the table's own channels show no bias, and the batches' lean (1.38 times above
+#: the table on average) is not explained
+EDMD_BOUNCE_BACK_SCATTER = (0.28, 0.85, 0.90)
 #: ``cpu_seconds_range`` is the estimate times exp(-+ z sigma): z = 2, the normal's 95 % range
 EDMD_COST_Z = 2.0
 

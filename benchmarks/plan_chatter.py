@@ -60,8 +60,12 @@ SCAN = ([(r, tc, 1, 1155) for r in (0.8, 0.85, 0.9) for tc in (1e-6, 1e-5, 1e-4,
 #: the same channels between bounce-back walls (``--walls bounce-back``), measured after the
 #: batches' bounce-back channels at r = 0.8-0.85, tc = 1e-4 had made 1.16-1.44 times the
 #: collisions the rough walls' table gave (batches 4, 6, 7 and 9): the middle width first
-SCAN_BOUNCE_BACK = [(r, 1e-4, 1, N) for N in (2310, 1155, 3300, 4620)
-                    for r in (0.8, 0.85, 0.825, 0.9)]
+SCAN_BOUNCE_BACK = ([(r, 1e-4, 1, N) for N in (2310, 1155, 3300, 4620)
+                     for r in (0.8, 0.85, 0.825, 0.9)]
+                    # then, to t = 400 (the fifth entry), the seeds about the eleventh batch's
+                    # r = 0.8, N = 2400 plug, which had made 2.06 times the table's factor
+                    + [(0.8, 1e-4, s, N, 400.0) for N, s in ((2400, 2), (2400, 3), (2310, 2),
+                                                             (2500, 1))])
 
 
 def make(root: Path, r: float, tc: float, seed: int, N: int, t_end: float = 600.0,
@@ -181,10 +185,11 @@ def main(argv=None):
         scan = SCAN if a.walls == "rough" else SCAN_BOUNCE_BACK
 
         def one(i):
-            r, tc, seed, N = scan[i]
+            r, tc, seed, N, *t_end = scan[i]
+            t_end = t_end[0] if t_end else 600.0
             print(f"run {i + 1}/{len(scan)}: N = {N}, r = {r:g}, tc = {tc:g}, seed {seed}, "
-                  f"{a.walls} walls", file=sys.stderr, flush=True)
-            return make(a.scan, r, tc, seed, N, walls=a.walls)
+                  f"t = {t_end:g}, {a.walls} walls", file=sys.stderr, flush=True)
+            return make(a.scan, r, tc, seed, N, t_end=t_end, walls=a.walls)
 
         with ThreadPoolExecutor(max(a.jobs, 1)) as pool:
             paths += list(pool.map(one, range(len(scan))))
