@@ -2,7 +2,7 @@
 scenes the model was not built on, each run alone on the machine.
 
 Usage: .venv/bin/python benchmarks/plan_batch.py [--out batch.json] [--only NAME ...]
-           [--set first|second|...|eleventh]
+           [--set first|second|...|twelfth]
 
 For each run of :data:`BATCH` (EDMD and LAMMPS, N = 800-10044, f = 0.2-0.7, r = 0.8-0.99,
 both wall kinds for the EDMD, L/H = 1-3): `plugflow plan --calibrate`'s measurement
@@ -230,10 +230,28 @@ ROWS_ELEVENTH = [
     ("bounce-back r = 0.93 f = 0.45 N = 3000", "edmd", 0.93, 0.45, 3000, 1.25, "bounce-back",
      1200.0, 1e-4),
 ]
+#: a twelfth batch (``--set twelfth``), chosen on 2026-12-24 after the range's bounce-back term
+#: was taken from the 23 bounce-back plugs measured (analysis.plan.EDMD_BOUNCE_BACK_SCATTER
+#: b = 0.28) and before any of them ran: its check, bounce-back plugs of r = 0.8-0.85 at other
+#: N, f and L/H, one at tc = 1e-5, and one at r = 0.875 where the term falls off
+ROWS_TWELFTH = [
+    ("bounce-back r = 0.8 f = 0.6 N = 1600", "edmd", 0.8, 0.6, 1600, 1.25, "bounce-back",
+     500.0, 1e-4),
+    ("bounce-back r = 0.82 f = 0.55 N = 3000", "edmd", 0.82, 0.55, 3000, 1.25, "bounce-back",
+     300.0, 1e-4),
+    ("bounce-back r = 0.84 f = 0.65 N = 2600 L/H = 1.5", "edmd", 0.84, 0.65, 2600, 1.5,
+     "bounce-back", 300.0, 1e-4),
+    ("bounce-back r = 0.81 f = 0.6 N = 4000 tc = 1e-5", "edmd", 0.81, 0.6, 4000, 1.25,
+     "bounce-back", 200.0, 1e-5),
+    ("bounce-back r = 0.85 f = 0.6 N = 2000", "edmd", 0.85, 0.6, 2000, 1.25, "bounce-back",
+     500.0, 1e-4),
+    ("bounce-back r = 0.875 f = 0.6 N = 3000", "edmd", 0.875, 0.6, 3000, 1.25, "bounce-back",
+     400.0, 1e-4),
+]
 SETS = {"first": ROWS, "second": ROWS_SECOND, "third": ROWS_THIRD, "fourth": ROWS_FOURTH,
         "fifth": ROWS_FIFTH, "sixth": ROWS_SIXTH, "seventh": ROWS_SEVENTH,
         "eighth": ROWS_EIGHTH, "ninth": ROWS_NINTH, "tenth": ROWS_TENTH,
-        "eleventh": ROWS_ELEVENTH}
+        "eleventh": ROWS_ELEVENTH, "twelfth": ROWS_TWELFTH}
 
 
 def batch(name: str = "first"):
@@ -300,7 +318,7 @@ def main(argv=None):
     ap.add_argument("--out", type=Path, default=Path("plan_batch.json"))
     ap.add_argument("--only", nargs="*", help="run only the named rows")
     ap.add_argument("--set", choices=tuple(SETS), default="first",
-                    help="the batch: the first (2026-12-22), the second to eleventh "
+                    help="the batch: the first (2026-12-22), the second to twelfth "
                     "(2026-12-24)")
     a = ap.parse_args(argv)
     rows, ratios = [], []
