@@ -69,7 +69,7 @@ SCAN_BOUNCE_BACK = ([(r, 1e-4, 1, N) for N in (2310, 1155, 3300, 4620)
 
 
 def make(root: Path, r: float, tc: float, seed: int, N: int, t_end: float = 600.0,
-         walls: str = "rough") -> Path:
+         walls: str = SCENE["walls"]) -> Path:
     tag = "" if walls == "rough" else "_" + walls
     work = root / f"N{N}_r{r:g}_tc{tc:g}_seed{seed}{tag}"
     traj = work / "traj.h5"
