@@ -738,16 +738,21 @@ EDMD_BOUNCE_BACK_SCATTER = (0.28, 0.85, 0.90)
 EDMD_COST_Z = 2.0
 
 
+def bounce_back_scatter(r: float, walls: str) -> float:
+    """The term b of :func:`cost_sigma`: :data:`EDMD_BOUNCE_BACK_SCATTER` between bounce-back
+    walls at restitution ``r``, 0 between other walls."""
+    if walls != "bounce-back":
+        return 0.0
+    b0, r1, r2 = EDMD_BOUNCE_BACK_SCATTER
+    return b0 * min(max((r2 - r) / (r2 - r1), 0.0), 1.0)
+
+
 def cost_sigma(chatter: float, r: float = 1.0, walls: str = "rough") -> float:
     """The standard deviation of ln(predicted / measured CPU s) of one EDMD run whose chatter
     factor is ``chatter``, at restitution ``r`` between ``walls`` (:data:`EDMD_COST_SCATTER`,
-    :data:`EDMD_BOUNCE_BACK_SCATTER`)."""
+    :func:`bounce_back_scatter`)."""
     s0, s = EDMD_COST_SCATTER
-    b = 0.0
-    if walls == "bounce-back":
-        b0, r1, r2 = EDMD_BOUNCE_BACK_SCATTER
-        b = b0 * min(max((r2 - r) / (r2 - r1), 0.0), 1.0)
-    return math.sqrt(s0 ** 2 + (s * math.log(chatter)) ** 2 + b ** 2)
+    return math.sqrt(s0 ** 2 + (s * math.log(chatter)) ** 2 + bounce_back_scatter(r, walls) ** 2)
 
 
 def chatter_band(chatter: float) -> tuple:

@@ -138,8 +138,7 @@ def early_factors(path, counted: float) -> list:
 
     with h5py.File(path, "r") as h5:
         sc = json.loads(h5["parameters"].attrs["scene"])
-        t = h5["observables/pair_collisions/time"][()]
-        c = h5["observables/pair_collisions/value"][()]
+    t, c = pair_collisions(path)
     key = tuple(sc[k] for k in ("r", "f", "N", "L_over_H", "walls"))
     if key not in _U_BAR:
         _U_BAR[key] = mean_velocity(count_state(Scene(*key), "auto"))
@@ -149,14 +148,19 @@ def early_factors(path, counted: float) -> list:
             for x in EARLY_T]
 
 
-def window_rates(path, dt: float) -> list:
-    """The run's pair collisions per unit time, in millions, over windows of ``dt`` from t = 0
-    (from its recorded count, `observables/pair_collisions`)."""
+def pair_collisions(path) -> tuple:
+    """The run's recorded pair collisions by time, `observables/pair_collisions`: (t, count)."""
     import h5py
 
     with h5py.File(path, "r") as h5:
-        t = h5["observables/pair_collisions/time"][()]
-        c = h5["observables/pair_collisions/value"][()]
+        return (h5["observables/pair_collisions/time"][()],
+                h5["observables/pair_collisions/value"][()])
+
+
+def window_rates(path, dt: float) -> list:
+    """The run's pair collisions per unit time, in millions, over windows of ``dt`` from t = 0
+    (from its recorded count, :func:`pair_collisions`)."""
+    t, c = pair_collisions(path)
     edges = np.arange(0.0, t[-1] + 1e-9, dt)
     counts = np.interp(edges, t, c)
     return list(np.diff(counts) / np.diff(edges) / 1e6)

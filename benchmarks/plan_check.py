@@ -6,8 +6,9 @@ Prints, per run, the predicted and the measured CPU seconds and their ratio, the
 how many lie within a factor 1.5 and how many EDMD runs inside their predicted 95 % range
 (``cpu_seconds_range``). ``--fit``: the maximum-likelihood (s0, s) of the cost model's scatter
 (analysis.plan.EDMD_COST_SCATTER: ln(predicted / measured) normal about 0 with variance
-s0^2 + (s ln K)^2, K the run's chatter factor) over the calibrated EDMD runs, and how many of
-them the fitted range would hold. ``--count``: the collisions counted on the plan's state
+s0^2 + (s ln K)^2 + b^2, K the run's chatter factor, b the bounce-back term held) over the
+calibrated EDMD runs, and how many of them the fitted range would hold. ``--count``: the
+collisions counted on the plan's state
 (`enskog` with the crystal's measured G, analysis.plan.COUNT_G; the default), on the plain
 `enskog` state, or on it with the hard-disk crystal's free-volume contact value above area
 fraction 0.70 (the model until 2026-12-24; docs/plan.md).
@@ -93,14 +94,14 @@ def main(path):
 
 def fit_scatter(fit):
     """The maximum-likelihood (s0, s) of ln(ratio) ~ normal(0, s0^2 + (s ln K)^2 + b^2) over
-    the runs ``fit`` (ratio, K, r, walls; b the bounce-back term of analysis.plan.cost_sigma,
-    held), printed with how many lie within 1 and 2 standard deviations."""
+    the runs ``fit`` (ratio, K, r, walls; b the bounce-back term,
+    analysis.plan.bounce_back_scatter, held), printed with how many lie within 1 and 2
+    standard deviations."""
     from scipy.optimize import minimize
 
     y = np.log([f[0] for f in fit])
     k = np.log([f[1] for f in fit])
-    b2 = np.array([analysis.plan.cost_sigma(1.0, r, w) ** 2
-                   - analysis.plan.cost_sigma(1.0) ** 2 for _, _, r, w in fit])
+    b2 = np.array([analysis.plan.bounce_back_scatter(r, w) ** 2 for _, _, r, w in fit])
 
     def nll(p):
         var = np.exp(2 * p[0]) + (np.exp(p[1]) * k) ** 2 + b2
