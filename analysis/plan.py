@@ -722,29 +722,68 @@ def plan(config: dict, cores: int = 2, edmd_speed: float = 1.0,
 #: chatter table (docs/plan.md, "The cost's range"), so a batch run after the fit is its check
 EDMD_COST_SCATTER = (0.137, 0.188)
 #: (b, r1, r2): the chatter's extra scatter between bounce-back walls, b at r <= r1, falling
-#: linearly to 0 at r2: the rms of ln(measured / table factor) of the 23 bounce-back plugs at
-#: r = 0.8-0.85 measured (0.294: the table's 12 channels at tc = 1e-4 to t = 600, rms 0.235 and
-#: mean 0.04, `benchmarks/plan_chatter.py --scan DIR --walls bounce-back`; four more seeds about
-#: N = 2400 to t = 400; the seven calibrated batch runs, mean 0.32), less the rough walls' seed
-#: scatter there (0.09) in quadrature: sqrt(0.294^2 - 0.09^2) = 0.28; at r = 0.9 the table's
-#: channels lie within 0.95-1.05 (rms 0.037). Seeds of one scene span 1.42-2.82 (r = 0.8,
-#: N = 2400, tc = 1e-4, t = 400). Their collision rate jumps between levels (at N = 3300,
-#: r = 0.85 from 0.42 to 0.80 million per unit time at t = 240) while the flow's mean velocity
-#: and temperature stay (78 and 21-25): the plug's chatter, not a change of the flow. K is not
-#: corrected: the table's own channels show no bias, and the batches' lean (1.38 times above
-#: the table on average) is not explained
-EDMD_BOUNCE_BACK_SCATTER = (0.28, 0.85, 0.90)
+#: linearly to 0 at r2. The 28 bounce-back plugs measured at r = 0.8-0.85
+#: (:data:`EDMD_BOUNCE_BACK_PLUGS`) lie at ln(measured / table factor) = 0.140 on average
+#: (:data:`EDMD_BOUNCE_BACK_LEAN`) with standard deviation 0.239 (docs/plan.md, "The cost's
+#: range"); b is that deviation less the rough walls' seed scatter there (0.09) in quadrature,
+#: sqrt(0.239^2 - 0.09^2) = 0.222. At r = 0.9 the table's channels lie within 0.95-1.05 (rms
+#: 0.037). Seeds of one scene span 1.42-2.82 (r = 0.8, N = 2400, tc = 1e-4, t = 400). Their
+#: collision rate jumps between levels (at N = 3300, r = 0.85 from 0.42 to 0.80 million per
+#: unit time at t = 240) while the flow's mean velocity and temperature stay (78 and 21-25):
+#: the plug's chatter, not a change of the flow
+EDMD_BOUNCE_BACK_SCATTER = (0.222, 0.85, 0.90)
+#: the measurements of :data:`EDMD_BOUNCE_BACK_SCATTER` and :data:`EDMD_BOUNCE_BACK_LEAN`, as
+#: (where, r, the run's chatter factor over the rough table's at the run's t_end): bounce-back
+#: plugs at r = 0.8-0.85, f = 0.6, L/H = 1.25, tc = 1e-4 and t = 600 unless said
+EDMD_BOUNCE_BACK_PLUGS = (
+    # the table's channels and seeds, `benchmarks/plan_chatter.py --scan DIR --walls
+    # bounce-back`, then `plan_chatter.py DIR/*/traj.h5` (2026-12-24)
+    ("scan N = 1155", 0.8, 1.126), ("scan N = 2310", 0.8, 1.056),
+    ("scan N = 2310 seed 2, t = 400", 0.8, 1.310), ("scan N = 2400 seed 2, t = 400", 0.8, 1.034),
+    ("scan N = 2400 seed 3, t = 400", 0.8, 1.284), ("scan N = 2500, t = 400", 0.8, 1.049),
+    ("scan N = 3300", 0.8, 0.695), ("scan N = 4620", 0.8, 1.207),
+    ("scan N = 1155", 0.825, 0.995), ("scan N = 2310", 0.825, 1.043),
+    ("scan N = 3300", 0.825, 0.852), ("scan N = 4620", 0.825, 0.974),
+    ("scan N = 1155", 0.85, 0.895), ("scan N = 2310", 0.85, 1.223),
+    ("scan N = 3300", 0.85, 1.865), ("scan N = 4620", 0.85, 0.926),
+    # the batches' (benchmarks/plan_batch_2026-12-24_*.json; L/H, f, tc and t their own)
+    ("batch 4", 0.8, 1.172), ("batch 6", 0.815, 1.352), ("batch 7", 0.845, 1.114),
+    ("batch 9", 0.81, 1.461), ("batch 10", 0.83, 1.852), ("batch 10, tc = 1e-5", 0.85, 0.915),
+    ("batch 11", 0.8, 2.054), ("batch 12, N = 1600", 0.8, 1.115),
+    ("batch 12, N = 3000", 0.82, 1.172), ("batch 12, L/H = 1.5", 0.84, 1.239),
+    ("batch 12, tc = 1e-5", 0.81, 1.229), ("batch 12, N = 2000", 0.85, 0.965))
+#: ln of the bounce-back plug's chatter over the rough table's at r <= r1 of
+#: :data:`EDMD_BOUNCE_BACK_SCATTER`, falling linearly to 0 at its r2: the mean of
+#: :data:`EDMD_BOUNCE_BACK_PLUGS`, 0.140 +- 0.045 (a factor 1.15, 95 % 1.05-1.26; Student's t
+#: against no lean p = 0.004). A fit to those plugs, the batches' among them: the scan's 16
+#: alone give 0.068 +- 0.055, the 12 batch plugs 0.237 +- 0.069 (Welch's test of the two:
+#: p = 0.07). Its cause is not known. The four batch plugs at r = 0.86-0.88 lie at ln -0.08 to
+#: 0.12 (mean 0.006) where the taper says 0.06-0.11
+EDMD_BOUNCE_BACK_LEAN = 0.140
 #: ``cpu_seconds_range`` is the estimate times exp(-+ z sigma): z = 2, the normal's 95 % range
 EDMD_COST_Z = 2.0
+
+
+def _bounce_back_taper(r: float, walls: str) -> float:
+    """1 between bounce-back walls at r <= r1 of :data:`EDMD_BOUNCE_BACK_SCATTER`, falling
+    linearly to 0 at its r2; 0 between other walls."""
+    if walls != "bounce-back":
+        return 0.0
+    _, r1, r2 = EDMD_BOUNCE_BACK_SCATTER
+    return min(max((r2 - r) / (r2 - r1), 0.0), 1.0)
 
 
 def bounce_back_scatter(r: float, walls: str) -> float:
     """The term b of :func:`cost_sigma`: :data:`EDMD_BOUNCE_BACK_SCATTER` between bounce-back
     walls at restitution ``r``, 0 between other walls."""
-    if walls != "bounce-back":
-        return 0.0
-    b0, r1, r2 = EDMD_BOUNCE_BACK_SCATTER
-    return b0 * min(max((r2 - r) / (r2 - r1), 0.0), 1.0)
+    return EDMD_BOUNCE_BACK_SCATTER[0] * _bounce_back_taper(r, walls)
+
+
+def bounce_back_lean(r: float, walls: str) -> float:
+    """The factor on the chatter table's :func:`chatter_factor` between ``walls`` at
+    restitution ``r``: exp(:data:`EDMD_BOUNCE_BACK_LEAN`) between bounce-back walls at r <= r1,
+    tapered as :func:`bounce_back_scatter`, 1 between other walls."""
+    return math.exp(EDMD_BOUNCE_BACK_LEAN * _bounce_back_taper(r, walls))
 
 
 def cost_sigma(chatter: float, r: float = 1.0, walls: str = "rough") -> float:
@@ -766,16 +805,18 @@ def chatter_band(chatter: float) -> tuple:
 def _edmd_run(sc, st: dict, rs: dict, edmd_cfg: dict, speed: float, start: str) -> dict:
     """One EDMD run's predicted cost (the module's docstring): its collisions from the state
     ``st`` over ``rs["t_end"]`` from ``start``, each at the state's cost per collision, plus
-    its start-up, frames and column record; the TC guard's chatter (:func:`chatter_factor`)
-    multiplies the pair collisions, ``tc_chatter_range`` is the band of its seeds
-    (:func:`chatter_band`), ``cpu_seconds_range`` the cost model's measured 95 % range
-    (:func:`cost_sigma`), and ``note`` says where the table is left."""
+    its start-up, frames and column record; the TC guard's chatter (:func:`chatter_factor`,
+    between bounce-back walls times :func:`bounce_back_lean`) multiplies the pair collisions,
+    ``tc_chatter_range`` is the band of its seeds (:func:`chatter_band`),
+    ``cpu_seconds_range`` the cost model's measured 95 % range (:func:`cost_sigma`), and
+    ``note`` says where the table is left."""
     tc = float(edmd_cfg.get("tc", EDMD_TC_DEFAULT))
     plug = float(st.get("plug_width", 0.0))
     # the chatter's growth counts from a random start; from a hydro or plug start the table's
     # factor at t = 600 (EDMD_CHATTER_EARLY)
     chatter = chatter_factor(sc.r, tc, plug,
                              rs["t_end"] if start == "random" else EDMD_CHATTER_T[-1])
+    chatter *= bounce_back_lean(sc.r, sc.walls)  # the table is of rough walls
     frames = rs["t_end"] / rs["frame_interval"]
     samples = rs["t_end"] / column_interval({"walls": sc.walls,
                                              "sample_interval": rs["frame_interval"],

@@ -2,7 +2,7 @@
 scenes the model was not built on, each run alone on the machine.
 
 Usage: .venv/bin/python benchmarks/plan_batch.py [--out batch.json] [--only NAME ...]
-           [--set first|second|...|twelfth]
+           [--set first|second|...|thirteenth]
 
 For each run of :data:`BATCH` (EDMD and LAMMPS, N = 800-10044, f = 0.2-0.7, r = 0.8-0.99,
 both wall kinds for the EDMD, L/H = 1-3): `plugflow plan --calibrate`'s measurement
@@ -248,10 +248,31 @@ ROWS_TWELFTH = [
     ("bounce-back r = 0.875 f = 0.6 N = 3000", "edmd", 0.875, 0.6, 3000, 1.25, "bounce-back",
      400.0, 1e-4),
 ]
+#: a thirteenth batch (``--set thirteenth``), chosen on 2026-12-24 after the bounce-back lean
+#: (analysis.plan.EDMD_BOUNCE_BACK_LEAN: the plugs' chatter 1.15 times the rough table's, fitted
+#: to the scan's plugs and the batches' of the fourth to twelfth) and before any of them ran:
+#: its check, bounce-back plugs of r = 0.8-0.85 at other N, f and L/H, one at tc = 3e-5 and
+#: one at r = 0.865 where the lean falls off
+ROWS_THIRTEENTH = [
+    ("bounce-back r = 0.8 f = 0.55 N = 2000", "edmd", 0.8, 0.55, 2000, 1.25, "bounce-back",
+     400.0, 1e-4),
+    ("bounce-back r = 0.83 f = 0.62 N = 1400", "edmd", 0.83, 0.62, 1400, 1.25, "bounce-back",
+     500.0, 1e-4),
+    ("bounce-back r = 0.805 f = 0.65 N = 2200 L/H = 2", "edmd", 0.805, 0.65, 2200, 2.0,
+     "bounce-back", 300.0, 1e-4),
+    ("bounce-back r = 0.84 f = 0.6 N = 3600", "edmd", 0.84, 0.6, 3600, 1.25, "bounce-back",
+     300.0, 1e-4),
+    ("bounce-back r = 0.815 f = 0.5 N = 2600 L/H = 1", "edmd", 0.815, 0.5, 2600, 1.0,
+     "bounce-back", 400.0, 1e-4),
+    ("bounce-back r = 0.825 f = 0.6 N = 2000 tc = 3e-5", "edmd", 0.825, 0.6, 2000, 1.25,
+     "bounce-back", 400.0, 3e-5),
+    ("bounce-back r = 0.865 f = 0.62 N = 2400", "edmd", 0.865, 0.62, 2400, 1.25, "bounce-back",
+     400.0, 1e-4),
+]
 SETS = {"first": ROWS, "second": ROWS_SECOND, "third": ROWS_THIRD, "fourth": ROWS_FOURTH,
         "fifth": ROWS_FIFTH, "sixth": ROWS_SIXTH, "seventh": ROWS_SEVENTH,
         "eighth": ROWS_EIGHTH, "ninth": ROWS_NINTH, "tenth": ROWS_TENTH,
-        "eleventh": ROWS_ELEVENTH, "twelfth": ROWS_TWELFTH}
+        "eleventh": ROWS_ELEVENTH, "twelfth": ROWS_TWELFTH, "thirteenth": ROWS_THIRTEENTH}
 
 
 def batch(name: str = "first"):
@@ -318,7 +339,7 @@ def main(argv=None):
     ap.add_argument("--out", type=Path, default=Path("plan_batch.json"))
     ap.add_argument("--only", nargs="*", help="run only the named rows")
     ap.add_argument("--set", choices=tuple(SETS), default="first",
-                    help="the batch: the first (2026-12-22), the second to twelfth "
+                    help="the batch: the first (2026-12-22), the second to thirteenth "
                     "(2026-12-24)")
     a = ap.parse_args(argv)
     rows, ratios = [], []

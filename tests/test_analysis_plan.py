@@ -4,6 +4,7 @@ its JSON keys (public interface) and the refusal of a sweep over the CPU budget.
 import json
 import math
 
+import numpy as np
 import pytest
 
 from analysis.plan import collision_rate, collisions_by, edmd_cost_factor, event_rates
@@ -223,6 +224,57 @@ def test_plan_gives_the_cost_models_measured_range():
     assert all(deep["tc_chatter"] * b > x > deep["tc_chatter"] / b
                for x in EDMD_CHATTER_SEEDS[(4620, 0.8, 1e-6)])
 
+
+
+def test_bounce_back_plugs_lean_above_the_rough_table():
+    # the lean and the scatter of the bounce-back plugs are the mean and the deviation (less
+    # the rough seeds' 0.09 in quadrature) of the plugs measured (EDMD_BOUNCE_BACK_PLUGS, to
+    # the constants' 3 figures: a constant changed without its data fails), and the lean is
+    # there in the data (its mean over 2 standard errors); the plan's factor between
+    # bounce-back walls is the rough table's at the bounce-back state's own plug times
+    # exp(lean) at r <= 0.85, tapered to none at r = 0.9, and none between rough walls; the
+    # range's half width is 2 sqrt(s0^2 + (s ln K)^2 + b^2) with that K
+    from analysis.plan import (
+        EDMD_BOUNCE_BACK_LEAN,
+        EDMD_BOUNCE_BACK_PLUGS,
+        EDMD_BOUNCE_BACK_SCATTER,
+        EDMD_COST_SCATTER,
+        EDMD_COST_Z,
+        bounce_back_lean,
+        chatter_factor,
+        count_state,
+        plan,
+    )
+    from plugflow.scene import Scene
+
+    x = np.log([k for _, r, k in EDMD_BOUNCE_BACK_PLUGS if r <= EDMD_BOUNCE_BACK_SCATTER[1]])
+    assert len(x) == len(EDMD_BOUNCE_BACK_PLUGS) >= 20
+    assert EDMD_BOUNCE_BACK_LEAN == pytest.approx(x.mean(), abs=5e-4)
+    sd = x.std(ddof=1)
+    assert EDMD_BOUNCE_BACK_SCATTER[0] == pytest.approx(math.sqrt(sd ** 2 - 0.09 ** 2), abs=5e-4)
+    assert x.mean() > 2.0 * sd / math.sqrt(len(x))
+
+    def edmd(r, walls, N=2310):
+        return plan({"scenes": [{"r": r, "f": 0.6, "N": N, "L_over_H": 1.25}],
+                     "walls": walls, "engines": {"hydro": True, "edmd": True, "lammps": False},
+                     "edmd": {"tc": 1e-4, "t_end": 600.0}})["scenes"][0]["edmd"]
+
+    s0, s = EDMD_COST_SCATTER
+    for r, lean in ((0.8, math.exp(EDMD_BOUNCE_BACK_LEAN)),
+                    (0.875, math.exp(0.5 * EDMD_BOUNCE_BACK_LEAN)), (0.9, 1.0)):
+        assert bounce_back_lean(r, "bounce-back") == pytest.approx(lean, rel=1e-12)
+        assert bounce_back_lean(r, "rough") == 1.0
+        w = count_state(Scene(r, 0.6, 2310, 1.25, walls="bounce-back"), "auto")["plug_width"]
+        e = edmd(r, "bounce-back")
+        k = chatter_factor(r, 1e-4, w, 600.0) * lean
+        assert e["tc_chatter"] == pytest.approx(k, rel=1e-9)
+        b = EDMD_BOUNCE_BACK_SCATTER[0] * min(max((0.9 - r) / 0.05, 0.0), 1.0)
+        lo, hi = e["cpu_seconds_range"]
+        assert 0.5 * math.log(hi / lo) == pytest.approx(
+            EDMD_COST_Z * math.sqrt(s0 ** 2 + (s * math.log(k)) ** 2 + b ** 2), rel=1e-9)
+    w = count_state(Scene(0.8, 0.6, 2310, 1.25, walls="rough"), "auto")["plug_width"]
+    assert edmd(0.8, "rough")["tc_chatter"] == pytest.approx(
+        chatter_factor(0.8, 1e-4, w, 600.0), rel=1e-9)
 
 @pytest.mark.parametrize("r, low, high", [(0.8, 1.2, 3.0), (0.95, 0.9, 1.1)])
 def test_the_engines_collisions_grow_as_the_tc_guard_shrinks(tmp_path, r, low, high):
