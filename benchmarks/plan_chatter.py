@@ -13,7 +13,9 @@ once): the channels of f = 0.6, L/H = 1.25, rough walls, N = 1155, 2310, 3300 an
 random start to t = 600 (:data:`SCAN`: r, tc, seed and N), each `plugflow edmd make-scene`
 and `plugflow edmd run`. Per run it prints the run's whole pair collisions over the plan's
 count of the same run without the chatter factor (`analysis.plan.plan` on the run's scene and
-settings, divided by its ``tc_chatter``): the measured factor, beside the table's; the wall
+settings, divided by its ``tc_chatter``): the measured factor, beside the plan's and the rough
+walls' table's (the two differ between bounce-back walls by `analysis.plan.bounce_back_lean`,
+whose data, `EDMD_BOUNCE_BACK_PLUGS`, are the measured over the rough table's); the wall
 pressure and the temperature over the run's last half (the hydro state is the same at every
 tc: both should barely move), the fraction of collisions the TC guard made elastic, and the
 ratio of the MD's collisions per unit time in the central fifth of the channel (|y| < 0.1 H)
@@ -91,7 +93,7 @@ def make(root: Path, r: float, tc: float, seed: int, N: int, t_end: float = 600.
 def measure(path) -> dict:
     import h5py
 
-    from analysis.plan import plan
+    from analysis.plan import bounce_back_lean, plan
 
     with h5py.File(path, "r") as h5:
         sc = json.loads(h5["parameters"].attrs["scene"])
@@ -115,6 +117,7 @@ def measure(path) -> dict:
             "N": sc["N"], "f": sc["f"], "t_end": sc["t_end"], "walls": sc["walls"],
             "collisions": summ["collisions"], "counted": hydro,
             "factor": summ["collisions"] / hydro, "table": e["tc_chatter"],
+            "rough_table": e["tc_chatter"] / bounce_back_lean(sc["r"], sc["walls"]),
             "pressure": p, "temperature": temp,
             "tc_elastic_fraction": summ["tc_elastic_fraction"],
             "centre_share": float(per[lo:hi].sum() / max(per.sum(), 1e-300))}
@@ -223,14 +226,15 @@ def main(argv=None):
     if a.json:
         print(json.dumps({"runs": rows}, indent=1))
         return
-    print("| r | tc | seed | N | f | walls | t_end | collisions | measured factor | table | p | T "
-          "| TC-elastic | centre share |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("| r | tc | seed | N | f | walls | t_end | collisions | measured factor | table "
+          "| rough table | p | T | TC-elastic | centre share |")
+    print("|---" * 15 + "|")
     for m in rows:
         print(f"| {m['r']:g} | {m['tc']:g} | {m['seed']} | {m['N']} | {m['f']:g} | {m['walls']} "
               f"| {m['t_end']:g} | {m['collisions']:.4g} | {m['factor']:.3f} "
-              f"| {m['table']:.3f} | {m['pressure']:.2f} | {m['temperature']:.2f} "
-              f"| {m['tc_elastic_fraction']:.4f} | {m['centre_share']:.3f} |")
+              f"| {m['table']:.3f} | {m['rough_table']:.3f} | {m['pressure']:.2f} "
+              f"| {m['temperature']:.2f} | {m['tc_elastic_fraction']:.4f} "
+              f"| {m['centre_share']:.3f} |")
 
 
 if __name__ == "__main__":
