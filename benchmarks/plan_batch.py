@@ -290,11 +290,11 @@ def children_cpu() -> float:
     return ru.ru_utime + ru.ru_stime
 
 
-def run_edmd(scene: dict, settings: dict, work: Path) -> float:
+def run_edmd(scene: dict, settings: dict, work: Path, seed: int = 1) -> float:
     cmd = [PLUGFLOW, "edmd", "make-scene", "--r", str(scene["r"]), "--f", str(scene["f"]),
            "--N", str(scene["N"]), "--L-over-H", str(scene["L_over_H"]),
            "--walls", scene["walls"], "--t-end", str(settings["t_end"]),
-           "--sample-interval", str(settings.get("sample_interval", 10.0)), "--seed", "1",
+           "--sample-interval", str(settings.get("sample_interval", 10.0)), "--seed", str(seed),
            "--tc", str(settings.get("tc", 1e-4)), "--out", str(work / "scene.json")]
     subprocess.run(cmd, check=True, capture_output=True)
     before = children_cpu()
@@ -338,6 +338,9 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", type=Path, default=Path("plan_batch.json"))
     ap.add_argument("--only", nargs="*", help="run only the named rows")
+    ap.add_argument("--seed", type=int, default=1,
+                    help="the EDMD runs' seed (1: the batches'; another: the same scenes "
+                    "again, rows named '... seed N')")
     ap.add_argument("--set", choices=tuple(SETS), default="first",
                     help="the batch: the first (2026-12-22), the second to thirteenth "
                     "(2026-12-24)")
@@ -355,14 +358,17 @@ def main(argv=None):
         work = Path(tempfile.mkdtemp(prefix="plan-batch-"))
         try:
             t0 = time.time()
-            cpu, measured = (run_edmd if engine == "edmd" else run_lammps_scene)(scene, settings,
-                                                                                 work)
+            if engine == "edmd":
+                cpu, measured = run_edmd(scene, settings, work, seed=a.seed)
+            else:
+                cpu, measured = run_lammps_scene(scene, settings, work)
             wall = time.time() - t0
         finally:
             shutil.rmtree(work, ignore_errors=True)
         pred = predicted(engine, scene, settings, cal)
         ratios.append(pred / cpu)
-        rows.append({"name": f"{prefix}: {name}", "engine": engine, "scene": scene,
+        tag = f" seed {a.seed}" if engine == "edmd" and a.seed != 1 else ""
+        rows.append({"name": f"{prefix}: {name}{tag}", "engine": engine, "scene": scene,
                      "settings": settings, "cpu_seconds": round(cpu, 2), "speed": speed,
                      "wall_seconds": round(wall, 1), **measured,
                      "measured_by": "getrusage (children's user + sys), "

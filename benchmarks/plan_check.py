@@ -1,13 +1,18 @@
 """The cost model of `plugflow plan` (analysis/plan.py) against measured runs.
 
 Usage: .venv/bin/python benchmarks/plan_check.py [benchmarks/plan_runs.json]
-           [--count plan|enskog|free-volume] [--fit]
+           [--count plan|enskog|free-volume] [--fit] [--split]
 Prints, per run, the predicted and the measured CPU seconds and their ratio, then the spread,
 how many lie within a factor 1.5 and how many EDMD runs inside their predicted 95 % range
 (``cpu_seconds_range``). ``--fit``: the maximum-likelihood (s0, s) of the cost model's scatter
 (analysis.plan.EDMD_COST_SCATTER: ln(predicted / measured) normal about 0 with variance
 s0^2 + (s ln K)^2 + b^2, K the run's chatter factor, b the bounce-back term held) over the
-calibrated EDMD runs, and how many of them the fitted range would hold. ``--count``: the
+calibrated EDMD runs, and how many of them the fitted range would hold. ``--split``: over the
+calibrated EDMD runs that recorded their pair collisions, ln(predicted / measured collisions)
+and ln(measured / predicted collisions per CPU second), mean and standard error, by TC time
+(tc <= 3e-6 or not), restitution (r < 0.95 or not) and length (t_end <= 250 or not): where
+the count or the cost per collision leans, and the collisions' trend in ln t_end (least
+squares). ``--count``: the
 collisions counted on the plan's state
 (`enskog` with the crystal's measured G, analysis.plan.COUNT_G; the default), on the plain
 `enskog` state, or on it with the hard-disk crystal's free-volume contact value above area
@@ -46,7 +51,7 @@ def enskog_state(scene, boundary, fallback=None, tol=analysis.plan.PLAN_TOL):
 
 def main(path):
     runs = json.loads(Path(path).read_text())["runs"]
-    ratios, calibrated, banded, fit = [], [], [], []
+    ratios, calibrated, banded, fit, split = [], [], [], [], []
     print("| run | engine | N | predicted CPU s | measured CPU s | ratio | 95 % range CPU s |")
     print("|---|---|---|---|---|---|---|")
     for r in runs:
@@ -67,6 +72,11 @@ def main(path):
             calibrated.append(ratio)
             if r["engine"] == "edmd":
                 fit.append((ratio, est["tc_chatter"], sc["r"], sc["walls"]))
+            if r["engine"] == "edmd" and "collisions" in r:
+                rate = (r["collisions"] / r["cpu_seconds"]) / (est["collisions"] / pred)
+                split.append((r["settings"].get("tc", analysis.plan.EDMD_TC_DEFAULT), sc["r"],
+                              r["settings"]["t_end"],
+                              np.log(est["collisions"] / r["collisions"]), np.log(rate)))
         band = ""
         if "cpu_seconds_range" in est:
             lo, hi = est["cpu_seconds_range"]
@@ -89,7 +99,39 @@ def main(path):
         print(f"EDMD: {sum(i for i, _ in banded)} of {len(banded)} measured inside their "
               f"predicted 95 % range (cpu_seconds_range); of the calibrated {sum(cal)} of "
               f"{len(cal)}")
-    return fit
+    return fit, split
+
+
+def print_split(split):
+    """``--split``: the count's and the cost per collision's lean by tc, r and length."""
+    groups = {}
+    for tc, r, t_end, coll, rate in split:
+        key = ("tc <= 3e-6" if tc <= 3e-6 else "tc >= 1e-5", "r < 0.95" if r < 0.95 else
+               "r >= 0.95", "t_end <= 250" if t_end <= 250 else "t_end > 250")
+        groups.setdefault(key, []).append((coll, rate))
+    print("\n| tc | r | length | runs | ln(predicted / measured collisions) "
+          "| ln(measured / predicted collisions per CPU s) |")
+    print("|---|---|---|---|---|---|")
+
+    def stat(v):
+        v = np.asarray(v)
+        se = v.std(ddof=1) / np.sqrt(len(v)) if len(v) > 1 else float("nan")
+        return f"{v.mean():+.3f} +- {se:.3f}"
+
+    for key in sorted(groups):
+        g = groups[key]
+        print(f"| {' | '.join(key)} | {len(g)} | {stat([c for c, _ in g])} "
+              f"| {stat([q for _, q in g])} |")
+    for name, sel in (("tc <= 3e-6, r < 0.95", lambda x: x[0] <= 3e-6 and x[1] < 0.95),
+                      ("tc >= 1e-5, r < 0.95", lambda x: x[0] > 3e-6 and x[1] < 0.95)):
+        g = [x for x in split if sel(x)]
+        if len(g) > 2:
+            from scipy.stats import linregress
+
+            fit = linregress(np.log([x[2] for x in g]), [x[3] for x in g])
+            print(f"all {name}: {len(g)} runs, collisions {stat([x[3] for x in g])}, "
+                  f"cost per collision {stat([x[4] for x in g])}; collisions against ln t_end: "
+                  f"slope {fit.slope:+.3f} +- {fit.stderr:.3f}")
 
 
 def fit_scatter(fit):
@@ -124,11 +166,15 @@ if __name__ == "__main__":
                     help="the state and contact value the collisions are counted with")
     ap.add_argument("--fit", action="store_true",
                     help="fit the cost model's scatter (analysis.plan.EDMD_COST_SCATTER)")
+    ap.add_argument("--split", action="store_true",
+                    help="the count's and the cost per collision's lean by tc, r and length")
     args = ap.parse_args()
     if args.count != "plan":
         analysis.plan.count_state = enskog_state
     if args.count == "free-volume":
         analysis.plan._chi_cost = free_volume_chi
-    pairs = main(args.runs)
+    pairs, split = main(args.runs)
     if args.fit:
         fit_scatter(pairs)
+    if args.split:
+        print_split(split)
