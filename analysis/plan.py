@@ -717,10 +717,13 @@ def plan(config: dict, cores: int = 2, edmd_speed: float = 1.0,
 #: of the cost per collision and of the count, s the chatter's, which grows with it, b the
 #: bounce-back plug's (:data:`EDMD_BOUNCE_BACK_SCATTER`). (s0, s) is the maximum-likelihood fit
 #: to the calibrated EDMD runs of benchmarks/plan_runs.json (`benchmarks/plan_check.py --fit`:
-#: the 78 of the first to tenth batches, 2026-12-24, with the chatter's growth of
-#: :data:`EDMD_CHATTER_EARLY`), scenes the model was not built on but whose misses moved the
-#: chatter table (docs/plan.md, "The cost's range"), so a batch run after the fit is its check
-EDMD_COST_SCATTER = (0.137, 0.188)
+#: the 103 of the first to thirteenth batches and the seeds 2 and 3 of two of their scenes at
+#: tc = 1e-6, 2026-12-24, with the chatter's growth of :data:`EDMD_CHATTER_EARLY` and the
+#: bounce-back lean), scenes the model was not built on but whose misses moved the chatter
+#: table (docs/plan.md, "The cost's range"), so a batch run after the fit is its check. It was
+#: (0.137, 0.188) over the first 78; the seeds at tc = 1e-6, below the plan's factor for
+#: every seed, moved s
+EDMD_COST_SCATTER = (0.134, 0.211)
 #: (b, r1, r2): the chatter's extra scatter between bounce-back walls, b at r <= r1, falling
 #: linearly to 0 at r2. The 28 bounce-back plugs measured at r = 0.8-0.85
 #: (:data:`EDMD_BOUNCE_BACK_PLUGS`) lie at ln(measured / table factor) = 0.140 on average

@@ -200,7 +200,7 @@ def test_plan_gives_the_cost_models_measured_range():
                      "edmd": {"tc": tc}})["scenes"][0]["edmd"]
 
     s0, s = EDMD_COST_SCATTER
-    assert 0.05 < s0 < 0.3 and 0.05 < s < 0.5  # the measured fit (0.136, 0.194), not a guess
+    assert 0.05 < s0 < 0.3 and 0.05 < s < 0.5  # the measured fit (0.134, 0.211), not a guess
     deep, narrow, elastic = edmd(0.8, 1e-6, 4620), edmd(0.85, 1e-4, 1155), edmd(0.96, 1e-6, 1155)
     for e in (deep, narrow, elastic):
         lo, hi = e["cpu_seconds_range"]
@@ -223,7 +223,6 @@ def test_plan_gives_the_cost_models_measured_range():
     assert deep["tc_chatter"] == pytest.approx(11.93, rel=0.02)  # the table's own channel
     assert all(deep["tc_chatter"] * b > x > deep["tc_chatter"] / b
                for x in EDMD_CHATTER_SEEDS[(4620, 0.8, 1e-6)])
-
 
 
 def test_bounce_back_plugs_lean_above_the_rough_table():
