@@ -106,7 +106,7 @@ def print_split(split):
     """``--split``: the count's and the cost per collision's lean by tc, r and length."""
     groups = {}
     for tc, r, t_end, coll, rate in split:
-        key = ("tc <= 3e-6" if tc <= 3e-6 else "tc >= 1e-5", "r < 0.95" if r < 0.95 else
+        key = ("tc <= 3e-6" if tc <= 3e-6 else "tc > 3e-6", "r < 0.95" if r < 0.95 else
                "r >= 0.95", "t_end <= 250" if t_end <= 250 else "t_end > 250")
         groups.setdefault(key, []).append((coll, rate))
     print("\n| tc | r | length | runs | ln(predicted / measured collisions) "
@@ -123,7 +123,7 @@ def print_split(split):
         print(f"| {' | '.join(key)} | {len(g)} | {stat([c for c, _ in g])} "
               f"| {stat([q for _, q in g])} |")
     for name, sel in (("tc <= 3e-6, r < 0.95", lambda x: x[0] <= 3e-6 and x[1] < 0.95),
-                      ("tc >= 1e-5, r < 0.95", lambda x: x[0] > 3e-6 and x[1] < 0.95)):
+                      ("tc > 3e-6, r < 0.95", lambda x: x[0] > 3e-6 and x[1] < 0.95)):
         g = [x for x in split if sel(x)]
         if len(g) > 2:
             from scipy.stats import linregress
