@@ -3,7 +3,7 @@ restitutions r = 0.8-0.95 and TC times tc = 1e-6-1e-3 (analysis.plan.EDMD_CHATTE
 
 Usage:
   .venv/bin/python benchmarks/plan_chatter.py --scan DIR [--jobs 2] [--json]  # run, then read
-  .venv/bin/python benchmarks/plan_chatter.py --scan DIR --nodes-short [--jobs 2]
+  .venv/bin/python benchmarks/plan_chatter.py --scan DIR --nodes-short|--between-short
   .venv/bin/python benchmarks/plan_chatter.py RUN.h5 [RUN.h5 ...] [--json]
   .venv/bin/python benchmarks/plan_chatter.py RUN.h5 [RUN.h5 ...] --rates 60  # rate against t
   .venv/bin/python benchmarks/plan_chatter.py RUN.h5 [RUN.h5 ...] --early  # factor against t_end
@@ -75,6 +75,9 @@ SCAN_BOUNCE_BACK = ([(r, 1e-4, 1, N) for N in (2310, 1155, 3300, 4620)
 #: collisions than the plan said (docs/plan.md, "The cost's range")
 SCAN_NODES_SHORT = [(r, 1e-6, 7, N, 200.0) for r, N in ((0.8, 3300), (0.825, 3300),
                                                          (0.825, 4620), (0.85, 4620))]
+#: scenes between those nodes at the table's own f, L/H and walls, tc = 1e-6, to t = 200
+#: (``--scan DIR --between-short``): the form of that lean between the nodes in N and r
+SCAN_BETWEEN_SHORT = [(r, 1e-6, 1, N, 200.0) for N in (2800, 3900) for r in (0.8125, 0.8375)]
 
 
 def make(root: Path, r: float, tc: float, seed: int, N: int, t_end: float = 600.0,
@@ -185,6 +188,8 @@ def main(argv=None):
                     help="the scan's walls with --scan (bounce-back: SCAN_BOUNCE_BACK)")
     ap.add_argument("--nodes-short", action="store_true",
                     help="with --scan: the runs of SCAN_NODES_SHORT instead (rough walls)")
+    ap.add_argument("--between-short", action="store_true",
+                    help="with --scan: the runs of SCAN_BETWEEN_SHORT instead (rough walls)")
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--rates", type=float, metavar="DT",
                     help="print instead each run's pair collisions per unit time (millions) in "
@@ -199,8 +204,9 @@ def main(argv=None):
         from concurrent.futures import ThreadPoolExecutor
 
         scan = SCAN if a.walls == "rough" else SCAN_BOUNCE_BACK
-        if a.nodes_short:
-            scan, a.walls = SCAN_NODES_SHORT, "rough"
+        if a.nodes_short or a.between_short:
+            scan = SCAN_NODES_SHORT if a.nodes_short else SCAN_BETWEEN_SHORT
+            a.walls = "rough"
 
         def one(i):
             r, tc, seed, N, *t_end = scan[i]
