@@ -3,7 +3,7 @@ restitutions r = 0.8-0.95 and TC times tc = 1e-6-1e-3 (analysis.plan.EDMD_CHATTE
 
 Usage:
   .venv/bin/python benchmarks/plan_chatter.py --scan DIR [--jobs 2] [--json]  # run, then read
-  .venv/bin/python benchmarks/plan_chatter.py --scan DIR --nodes-short|--between-short
+  .venv/bin/python benchmarks/plan_chatter.py --scan DIR --subset nodes-short|between-short|...
   .venv/bin/python benchmarks/plan_chatter.py RUN.h5 [RUN.h5 ...] [--json]
   .venv/bin/python benchmarks/plan_chatter.py RUN.h5 [RUN.h5 ...] --rates 60  # rate against t
   .venv/bin/python benchmarks/plan_chatter.py RUN.h5 [RUN.h5 ...] --early  # factor against t_end
@@ -70,14 +70,21 @@ SCAN_BOUNCE_BACK = ([(r, 1e-4, 1, N) for N in (2310, 1155, 3300, 4620)
                     + [(0.8, 1e-4, s, N, 400.0) for N, s in ((2400, 2), (2400, 3), (2310, 2),
                                                              (2500, 1))])
 #: the table's nodes at tc = 1e-6 of the two widest channels again, a new seed, to t = 200
-#: (``--scan DIR --nodes-short``, rough walls): whether short runs at small tc are counted
+#: (``--scan DIR --subset nodes-short``, rough walls): whether short runs at small tc are counted
 #: right at the nodes, where the calibrated batch runs between them made 1.16 times fewer
 #: collisions than the plan said (docs/plan.md, "The cost's range")
 SCAN_NODES_SHORT = [(r, 1e-6, 7, N, 200.0) for r, N in ((0.8, 3300), (0.825, 3300),
                                                          (0.825, 4620), (0.85, 4620))]
 #: scenes between those nodes at the table's own f, L/H and walls, tc = 1e-6, to t = 200
-#: (``--scan DIR --between-short``): the form of that lean between the nodes in N and r
+#: (``--scan DIR --subset between-short``): the form of that lean between the nodes in N and r
 SCAN_BETWEEN_SHORT = [(r, 1e-6, 1, N, 200.0) for N in (2800, 3900) for r in (0.8125, 0.8375)]
+#: r = 0.8125, between the table's rows, at two of its widths, tc = 1e-6, to t = 600 (``--scan
+#: DIR --subset r-between``): whether the factor falls faster above r = 0.8 than the table's
+#: interpolation in r (linear in ln K) allows, at widths where nothing else is interpolated
+SCAN_R_BETWEEN = [(0.8125, 1e-6, 1, N) for N in (2310, 3300)]
+#: the scans ``--subset`` runs instead of the table's (all between rough walls)
+SUBSETS = {"nodes-short": SCAN_NODES_SHORT, "between-short": SCAN_BETWEEN_SHORT,
+           "r-between": SCAN_R_BETWEEN}
 
 
 def make(root: Path, r: float, tc: float, seed: int, N: int, t_end: float = 600.0,
@@ -186,10 +193,8 @@ def main(argv=None):
     ap.add_argument("--jobs", type=int, default=1, help="runs at once with --scan")
     ap.add_argument("--walls", choices=("rough", "bounce-back"), default="rough",
                     help="the scan's walls with --scan (bounce-back: SCAN_BOUNCE_BACK)")
-    ap.add_argument("--nodes-short", action="store_true",
-                    help="with --scan: the runs of SCAN_NODES_SHORT instead (rough walls)")
-    ap.add_argument("--between-short", action="store_true",
-                    help="with --scan: the runs of SCAN_BETWEEN_SHORT instead (rough walls)")
+    ap.add_argument("--subset", choices=tuple(SUBSETS),
+                    help="with --scan: that scan of SUBSETS instead (rough walls)")
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--rates", type=float, metavar="DT",
                     help="print instead each run's pair collisions per unit time (millions) in "
@@ -204,9 +209,8 @@ def main(argv=None):
         from concurrent.futures import ThreadPoolExecutor
 
         scan = SCAN if a.walls == "rough" else SCAN_BOUNCE_BACK
-        if a.nodes_short or a.between_short:
-            scan = SCAN_NODES_SHORT if a.nodes_short else SCAN_BETWEEN_SHORT
-            a.walls = "rough"
+        if a.subset:
+            scan, a.walls = SUBSETS[a.subset], "rough"
 
         def one(i):
             r, tc, seed, N, *t_end = scan[i]
