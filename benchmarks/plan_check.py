@@ -104,6 +104,8 @@ def main(path):
 
 def print_split(split):
     """``--split``: the count's and the cost per collision's lean by tc, r and length."""
+    from scipy.stats import linregress
+
     groups = {}
     for tc, r, t_end, coll, rate in split:
         key = ("tc <= 3e-6" if tc <= 3e-6 else "tc > 3e-6", "r < 0.95" if r < 0.95 else
@@ -126,8 +128,6 @@ def print_split(split):
                       ("tc > 3e-6, r < 0.95", lambda x: x[0] > 3e-6 and x[1] < 0.95)):
         g = [x for x in split if sel(x)]
         if len(g) > 2:
-            from scipy.stats import linregress
-
             fit = linregress(np.log([x[2] for x in g]), [x[3] for x in g])
             print(f"all {name}: {len(g)} runs, collisions {stat([x[3] for x in g])}, "
                   f"cost per collision {stat([x[4] for x in g])}; collisions against ln t_end: "

@@ -275,6 +275,7 @@ def test_bounce_back_plugs_lean_above_the_rough_table():
     assert edmd(0.8, "rough")["tc_chatter"] == pytest.approx(
         chatter_factor(0.8, 1e-4, w, 600.0), rel=1e-9)
 
+
 @pytest.mark.parametrize("r, low, high", [(0.8, 1.2, 3.0), (0.95, 0.9, 1.1)])
 def test_the_engines_collisions_grow_as_the_tc_guard_shrinks(tmp_path, r, low, high):
     # what the chatter table stands on, in the engine itself: a strongly inelastic dense
