@@ -2,7 +2,7 @@
 scenes the model was not built on, each run alone on the machine.
 
 Usage: .venv/bin/python benchmarks/plan_batch.py [--out batch.json] [--only NAME ...]
-           [--set first|second|...|thirteenth]
+           [--set first|second|...|fourteenth]
 
 For each run of :data:`BATCH` (EDMD and LAMMPS, N = 800-10044, f = 0.2-0.7, r = 0.8-0.99,
 both wall kinds for the EDMD, L/H = 1-3): `plugflow plan --calibrate`'s measurement
@@ -269,10 +269,34 @@ ROWS_THIRTEENTH = [
     ("bounce-back r = 0.865 f = 0.62 N = 2400", "edmd", 0.865, 0.62, 2400, 1.25, "bounce-back",
      400.0, 1e-4),
 ]
+#: a fourteenth batch (``--set fourteenth``), chosen on 2026-12-24 after the cost's range was
+#: refitted with the seeds at tc = 1e-6 (analysis.plan.EDMD_COST_SCATTER = (0.134, 0.211)) and
+#: before any of them ran: the held-out check of that fit, on every kind of scene the range
+#: speaks for (short plugs at tc = 1e-6 and 3e-6 between the table's nodes, tc = 1e-5 at
+#: L/H = 1.5, a bounce-back plug, r = 0.9, the floor at r >= 0.95 and a bounce-back channel of
+#: r = 0.92)
+ROWS_FOURTEENTH = [
+    ("r = 0.81 f = 0.6 N = 2700 tc = 1e-6", "edmd", 0.81, 0.6, 2700, 1.25, "rough", 200.0,
+     1e-6),
+    ("r = 0.84 f = 0.58 N = 3500 tc = 3e-6", "edmd", 0.84, 0.58, 3500, 1.25, "rough", 250.0,
+     3e-6),
+    ("r = 0.8 f = 0.62 N = 2500 L/H = 1.5 tc = 1e-5", "edmd", 0.8, 0.62, 2500, 1.5, "rough",
+     300.0, 1e-5),
+    ("r = 0.87 f = 0.6 N = 2000 tc = 1e-5", "edmd", 0.87, 0.6, 2000, 1.25, "rough", 300.0,
+     1e-5),
+    ("bounce-back r = 0.82 f = 0.6 N = 1800", "edmd", 0.82, 0.6, 1800, 1.25, "bounce-back",
+     400.0, 1e-4),
+    ("r = 0.9 f = 0.55 N = 3500", "edmd", 0.9, 0.55, 3500, 1.25, "rough", 500.0, 1e-4),
+    ("r = 0.96 f = 0.45 N = 2500 L/H = 2", "edmd", 0.96, 0.45, 2500, 2.0, "rough", 600.0,
+     1e-4),
+    ("bounce-back r = 0.92 f = 0.55 N = 2500", "edmd", 0.92, 0.55, 2500, 1.25, "bounce-back",
+     600.0, 1e-4),
+]
 SETS = {"first": ROWS, "second": ROWS_SECOND, "third": ROWS_THIRD, "fourth": ROWS_FOURTH,
         "fifth": ROWS_FIFTH, "sixth": ROWS_SIXTH, "seventh": ROWS_SEVENTH,
         "eighth": ROWS_EIGHTH, "ninth": ROWS_NINTH, "tenth": ROWS_TENTH,
-        "eleventh": ROWS_ELEVENTH, "twelfth": ROWS_TWELFTH, "thirteenth": ROWS_THIRTEENTH}
+        "eleventh": ROWS_ELEVENTH, "twelfth": ROWS_TWELFTH, "thirteenth": ROWS_THIRTEENTH,
+        "fourteenth": ROWS_FOURTEENTH}
 
 
 def batch(name: str = "first"):
@@ -342,7 +366,7 @@ def main(argv=None):
                     help="the EDMD runs' seed (1: the batches'; another: the same scenes "
                     "again, rows named '... seed N')")
     ap.add_argument("--set", choices=tuple(SETS), default="first",
-                    help="the batch: the first (2026-12-22), the second to thirteenth "
+                    help="the batch: the first (2026-12-22), the second to fourteenth "
                     "(2026-12-24)")
     a = ap.parse_args(argv)
     rows, ratios = [], []
