@@ -3,7 +3,7 @@ restitutions r = 0.8-0.95 and TC times tc = 1e-6-1e-3 (analysis.plan.EDMD_CHATTE
 
 Usage:
   .venv/bin/python benchmarks/plan_chatter.py --scan DIR [--jobs 2] [--json]  # run, then read
-  .venv/bin/python benchmarks/plan_chatter.py --scan DIR --subset nodes-short|between-short|...
+  .venv/bin/python benchmarks/plan_chatter.py --scan DIR --subset nodes-short|seed2-3300|...
   .venv/bin/python benchmarks/plan_chatter.py RUN.h5 [RUN.h5 ...] [--json]
   .venv/bin/python benchmarks/plan_chatter.py RUN.h5 [RUN.h5 ...] --rates 60  # rate against t
   .venv/bin/python benchmarks/plan_chatter.py RUN.h5 [RUN.h5 ...] --early  # factor against t_end
@@ -82,9 +82,16 @@ SCAN_BETWEEN_SHORT = [(r, 1e-6, 1, N, 200.0) for N in (2800, 3900) for r in (0.8
 #: DIR --subset r-between``): whether the factor falls faster above r = 0.8 than the table's
 #: interpolation in r (linear in ln K) allows, at widths where nothing else is interpolated
 SCAN_R_BETWEEN = [(0.8125, 1e-6, 1, N) for N in (2310, 3300)]
+#: a second seed of the table's width N = 3300 at tc = 1e-6, to t = 600 (``--scan DIR --subset
+#: seed2-3300``): its four entries there were one seed each (5.846 at r = 0.8, the most of any
+#: one-seed entry), and the calibrated short runs at tc = 1e-6 between N = 2310 and 4620 had
+#: made 1.2-2.0 times fewer collisions than the plan said (the fourteenth batch's r = 0.81,
+#: N = 2700 the fifth); chosen before it ran, to enter the table as the other seeds do (the
+#: entry the seeds' mean)
+SCAN_SEED2_3300 = [(r, 1e-6, 2, 3300) for r in (0.8, 0.825, 0.85, 0.9)]
 #: the scans ``--subset`` runs instead of the table's (all between rough walls)
 SUBSETS = {"nodes-short": SCAN_NODES_SHORT, "between-short": SCAN_BETWEEN_SHORT,
-           "r-between": SCAN_R_BETWEEN}
+           "r-between": SCAN_R_BETWEEN, "seed2-3300": SCAN_SEED2_3300}
 
 
 def make(root: Path, r: float, tc: float, seed: int, N: int, t_end: float = 600.0,
