@@ -2,7 +2,7 @@
 scenes the model was not built on, each run alone on the machine.
 
 Usage: .venv/bin/python benchmarks/plan_batch.py [--out batch.json] [--only NAME ...]
-           [--set first|second|...|fourteenth]
+           [--set first|second|...|fifteenth]
 
 For each run of :data:`BATCH` (EDMD and LAMMPS, N = 800-10044, f = 0.2-0.7, r = 0.8-0.99,
 both wall kinds for the EDMD, L/H = 1-3): `plugflow plan --calibrate`'s measurement
@@ -292,11 +292,34 @@ ROWS_FOURTEENTH = [
     ("bounce-back r = 0.92 f = 0.55 N = 2500", "edmd", 0.92, 0.55, 2500, 1.25, "bounce-back",
      600.0, 1e-4),
 ]
+#: a fifteenth batch (``--set fifteenth``), chosen on 2026-12-24 after the fourteenth and
+#: before the chatter table's second seed at N = 3300, tc = 1e-6 (benchmarks/plan_chatter.py
+#: --subset seed2-3300) had finished, and before any of them ran: short plugs at tc = 1e-6 and
+#: 3e-6 about that width and between the rows r = 0.8-0.85 (where the misses lie), one at
+#: r = 0.88, tc = 1e-5 at N = 4000, a bounce-back plug and r = 0.93
+ROWS_FIFTEENTH = [
+    ("r = 0.82 f = 0.6 N = 2500 tc = 1e-6", "edmd", 0.82, 0.6, 2500, 1.25, "rough", 200.0,
+     1e-6),
+    ("r = 0.805 f = 0.6 N = 3600 tc = 1e-6", "edmd", 0.805, 0.6, 3600, 1.25, "rough", 150.0,
+     1e-6),
+    ("r = 0.835 f = 0.6 N = 3000 tc = 1e-6", "edmd", 0.835, 0.6, 3000, 1.25, "rough", 250.0,
+     1e-6),
+    ("r = 0.85 f = 0.58 N = 2900 L/H = 1.5 tc = 3e-6", "edmd", 0.85, 0.58, 2900, 1.5, "rough",
+     200.0, 3e-6),
+    ("r = 0.83 f = 0.62 N = 4000 tc = 1e-5", "edmd", 0.83, 0.62, 4000, 1.25, "rough", 200.0,
+     1e-5),
+    ("r = 0.88 f = 0.55 N = 3000 tc = 1e-6", "edmd", 0.88, 0.55, 3000, 1.25, "rough", 300.0,
+     1e-6),
+    ("bounce-back r = 0.84 f = 0.58 N = 2500", "edmd", 0.84, 0.58, 2500, 1.25, "bounce-back",
+     400.0, 1e-4),
+    ("r = 0.93 f = 0.6 N = 3000", "edmd", 0.93, 0.6, 3000, 1.25, "rough", 400.0, 1e-4),
+]
 SETS = {"first": ROWS, "second": ROWS_SECOND, "third": ROWS_THIRD, "fourth": ROWS_FOURTH,
         "fifth": ROWS_FIFTH, "sixth": ROWS_SIXTH, "seventh": ROWS_SEVENTH,
         "eighth": ROWS_EIGHTH, "ninth": ROWS_NINTH, "tenth": ROWS_TENTH,
         "eleventh": ROWS_ELEVENTH, "twelfth": ROWS_TWELFTH, "thirteenth": ROWS_THIRTEENTH,
-        "fourteenth": ROWS_FOURTEENTH}
+        "fourteenth": ROWS_FOURTEENTH,
+        "fifteenth": ROWS_FIFTEENTH}
 
 
 def batch(name: str = "first"):
@@ -366,7 +389,7 @@ def main(argv=None):
                     help="the EDMD runs' seed (1: the batches'; another: the same scenes "
                     "again, rows named '... seed N')")
     ap.add_argument("--set", choices=tuple(SETS), default="first",
-                    help="the batch: the first (2026-12-22), the second to fourteenth "
+                    help="the batch: the first (2026-12-22), the second to fifteenth "
                     "(2026-12-24)")
     a = ap.parse_args(argv)
     rows, ratios = [], []
