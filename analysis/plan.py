@@ -170,15 +170,17 @@ EDMD_SCAN_SHARE = 0.45
 #: :func:`collisions_by`), whole runs from a random start, against the depth of the crystal (the
 #: count state's plug width; the table's channels of width :data:`EDMD_CHATTER_H`, whose plugs are
 #: :data:`EDMD_CHATTER_PLUG`), r (:data:`EDMD_CHATTER_R`) and the TC time (:data:`EDMD_CHATTER_TC`).
-#: Measured on 2026-12-24 (`benchmarks/plan_chatter.py --scan`, 81 runs, 17 977 CPU s; the row
+#: Measured on 2026-12-24 (`benchmarks/plan_chatter.py --scan`, 85 runs, 19 862 CPU s; the row
 #: r = 0.825 added after the third to fifth batches, whose r = 0.82-0.83 channels at tc = 1e-6 lay
 #: at 1.34-1.51, the width of N = 2310 after the sixth, whose mid-depth plugs lay at 1.37-1.75,
 #: the second seeds of N = 2310 and 4620 at tc = 1e-6 and their tc = 1e-5 column after the
 #: seventh, and the width of N = 3300 after the eighth, whose plugs between 2310's and 4620's
-#: made 1.3-1.9 times fewer collisions than the table said) in the channels of f = 0.6, L/H =
+#: made 1.3-1.9 times fewer collisions than the table said, and its second seed at tc = 1e-6
+#: after the fourteenth, `--subset seed2-3300`) in the channels of f = 0.6, L/H =
 #: 1.25, rough walls, N = 1155, 2310, 3300 and 4620 (:data:`EDMD_CHATTER_N`, H = 36.5, 51.6, 61.7
 #: and 73.0 d), to t = 600; each entry the mean of the seeds run there (two at seven points of
-#: N = 1155 and at r = 0.8-0.85, tc = 1e-6 of N = 2310 and 4620, three at r = 0.825 of N = 4620;
+#: N = 1155, at r = 0.8-0.85, tc = 1e-6 of N = 2310 and 4620 and at tc = 1e-6 of N = 3300, three
+#: at r = 0.825 of N = 4620;
 #: one elsewhere; :data:`EDMD_CHATTER_SEEDS`). The deep crystal's count is not one number:
 #: its collision rate settles on one of several levels, and two seeds of the r = 0.8, tc = 1e-6
 #: channel of H = 73 d made 16.9 and 6.9 times the hydro count at the same pressure (the band of
@@ -208,10 +210,10 @@ EDMD_CHATTER = (((2.330, 1.903, 1.625, 1.011),
                  (2.212, 1.874, 1.221, 0.763),
                  (1.247, 1.347, 1.232, 0.891),
                  (1.0, 1.0, 1.0, 1.0)),
-                ((5.846, 2.793, 1.463, 0.552),
-                 (2.861, 2.088, 1.250, 0.485),
-                 (2.498, 1.427, 1.187, 0.566),
-                 (1.602, 1.460, 1.288, 0.736),
+                ((5.121, 2.793, 1.463, 0.552),
+                 (3.169, 2.088, 1.250, 0.485),
+                 (2.653, 1.427, 1.187, 0.566),
+                 (1.509, 1.460, 1.288, 0.736),
                  (1.0, 1.0, 1.0, 1.0)),
                 ((11.93, 4.427, 1.922, 0.714),
                  (5.100, 3.840, 1.794, 0.599),
@@ -227,6 +229,8 @@ EDMD_CHATTER_SEEDS = {
     (1155, 0.9, 1e-4): (1.129, 1.065),
     (2310, 0.8, 1e-6): (2.716, 3.717), (2310, 0.825, 1e-6): (2.984, 2.200),
     (2310, 0.85, 1e-6): (2.264, 2.159),
+    (3300, 0.8, 1e-6): (5.846, 4.396), (3300, 0.825, 1e-6): (2.861, 3.477),
+    (3300, 0.85, 1e-6): (2.498, 2.807), (3300, 0.9, 1e-6): (1.602, 1.416),
     (4620, 0.8, 1e-6): (16.951, 6.911), (4620, 0.825, 1e-6): (6.900, 3.767, 4.634),
     (4620, 0.85, 1e-6): (3.458, 3.385),
 }
@@ -254,8 +258,8 @@ EDMD_CHATTER_PLUG = ((14.515, 14.204, 13.825, 12.679, 9.558),
 #: :data:`EDMD_CHATTER_T` (their collisions by t over the count of a run to t), over the factor
 #: at t = 600: per N of :data:`EDMD_CHATTER_N`, r of :data:`EDMD_CHATTER_R` below 0.95 and tc of
 #: :data:`EDMD_CHATTER_TC`, the seeds' means at t = 100, 150, 200, 300 and 400 (1 at 600;
-#: `benchmarks/plan_chatter.py RUN.h5 ... --early` on the table's 81 runs, 2026-12-24). The
-#: median is 0.92 at t = 100, 0.97 at 150 and 1.00 from 300; 15 of the 64 lie more than 10 %
+#: `benchmarks/plan_chatter.py RUN.h5 ... --early` on the table's 85 runs, 2026-12-24). The
+#: median is 0.92 at t = 100, 0.97 at 150 and 1.00 from 300; 14 of the 64 lie more than 10 %
 #: from 1 at t = 150 and none at 400. The deepest, r = 0.8 at tc = 1e-6 of H = 73 d, has made
 #: 0.51 of its factor by t = 100 and 0.61 by 150 (its seed that reached 16.9 was at 7.2). From
 #: a random start only; held at t = 600 beyond it (the chatter may still grow: unmeasured) and
@@ -280,13 +284,13 @@ EDMD_CHATTER_EARLY = ((  # N = 1155: r, then tc = 1e-6-1e-3
                        ((1.001, 1.060, 1.092, 1.102, 1.058), (0.898, 0.947, 0.978, 1.006, 1.002),
                         (0.958, 0.982, 0.986, 0.976, 1.002), (1.016, 1.013, 1.010, 1.005, 1.002))),
                       (  # N = 3300: r, then tc = 1e-6-1e-3
-                       ((0.622, 0.800, 0.869, 0.932, 0.973), (0.771, 0.879, 0.905, 0.961, 0.999),
+                       ((0.666, 0.802, 0.870, 0.947, 0.988), (0.771, 0.879, 0.905, 0.961, 0.999),
                         (0.808, 0.919, 0.928, 0.968, 0.985), (0.917, 0.953, 0.983, 1.004, 0.998)),
-                       ((0.722, 0.971, 0.971, 0.976, 1.001), (0.811, 0.906, 0.949, 0.991, 1.012),
+                       ((0.755, 0.906, 0.915, 0.958, 0.966), (0.811, 0.906, 0.949, 0.991, 1.012),
                         (0.813, 0.940, 1.002, 1.014, 1.004), (1.015, 1.074, 1.047, 1.023, 1.009)),
-                       ((0.906, 1.010, 1.045, 1.128, 1.058), (0.897, 0.942, 0.959, 0.987, 1.000),
+                       ((0.851, 0.902, 0.939, 0.980, 0.954), (0.897, 0.942, 0.959, 0.987, 1.000),
                         (0.955, 0.968, 0.988, 0.987, 0.995), (0.989, 1.000, 1.012, 1.007, 1.001)),
-                       ((0.775, 0.880, 0.923, 0.966, 0.986), (1.029, 1.067, 1.049, 1.036, 1.013),
+                       ((0.855, 0.907, 0.935, 0.980, 0.990), (1.029, 1.067, 1.049, 1.036, 1.013),
                         (0.938, 1.004, 1.040, 1.062, 1.021), (1.069, 1.078, 1.065, 1.044, 1.032))),
                       (  # N = 4620: r, then tc = 1e-6-1e-3
                        ((0.506, 0.612, 0.708, 0.858, 0.913), (0.861, 0.913, 0.975, 1.042, 1.018),

@@ -2,7 +2,7 @@
 scenes the model was not built on, each run alone on the machine.
 
 Usage: .venv/bin/python benchmarks/plan_batch.py [--out batch.json] [--only NAME ...]
-           [--set first|second|...|fifteenth]
+           [--set first|second|...|sixteenth]
 
 For each run of :data:`BATCH` (EDMD and LAMMPS, N = 800-10044, f = 0.2-0.7, r = 0.8-0.99,
 both wall kinds for the EDMD, L/H = 1-3): `plugflow plan --calibrate`'s measurement
@@ -314,12 +314,34 @@ ROWS_FIFTEENTH = [
      400.0, 1e-4),
     ("r = 0.93 f = 0.6 N = 3000", "edmd", 0.93, 0.6, 3000, 1.25, "rough", 400.0, 1e-4),
 ]
+#: a sixteenth batch (``--set sixteenth``), chosen on 2026-12-24 after the fifteenth and before
+#: the small-tc lean (analysis.plan.EDMD_SMALL_TC_LEAN, fitted to the 34 calibrated runs at
+#: tc <= 3e-6 of the third to fifteenth batches) was in the code, and before any of them ran: its
+#: held-out check, short and longer plugs at tc = 1e-6 and 3e-6 between the table's nodes and at
+#: one of them (N = 2310, r = 0.825), a bounce-back plug at tc = 1e-6 and r = 0.9 at tc = 3e-6
+ROWS_SIXTEENTH = [
+    ("r = 0.815 f = 0.6 N = 3100 tc = 1e-6", "edmd", 0.815, 0.6, 3100, 1.25, "rough", 200.0,
+     1e-6),
+    ("r = 0.83 f = 0.58 N = 4000 tc = 1e-6", "edmd", 0.83, 0.58, 4000, 1.25, "rough", 150.0,
+     1e-6),
+    ("r = 0.8 f = 0.6 N = 2000 tc = 1e-6", "edmd", 0.8, 0.6, 2000, 1.25, "rough", 300.0, 1e-6),
+    ("r = 0.845 f = 0.62 N = 2600 L/H = 1.5 tc = 3e-6", "edmd", 0.845, 0.62, 2600, 1.5, "rough",
+     250.0, 3e-6),
+    ("r = 0.86 f = 0.55 N = 3800 tc = 1e-6", "edmd", 0.86, 0.55, 3800, 1.25, "rough", 200.0,
+     1e-6),
+    ("bounce-back r = 0.83 f = 0.6 N = 2400 tc = 1e-6", "edmd", 0.83, 0.6, 2400, 1.25,
+     "bounce-back", 200.0, 1e-6),
+    ("node r = 0.825 f = 0.6 N = 2310 tc = 1e-6", "edmd", 0.825, 0.6, 2310, 1.25, "rough", 300.0,
+     1e-6),
+    ("r = 0.9 f = 0.6 N = 2500 tc = 3e-6", "edmd", 0.9, 0.6, 2500, 1.25, "rough", 300.0, 3e-6),
+]
 SETS = {"first": ROWS, "second": ROWS_SECOND, "third": ROWS_THIRD, "fourth": ROWS_FOURTH,
         "fifth": ROWS_FIFTH, "sixth": ROWS_SIXTH, "seventh": ROWS_SEVENTH,
         "eighth": ROWS_EIGHTH, "ninth": ROWS_NINTH, "tenth": ROWS_TENTH,
         "eleventh": ROWS_ELEVENTH, "twelfth": ROWS_TWELFTH, "thirteenth": ROWS_THIRTEENTH,
         "fourteenth": ROWS_FOURTEENTH,
-        "fifteenth": ROWS_FIFTEENTH}
+        "fifteenth": ROWS_FIFTEENTH,
+        "sixteenth": ROWS_SIXTEENTH}
 
 
 def batch(name: str = "first"):
@@ -389,7 +411,7 @@ def main(argv=None):
                     help="the EDMD runs' seed (1: the batches'; another: the same scenes "
                     "again, rows named '... seed N')")
     ap.add_argument("--set", choices=tuple(SETS), default="first",
-                    help="the batch: the first (2026-12-22), the second to fifteenth "
+                    help="the batch: the first (2026-12-22), the second to sixteenth "
                     "(2026-12-24)")
     a = ap.parse_args(argv)
     rows, ratios = [], []
