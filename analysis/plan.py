@@ -767,30 +767,6 @@ EDMD_BOUNCE_BACK_PLUGS = (
 #: p = 0.07). Its cause is not known. The four batch plugs at r = 0.86-0.88 lie at ln -0.08 to
 #: 0.12 (mean 0.006) where the taper says 0.06-0.11
 EDMD_BOUNCE_BACK_LEAN = 0.140
-#: The calibrated runs at tc <= 3e-6 below r = 0.95 (the third to fifteenth batches, 34 runs
-#: of scenes between the chatter table's nodes; docs/plan.md, "The small-tc lean"), as (the
-#: plan's chatter factor K on the table of 2026-12-24 with its N = 3300 seeds, ln(the plan's
-#: pair collisions / the run's)). 30 of the 34 made fewer collisions than the plan said
-EDMD_SMALL_TC_RUNS = (
-    (2.80, -0.132), (1.98, +0.008), (2.37, -0.183), (1.25, +0.055),  # batches 3-5
-    (2.62, +0.301), (2.12, +0.069), (2.63, +0.022), (3.34, +0.042), (1.80, +0.090),  # 6-7
-    (3.10, +0.375), (4.02, +0.008), (2.03, +0.169), (2.40, +0.221),  # 8
-    (4.01, +0.154), (2.31, +0.484), (2.34, +0.163),  # 9
-    (6.21, +0.215), (2.84, +0.319), (1.98, +0.065),  # 10
-    (6.00, -0.091), (3.47, +0.442), (1.63, +0.182), (2.96, +0.240),  # 11
-    (3.10, +0.064), (2.31, +0.078), (3.10, +0.558), (2.31, +0.101),  # seeds 2 and 3 of 8, 9
-    (3.17, +0.475), (2.15, +0.079),  # 14
-    (2.68, +0.049), (4.47, +0.541), (2.66, +0.103), (1.89, -0.013), (1.72, +0.063))  # 15
-#: (lean, tc1, tc2): at tc <= tc1 the plan's chatter factor K is taken as K^(1 - lean), the
-#: lean falling linearly in log10 tc to none at tc2. ``lean`` is the least-squares slope through
-#: 0 of ln(predicted / measured collisions) against ln K over :data:`EDMD_SMALL_TC_RUNS`,
-#: 0.156 +- 0.030 (a constant lean fits about as well: 0.156 +- 0.032, rms 0.184 against
-#: 0.180; the power keeps K = 1 at 1). A fit to those runs, the held-out fourteenth and
-#: fifteenth batches' among them; the sixteenth batch, chosen before it, is its check. What it
-#: corrects is not known: the table's nodes, run again to t = 200, lay at +0.014 +- 0.105
-#: (4 runs), the 24 runs to t <= 250 at +0.203, the 10 longer ones at +0.045. At tc >= 1e-5
-#: the count has no lean (-0.011 +- 0.021, 64 runs); between 3e-6 and 1e-5 nothing was run
-EDMD_SMALL_TC_LEAN = (0.156, 3e-6, 1e-5)
 #: ``cpu_seconds_range`` is the estimate times exp(-+ z sigma): z = 2, the normal's 95 % range
 EDMD_COST_Z = 2.0
 
@@ -817,14 +793,6 @@ def bounce_back_lean(r: float, walls: str) -> float:
     return math.exp(EDMD_BOUNCE_BACK_LEAN * _bounce_back_taper(r, walls))
 
 
-def small_tc_power(tc: float) -> float:
-    """The power the plan takes the chatter factor to at TC time ``tc``: 1 - lean of
-    :data:`EDMD_SMALL_TC_LEAN` at tc <= tc1, rising linearly in log10 tc to 1 at tc2."""
-    lean, t1, t2 = EDMD_SMALL_TC_LEAN
-    w = (math.log10(t2) - math.log10(tc)) / (math.log10(t2) - math.log10(t1))
-    return 1.0 - lean * min(max(w, 0.0), 1.0)
-
-
 def cost_sigma(chatter: float, r: float = 1.0, walls: str = "rough") -> float:
     """The standard deviation of ln(predicted / measured CPU s) of one EDMD run whose chatter
     factor is ``chatter``, at restitution ``r`` between ``walls`` (:data:`EDMD_COST_SCATTER`,
@@ -845,8 +813,7 @@ def _edmd_run(sc, st: dict, rs: dict, edmd_cfg: dict, speed: float, start: str) 
     """One EDMD run's predicted cost (the module's docstring): its collisions from the state
     ``st`` over ``rs["t_end"]`` from ``start``, each at the state's cost per collision, plus
     its start-up, frames and column record; the TC guard's chatter (:func:`chatter_factor`,
-    between bounce-back walls times :func:`bounce_back_lean`, at small tc to the power
-    :func:`small_tc_power`) multiplies the pair collisions,
+    between bounce-back walls times :func:`bounce_back_lean`) multiplies the pair collisions,
     ``tc_chatter_range`` is the band of its seeds (:func:`chatter_band`),
     ``cpu_seconds_range`` the cost model's measured 95 % range (:func:`cost_sigma`), and
     ``note`` says where the table is left."""
@@ -857,7 +824,6 @@ def _edmd_run(sc, st: dict, rs: dict, edmd_cfg: dict, speed: float, start: str) 
     chatter = chatter_factor(sc.r, tc, plug,
                              rs["t_end"] if start == "random" else EDMD_CHATTER_T[-1])
     chatter *= bounce_back_lean(sc.r, sc.walls)  # the table is of rough walls
-    chatter **= small_tc_power(tc)  # the runs at tc <= 3e-6 lean below the table
     frames = rs["t_end"] / rs["frame_interval"]
     samples = rs["t_end"] / column_interval({"walls": sc.walls,
                                              "sample_interval": rs["frame_interval"],

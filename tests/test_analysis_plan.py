@@ -99,11 +99,10 @@ def test_plan_counts_the_tc_guards_chatter():
     # below r = 0.95 the run's collisions are the count's hydro state's times the TC guard's
     # chatter (analysis.plan.EDMD_CHATTER, measured in the channel of H = 36.5 d: 2.33 at
     # r = 0.8, tc = 1e-6 against 1.01 at 1e-3): the predicted collisions follow the table's
-    # ratio exactly (the same hydro state, and the chatter adds pair collisions only; at
-    # tc = 1e-6 the table's factor to the small-tc lean's power); the estimate has a note
-    # only outside the table (r < 0.8, tc < 1e-6, a plug narrower or deeper than the table's
-    # channels' at that r; below r = 0.95)
-    from analysis.plan import EDMD_CHATTER, plan, small_tc_power
+    # ratio exactly (the same hydro state, and the chatter adds pair collisions only); the
+    # estimate has a note only outside the table (r < 0.8, tc < 1e-6, a plug narrower or
+    # deeper than the table's channels' at that r; below r = 0.95)
+    from analysis.plan import EDMD_CHATTER, plan
 
     def edmd(r, tc, N=1155, f=0.6):
         return plan({"scenes": [{"r": r, "f": f, "N": N, "L_over_H": 1.25}],
@@ -111,13 +110,12 @@ def test_plan_counts_the_tc_guards_chatter():
                      "edmd": {"tc": tc}})["scenes"][0]["edmd"]
 
     fine, coarse = edmd(0.8, 1e-6), edmd(0.8, 1e-3)
-    ratio = EDMD_CHATTER[0][0][0] ** small_tc_power(1e-6) / EDMD_CHATTER[0][0][3]
-    assert fine["collisions"] / coarse["collisions"] == pytest.approx(ratio, rel=1e-9)
-    # 2.04 times the collisions (2.33^0.844 / 1.01); the start-up and frames do not grow
-    assert fine["cpu_seconds"] > 1.5 * coarse["cpu_seconds"]
+    assert fine["collisions"] / coarse["collisions"] == pytest.approx(
+        EDMD_CHATTER[0][0][0] / EDMD_CHATTER[0][0][3], rel=1e-9)
+    assert fine["cpu_seconds"] > 2.0 * coarse["cpu_seconds"]
     ev_f, ev_c = fine["events_per_collision"], coarse["events_per_collision"]
     assert ev_f["cell_crossing"] == pytest.approx(
-        ev_c["cell_crossing"] / ratio, rel=1e-9)
+        ev_c["cell_crossing"] * EDMD_CHATTER[0][0][3] / EDMD_CHATTER[0][0][0], rel=1e-9)
     assert "note" not in fine and "note" not in edmd(0.85, 1e-4)
     assert "lower bound" in edmd(0.75, 1e-4)["note"]
     assert "lower bound" in edmd(0.8, 1e-7)["note"]
@@ -130,7 +128,7 @@ def test_plan_counts_the_tc_guards_chatter():
     assert "narrower than the table's" in mixed and "lower bound" in mixed
     # the depth is the plug's, not the channel's: at the same H (49.9 d) the plug of f = 0.5
     # (16 d) is narrower than f = 0.6's (22 d), and each estimate takes its own plug's factor;
-    # at tc = 1e-6, where the table grows with depth at r = 0.8 (2.33, 3.22, 5.12, 11.9), the
+    # at tc = 1e-6, where the table grows with depth at r = 0.8 (2.33, 3.22, 5.85, 11.9), the
     # narrower plug chatters less
     from analysis.plan import chatter_depth, chatter_factor, count_state
     from plugflow.scene import Scene
@@ -194,7 +192,6 @@ def test_plan_gives_the_cost_models_measured_range():
         EDMD_COST_Z,
         chatter_band,
         plan,
-        small_tc_power,
     )
 
     def edmd(r, tc, N):
@@ -223,8 +220,7 @@ def test_plan_gives_the_cost_models_measured_range():
              for e in (deep, narrow, elastic)]
     assert width[0] > 2.0 * width[1] > 2.0 * width[2]
     b = math.exp(EDMD_COST_Z * math.hypot(s0, s * math.log(deep["tc_chatter"])))
-    # the table's own channel, to the small-tc lean's power
-    assert deep["tc_chatter"] == pytest.approx(11.93 ** small_tc_power(1e-6), rel=0.02)
+    assert deep["tc_chatter"] == pytest.approx(11.93, rel=0.02)  # the table's own channel
     assert all(deep["tc_chatter"] * b > x > deep["tc_chatter"] / b
                for x in EDMD_CHATTER_SEEDS[(4620, 0.8, 1e-6)])
 
@@ -278,56 +274,6 @@ def test_bounce_back_plugs_lean_above_the_rough_table():
     w = count_state(Scene(0.8, 0.6, 2310, 1.25, walls="rough"), "auto")["plug_width"]
     assert edmd(0.8, "rough")["tc_chatter"] == pytest.approx(
         chatter_factor(0.8, 1e-4, w, 600.0), rel=1e-9)
-
-
-def test_small_tc_runs_lean_below_the_table():
-    # the small-tc lean is the least-squares slope through 0 of ln(predicted / measured
-    # collisions) against ln K over its runs (EDMD_SMALL_TC_RUNS, to the constant's 3
-    # figures: a constant changed without its data fails) and is there in the data (over 2
-    # standard errors); the plan takes the table's factor to the power 1 - lean at tc <= 3e-6,
-    # to none at tc >= 1e-5 and halfway in log10 tc between, and a factor of 1 (r >= 0.95)
-    # stays 1; the range's half width is 2 sigma with the leaned K
-    from analysis.plan import (
-        EDMD_COST_SCATTER,
-        EDMD_COST_Z,
-        EDMD_SMALL_TC_LEAN,
-        EDMD_SMALL_TC_RUNS,
-        chatter_factor,
-        count_state,
-        plan,
-        small_tc_power,
-    )
-    from plugflow.scene import Scene
-
-    k = np.log([K for K, _ in EDMD_SMALL_TC_RUNS])
-    c = np.array([x for _, x in EDMD_SMALL_TC_RUNS])
-    assert len(c) >= 30
-    lean, t1, t2 = EDMD_SMALL_TC_LEAN
-    slope = (k @ c) / (k @ k)
-    assert lean == pytest.approx(slope, abs=5e-4)
-    se = math.sqrt(np.sum((c - slope * k) ** 2) / (len(c) - 1) / (k @ k))
-    assert slope > 2.0 * se
-    assert small_tc_power(1e-6) == small_tc_power(t1) == pytest.approx(1.0 - lean, rel=1e-12)
-    assert small_tc_power(t2) == small_tc_power(1e-4) == 1.0
-    mid = 10 ** (0.5 * (math.log10(t1) + math.log10(t2)))
-    assert small_tc_power(mid) == pytest.approx(1.0 - 0.5 * lean, rel=1e-12)
-
-    def edmd(r, tc, N=2310):
-        return plan({"scenes": [{"r": r, "f": 0.6, "N": N, "L_over_H": 1.25}],
-                     "walls": "rough", "engines": {"hydro": True, "edmd": True, "lammps": False},
-                     "edmd": {"tc": tc, "t_end": 600.0}})["scenes"][0]["edmd"]
-
-    s0, s = EDMD_COST_SCATTER
-    w = count_state(Scene(0.8, 0.6, 2310, 1.25, walls="rough"), "auto")["plug_width"]
-    for tc, power in ((1e-6, 1.0 - lean), (mid, 1.0 - 0.5 * lean), (1e-5, 1.0)):
-        e = edmd(0.8, tc)
-        K = chatter_factor(0.8, tc, w, 600.0) ** power
-        assert e["tc_chatter"] == pytest.approx(K, rel=1e-9)
-        lo, hi = e["cpu_seconds_range"]
-        assert 0.5 * math.log(hi / lo) == pytest.approx(
-            EDMD_COST_Z * math.hypot(s0, s * math.log(K)), rel=1e-9)
-    assert edmd(0.8, 1e-6)["tc_chatter"] < chatter_factor(0.8, 1e-6, w, 600.0)
-    assert edmd(0.96, 1e-6)["tc_chatter"] == 1.0
 
 
 @pytest.mark.parametrize("r, low, high", [(0.8, 1.2, 3.0), (0.95, 0.9, 1.1)])
@@ -414,7 +360,6 @@ def test_a_short_run_from_rest_has_made_less_of_its_chatter():
         EDMD_CHATTER_TC,
         chatter_factor,
         plan,
-        small_tc_power,
     )
 
     w = EDMD_CHATTER_PLUG[3][0]
@@ -436,8 +381,7 @@ def test_a_short_run_from_rest_has_made_less_of_its_chatter():
                      "edmd": {"tc": 1e-6, "t_end": t_end, "start": start}}
                     )["scenes"][0]["edmd"]["tc_chatter"]
 
-    assert edmd(150.0, "random") == pytest.approx(
-        0.612 ** small_tc_power(1e-6) * edmd(600.0, "random"), rel=2e-3)
+    assert edmd(150.0, "random") == pytest.approx(0.612 * edmd(600.0, "random"), rel=2e-3)
     assert edmd(150.0, "hydro") == pytest.approx(edmd(600.0, "random"), rel=1e-12)
 
 
