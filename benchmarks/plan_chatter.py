@@ -7,6 +7,7 @@ Usage:
   .venv/bin/python benchmarks/plan_chatter.py RUN.h5 [RUN.h5 ...] [--json]
   .venv/bin/python benchmarks/plan_chatter.py RUN.h5 [RUN.h5 ...] --rates 60  # rate against t
   .venv/bin/python benchmarks/plan_chatter.py RUN.h5 [RUN.h5 ...] --early  # factor against t_end
+  .venv/bin/python benchmarks/plan_chatter.py RUN.h5 [RUN.h5 ...] --orientation  # plug crystal
 
 ``--scan`` makes the measurement's runs in DIR (skipping those already there; ``--jobs`` at
 once): the channels of f = 0.6, L/H = 1.25, rough walls, N = 1155, 2310, 3300 and 4620
@@ -184,6 +185,27 @@ def pair_collisions(path) -> tuple:
                 h5["observables/pair_collisions/value"][()])
 
 
+def plug_orientation(path) -> dict:
+    """The orientation of the plug's crystal over the run's second half: per frame the mean of
+    psi_6 (`analysis.order.psi6_local`) over the disks of the central 30 % of the channel
+    (|y| < 0.15 H), its phase over 6 in degrees (0: a lattice row along x, the flow; +-30: a
+    row across it), the median over the frames, the frames' spread about it, and the mean
+    modulus |<psi_6>| (1: one crystal of one orientation)."""
+    from analysis.order import psi6_local
+    from analysis.trajectory import open_trajectory
+
+    traj = open_trajectory(path, in_memory=True)
+    first = int((traj.times < 0.5 * traj.times[-1] - 1e-9).sum())
+    ang, mod = [], []
+    for _, pos, _ in traj.frames(start=first):
+        z = psi6_local(pos, traj.L, traj.H)[np.abs(pos[:, 1]) < 0.15 * traj.H].mean()
+        ang.append(np.degrees(np.angle(z)) / 6.0)
+        mod.append(abs(z))
+    ang = np.asarray(ang)
+    return {"angle": float(np.median(ang)), "angle_spread": float(ang.std()),
+            "psi6_global": float(np.mean(mod))}
+
+
 def window_rates(path, dt: float) -> list:
     """The run's pair collisions per unit time, in millions, over windows of ``dt`` from t = 0
     (from its recorded count, :func:`pair_collisions`)."""
@@ -206,6 +228,9 @@ def main(argv=None):
     ap.add_argument("--rates", type=float, metavar="DT",
                     help="print instead each run's pair collisions per unit time (millions) in "
                     "windows of DT time units (where the chatter settles, and on which level)")
+    ap.add_argument("--orientation", action="store_true",
+                    help="print instead each run's measured and table factor beside its plug "
+                    "crystal's orientation and order over the second half (plug_orientation)")
     ap.add_argument("--early", action="store_true",
                     help="print instead, per (N, r, tc), the seeds' mean factor had the runs "
                     "ended at t = 100-600, over the mean at t = 600 (analysis.plan."
@@ -245,6 +270,16 @@ def main(argv=None):
             mean = np.mean(ks, axis=0)
             print(f"| {N} | {r:g} | {tc:g} | {walls} | {len(ks)} | "
                   + " | ".join(f"{v / mean[-1]:.3f}" for v in mean) + " |")
+        return
+    if a.orientation:
+        print("| N | r | tc | seed | measured factor | table | measured / table | plug angle (deg) "
+              "| frames' spread | plug abs(<psi_6>) |")
+        print("|---" * 10 + "|")
+        for p in paths:
+            m, o = measure(p), plug_orientation(p)
+            print(f"| {m['N']} | {m['r']:g} | {m['tc']:g} | {m['seed']} | {m['factor']:.3f} "
+                  f"| {m['table']:.3f} | {m['factor'] / m['table']:.3f} | {o['angle']:+.1f} "
+                  f"| {o['angle_spread']:.1f} | {o['psi6_global']:.3f} |", flush=True)
         return
     if a.rates:
         for p in paths:
