@@ -90,27 +90,45 @@ SCAN_R_BETWEEN = [(0.8125, 1e-6, 1, N) for N in (2310, 3300)]
 #: N = 2700 the fifth); chosen before it ran, to enter the table as the other seeds do (the
 #: entry the seeds' mean)
 SCAN_SEED2_3300 = [(r, 1e-6, 2, 3300) for r in (0.8, 0.825, 0.85, 0.9)]
+#: the scenes of the table's r = 0.8, tc = 1e-6 entries at N = 2310 and 3300 from the hydro
+#: start, its plug placed as one crystal with rows along x, the walls' direction (``--scan DIR
+#: --subset hydro-start``, the factor over the count of a run without the random start's
+#: deficit): whether the chatter's level follows the plug crystal's orientation, as the seeds
+#: of the table suggest (docs/plan.md, "The seeds' levels and the plug's crystal"). Chosen
+#: before it ran, with its prediction: if the level is the orientation's and the crystal stays
+#: at rows along x, the factor lies at the seed nearest that orientation (2.72 at N = 2310,
+#: angle -1.5 degrees; 4.40 at N = 3300, 0.1 degrees), below the entries' 3.22 and 5.12
+SCAN_HYDRO_START = [(0.8, 1e-6, 1, N, 600.0, "hydro") for N in (2310, 3300)]
 #: the scans ``--subset`` runs instead of the table's (all between rough walls)
 SUBSETS = {"nodes-short": SCAN_NODES_SHORT, "between-short": SCAN_BETWEEN_SHORT,
-           "r-between": SCAN_R_BETWEEN, "seed2-3300": SCAN_SEED2_3300}
+           "r-between": SCAN_R_BETWEEN, "seed2-3300": SCAN_SEED2_3300,
+           "hydro-start": SCAN_HYDRO_START}
 
 
 def make(root: Path, r: float, tc: float, seed: int, N: int, t_end: float = 600.0,
-         walls: str = SCENE["walls"]) -> Path:
-    tag = "" if walls == "rough" else "_" + walls
+         walls: str = SCENE["walls"], start: str = "random") -> Path:
+    tag = ("" if walls == "rough" else "_" + walls) + ("" if start == "random" else "_" + start)
     work = root / f"N{N}_r{r:g}_tc{tc:g}_seed{seed}{tag}"
     traj = work / "traj.h5"
     if traj.exists():
         return traj
     work.mkdir(parents=True, exist_ok=True)
-    subprocess.run([PLUGFLOW, "edmd", "make-scene", "--r", str(r), "--f", str(SCENE["f"]),
-                    "--N", str(N), "--L-over-H", str(SCENE["L_over_H"]),
-                    "--walls", walls, "--t-end", str(t_end), "--sample-interval",
-                    "10", "--seed", str(seed), "--tc", str(tc), "--out",
-                    str(work / "scene.json")], check=True, capture_output=True)
+    geometry = ["--r", str(r), "--f", str(SCENE["f"]), "--N", str(N), "--L-over-H",
+                str(SCENE["L_over_H"]), "--walls", walls]
+    profile = []
+    if start == "hydro":  # the scene's hydro profile, its plug placed as one crystal
+        subprocess.run([PLUGFLOW, "scene", *geometry, "--out", str(work / "geometry.json")],
+                       check=True, capture_output=True)
+        subprocess.run([PLUGFLOW, "hydro", "scene", str(work / "geometry.json"), "--out",
+                        str(work / "hydro.h5")], check=True, capture_output=True)
+        profile = ["--profile", str(work / "hydro.h5")]
+    subprocess.run([PLUGFLOW, "edmd", "make-scene", *geometry, "--t-end", str(t_end),
+                    "--sample-interval", "10", "--seed", str(seed), "--tc", str(tc),
+                    "--start", start, "--out", str(work / "scene.json")],
+                   check=True, capture_output=True)
     part = work / "traj.part.h5"
     subprocess.run([PLUGFLOW, "edmd", "run", str(work / "scene.json"), "--out", str(part),
-                    "--quiet"], check=True, capture_output=True)
+                    "--quiet", *profile], check=True, capture_output=True)
     part.rename(traj)  # a run cut short leaves no traj.h5 behind
     return traj
 
@@ -135,7 +153,7 @@ def measure(path) -> dict:
     cfg = {"scenes": [{k: sc[k] for k in ("r", "f", "N", "L_over_H")}], "walls": sc["walls"],
            "engines": {"hydro": True, "edmd": True, "lammps": False},
            "edmd": {"t_end": sc["t_end"], "sample_interval": sc["sample_interval"],
-                    "tc": sc["tc"]}}
+                    "tc": sc["tc"], "start": sc.get("start", "random")}}
     e = plan(cfg)["scenes"][0]["edmd"]
     hydro = e["collisions"] / e["tc_chatter"]
     return {"run": str(path), "r": sc["r"], "tc": sc["tc"], "seed": sc["seed"],
@@ -245,11 +263,13 @@ def main(argv=None):
             scan, a.walls = SUBSETS[a.subset], "rough"
 
         def one(i):
-            r, tc, seed, N, *t_end = scan[i]
-            t_end = t_end[0] if t_end else 600.0
+            r, tc, seed, N, *rest = scan[i]
+            t_end = rest[0] if rest else 600.0
+            start = rest[1] if len(rest) > 1 else "random"
             print(f"run {i + 1}/{len(scan)}: N = {N}, r = {r:g}, tc = {tc:g}, seed {seed}, "
-                  f"t = {t_end:g}, {a.walls} walls", file=sys.stderr, flush=True)
-            return make(a.scan, r, tc, seed, N, t_end=t_end, walls=a.walls)
+                  f"t = {t_end:g}, {a.walls} walls, {start} start", file=sys.stderr,
+                  flush=True)
+            return make(a.scan, r, tc, seed, N, t_end=t_end, walls=a.walls, start=start)
 
         with ThreadPoolExecutor(max(a.jobs, 1)) as pool:
             paths += list(pool.map(one, range(len(scan))))
