@@ -172,29 +172,28 @@ EDMD_SCAN_SHARE = 0.45
 #: :data:`EDMD_CHATTER_PLUG`), r (:data:`EDMD_CHATTER_R`) and the TC time (:data:`EDMD_CHATTER_TC`).
 #: Measured on 2026-12-24 (`benchmarks/plan_chatter.py --scan`, 85 runs, 19 862 CPU s; the row
 #: r = 0.825 added after the third to fifth batches, whose r = 0.82-0.83 channels at tc = 1e-6 lay
-#: at 1.34-1.51, the width of N = 2310 after the sixth, whose mid-depth plugs lay at 1.37-1.75,
-#: the second seeds of N = 2310 and 4620 at tc = 1e-6 and their tc = 1e-5 column after the
-#: seventh, and the width of N = 3300 after the eighth, whose plugs between 2310's and 4620's
-#: made 1.3-1.9 times fewer collisions than the table said, and its second seed at tc = 1e-6
-#: after the fourteenth, `--subset seed2-3300`) in the channels of f = 0.6, L/H =
-#: 1.25, rough walls, N = 1155, 2310, 3300 and 4620 (:data:`EDMD_CHATTER_N`, H = 36.5, 51.6, 61.7
-#: and 73.0 d), to t = 600; each entry the mean of the seeds run there (two at seven points of
-#: N = 1155, at r = 0.8-0.85, tc = 1e-6 of N = 2310 and 4620 and at tc = 1e-6 of N = 3300, three
-#: at r = 0.825 of N = 4620;
-#: one elsewhere; :data:`EDMD_CHATTER_SEEDS`). The deep crystal's count is not one number:
-#: its collision rate settles on one of several levels, and two seeds of the r = 0.8, tc = 1e-6
-#: channel of H = 73 d made 16.9 and 6.9 times the hydro count at the same pressure (the band of
-#: :data:`EDMD_CHATTER_SCATTER`). Below r = 0.9 the inelastic crystal makes sequences of ever
-#: closer collisions (inelastic collapse) that only the guard ends: at the same pressure and
-#: temperature (within 2 % and 11 %) the r = 0.8 channel of H = 36.5 d makes 2.3 times as many
-#: collisions at tc = 1e-6 as at 1e-3, slow ones (the virial: p fixed, the count over <v_n>), in
-#: the plug; at tc = 1e-3 its count is the hydro state's (1.01). The deeper crystal chatters far
-#: more at small tc and, where the guard makes half its collisions elastic (tc = 1e-3), collides
-#: less than the hydro state (0.56-0.71). At r = 0.95 the runs give 0.96-0.98, the count's own
-#: error there (the deep plugs of r = 0.95 give 1.01-1.05 at tc = 1e-4), and the table takes 1.
-#: log K is interpolated linearly in the depth coordinate, r and log10 tc, and held at the edges;
-#: outside them (r < 0.8, tc < 1e-6, a plug narrower or deeper than the table's at that r) the
-#: estimate says so (``note``; docs/plan.md, "The TC guard's chatter")
+#: at 1.34-1.51, the width of N = 2310 after the sixth, whose mid-depth plugs lay at 1.37-1.75, the
+#: second seeds of N = 2310 and 4620 at tc = 1e-6 and their tc = 1e-5 column after the seventh, and
+#: the width of N = 3300 after the eighth, whose plugs between 2310's and 4620's made 1.3-1.9 times
+#: fewer collisions than the table said, and its second seed at tc = 1e-6 after the fourteenth,
+#: `--subset seed2-3300`) in the channels of f = 0.6, L/H = 1.25, rough walls, N = 1155, 2310, 3300
+#: and 4620 (:data:`EDMD_CHATTER_N`, H = 36.5, 51.6, 61.7 and 73.0 d), to t = 600; each entry the
+#: mean of the seeds run there (two at seven points of N = 1155, at r = 0.8-0.85, tc = 1e-6 of
+#: N = 2310 and 4620 and at tc = 1e-6 of N = 3300, three at r = 0.825 of N = 4620; one elsewhere;
+#: :data:`EDMD_CHATTER_SEEDS`). The deep crystal's count is not one number: its collision rate
+#: settles on one of several levels, and two seeds of the r = 0.8, tc = 1e-6 channel of H = 73 d
+#: made 16.9 and 6.9 times the hydro count at the same pressure (the band of
+#: :data:`EDMD_CHATTER_SCATTER`). Below r = 0.9 the inelastic crystal makes sequences of ever closer
+#: collisions (inelastic collapse) that only the guard ends: at the same pressure and temperature
+#: (within 2 % and 11 %) the r = 0.8 channel of H = 36.5 d makes 2.3 times as many collisions at
+#: tc = 1e-6 as at 1e-3, slow ones (the virial: p fixed, the count over <v_n>), in the plug; at
+#: tc = 1e-3 its count is the hydro state's (1.01). The deeper crystal chatters far more at small tc
+#: and, where the guard makes half its collisions elastic (tc = 1e-3), collides less than the hydro
+#: state (0.56-0.71). At r = 0.95 the runs give 0.96-0.98, the count's own error there (the deep
+#: plugs of r = 0.95 give 1.01-1.05 at tc = 1e-4), and the table takes 1. log K is interpolated
+#: linearly in the depth coordinate, r and log10 tc, and held at the edges; outside them (r < 0.8,
+#: tc < 1e-6, a plug narrower or deeper than the table's at that r) the estimate says so (``note``;
+#: docs/plan.md, "The TC guard's chatter")
 #: the table's channels: N disks of f = 0.6, L/H = 1.25, rough walls, and their widths H (d)
 EDMD_CHATTER_N = (1155, 2310, 3300, 4620)
 EDMD_CHATTER_H = (36.52, 51.65, 61.73, 73.04)
