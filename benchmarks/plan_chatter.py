@@ -207,21 +207,21 @@ def plug_orientation(path) -> dict:
     """The orientation of the plug's crystal over the run's second half: per frame the mean of
     psi_6 (`analysis.order.psi6_local`) over the disks of the central 30 % of the channel
     (|y| < 0.15 H), its phase over 6 in degrees (0: a lattice row along x, the flow; +-30: a
-    row across it), the median over the frames, the frames' spread about it, and the mean
-    modulus |<psi_6>| (1: one crystal of one orientation)."""
+    row across it) averaged over the frames as a direction (the phases' circular mean, so that
+    +29 and -29 degrees, one orientation, average to 30, not 0), the frames' circular spread
+    about it (sqrt(-2 ln R) / 6, R the mean resultant length), and the mean modulus |<psi_6>|
+    (1: one crystal of one orientation)."""
     from analysis.order import psi6_local
     from analysis.trajectory import open_trajectory
 
     traj = open_trajectory(path, in_memory=True)
     first = int((traj.times < 0.5 * traj.times[-1] - 1e-9).sum())
-    ang, mod = [], []
-    for _, pos, _ in traj.frames(start=first):
-        z = psi6_local(pos, traj.L, traj.H)[np.abs(pos[:, 1]) < 0.15 * traj.H].mean()
-        ang.append(np.degrees(np.angle(z)) / 6.0)
-        mod.append(abs(z))
-    ang = np.asarray(ang)
-    return {"angle": float(np.median(ang)), "angle_spread": float(ang.std()),
-            "psi6_global": float(np.mean(mod))}
+    z = np.array([psi6_local(pos, traj.L, traj.H)[np.abs(pos[:, 1]) < 0.15 * traj.H].mean()
+                  for _, pos, _ in traj.frames(start=first)])
+    u = (z / np.abs(z)).mean()
+    return {"angle": float(np.degrees(np.angle(u)) / 6.0),
+            "angle_spread": float(np.degrees(np.sqrt(-2.0 * np.log(min(abs(u), 1.0)))) / 6.0),
+            "psi6_global": float(np.abs(z).mean())}
 
 
 def window_rates(path, dt: float) -> list:
