@@ -72,11 +72,11 @@ def main(path):
             calibrated.append(ratio)
             if r["engine"] == "edmd":
                 fit.append((ratio, est["tc_chatter"], sc["r"], sc["walls"]))
-            if r["engine"] == "edmd" and "collisions" in r:
-                rate = (r["collisions"] / r["cpu_seconds"]) / (est["collisions"] / pred)
-                split.append((r["settings"].get("tc", analysis.plan.EDMD_TC_DEFAULT), sc["r"],
-                              r["settings"]["t_end"],
-                              np.log(est["collisions"] / r["collisions"]), np.log(rate)))
+                if "collisions" in r:
+                    rate = (r["collisions"] / r["cpu_seconds"]) / (est["collisions"] / pred)
+                    split.append((r["settings"].get("tc", analysis.plan.EDMD_TC_DEFAULT),
+                                  sc["r"], r["settings"]["t_end"],
+                                  np.log(est["collisions"] / r["collisions"]), np.log(rate)))
         band = ""
         if "cpu_seconds_range" in est:
             lo, hi = est["cpu_seconds_range"]
@@ -106,11 +106,13 @@ def print_split(split):
     """``--split``: the count's and the cost per collision's lean by tc, r and length."""
     from scipy.stats import linregress
 
+    def label(tc, r, t_end, *_):
+        return ("tc <= 3e-6" if tc <= 3e-6 else "tc > 3e-6", "r < 0.95" if r < 0.95 else
+                "r >= 0.95", "t_end <= 250" if t_end <= 250 else "t_end > 250")
+
     groups = {}
-    for tc, r, t_end, coll, rate in split:
-        key = ("tc <= 3e-6" if tc <= 3e-6 else "tc > 3e-6", "r < 0.95" if r < 0.95 else
-               "r >= 0.95", "t_end <= 250" if t_end <= 250 else "t_end > 250")
-        groups.setdefault(key, []).append((coll, rate))
+    for x in split:
+        groups.setdefault(label(*x), []).append((x[3], x[4]))
     print("\n| tc | r | length | runs | ln(predicted / measured collisions) "
           "| ln(measured / predicted collisions per CPU s) |")
     print("|---|---|---|---|---|---|")
@@ -124,9 +126,9 @@ def print_split(split):
         g = groups[key]
         print(f"| {' | '.join(key)} | {len(g)} | {stat([c for c, _ in g])} "
               f"| {stat([q for _, q in g])} |")
-    for name, sel in (("tc <= 3e-6, r < 0.95", lambda x: x[0] <= 3e-6 and x[1] < 0.95),
-                      ("tc > 3e-6, r < 0.95", lambda x: x[0] > 3e-6 and x[1] < 0.95)):
-        g = [x for x in split if sel(x)]
+    for tcs in ("tc <= 3e-6", "tc > 3e-6"):
+        name = f"{tcs}, r < 0.95"
+        g = [x for x in split if label(*x)[:2] == (tcs, "r < 0.95")]
         if len(g) > 2:
             fit = linregress(np.log([x[2] for x in g]), [x[3] for x in g])
             print(f"all {name}: {len(g)} runs, collisions {stat([x[3] for x in g])}, "
