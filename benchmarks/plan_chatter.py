@@ -99,15 +99,29 @@ SCAN_SEED2_3300 = [(r, 1e-6, 2, 3300) for r in (0.8, 0.825, 0.85, 0.9)]
 #: at rows along x, the factor lies at the seed nearest that orientation (2.72 at N = 2310,
 #: angle -1.5 degrees; 4.40 at N = 3300, 0.1 degrees), below the entries' 3.22 and 5.12
 SCAN_HYDRO_START = [(0.8, 1e-6, 1, N, 600.0, "hydro") for N in (2310, 3300)]
+#: the hydro start of the r = 0.8, tc = 1e-6 scenes with its plug's crystal turned (``--scan
+#: DIR --subset turned``; scene key plug_angle, degrees from rows along x): the factor against
+#: the angle at one scene, the start otherwise the same, which separates the orientation from
+#: the start's other differences. Chosen before it ran, with its prediction: if the level is
+#: the orientation's and the crystal keeps its angle, ln(factor) grows with |angle| as the
+#: table's seeds said (0.018 per degree) from the rows-along-x start's 2.261 at N = 2310: about
+#: 2.7 at 10, 3.2 at +-20 and 3.9 at 30 degrees (6.7 at N = 3300, from 3.906); the -20 degree
+#: run the +20's mirror image (the channel is symmetric under y -> -y, which turns the angle's
+#: sign), at its level within the seeds' scatter. If it is the start's other differences, the
+#: turned starts stay near 2.26: a 30 degree run below 1.15 times the 0 degree one (2.60)
+#: contradicts the lead, one above 1.3 times (2.94) supports it
+SCAN_TURNED = ([(0.8, 1e-6, 1, 2310, 600.0, "hydro", a) for a in (10.0, 20.0, -20.0, 30.0)]
+               + [(0.8, 1e-6, 1, 3300, 600.0, "hydro", 30.0)])
 #: the scans ``--subset`` runs instead of the table's (all between rough walls)
 SUBSETS = {"nodes-short": SCAN_NODES_SHORT, "between-short": SCAN_BETWEEN_SHORT,
            "r-between": SCAN_R_BETWEEN, "seed2-3300": SCAN_SEED2_3300,
-           "hydro-start": SCAN_HYDRO_START}
+           "hydro-start": SCAN_HYDRO_START, "turned": SCAN_TURNED}
 
 
 def make(root: Path, r: float, tc: float, seed: int, N: int, t_end: float = 600.0,
-         walls: str = SCENE["walls"], start: str = "random") -> Path:
+         walls: str = SCENE["walls"], start: str = "random", angle: float | None = None) -> Path:
     tag = ("" if walls == "rough" else "_" + walls) + ("" if start == "random" else "_" + start)
+    tag += "" if angle is None else f"_angle{angle:g}"
     work = root / f"N{N}_r{r:g}_tc{tc:g}_seed{seed}{tag}"
     traj = work / "traj.h5"
     if traj.exists():
@@ -124,7 +138,8 @@ def make(root: Path, r: float, tc: float, seed: int, N: int, t_end: float = 600.
         profile = ["--profile", str(work / "hydro.h5")]
     subprocess.run([PLUGFLOW, "edmd", "make-scene", *geometry, "--t-end", str(t_end),
                     "--sample-interval", "10", "--seed", str(seed), "--tc", str(tc),
-                    "--start", start, "--out", str(work / "scene.json")],
+                    "--start", start, *([] if angle is None else ["--plug-angle", str(angle)]),
+                    "--out", str(work / "scene.json")],
                    check=True, capture_output=True)
     part = work / "traj.part.h5"
     subprocess.run([PLUGFLOW, "edmd", "run", str(work / "scene.json"), "--out", str(part),
@@ -266,10 +281,13 @@ def main(argv=None):
             r, tc, seed, N, *rest = scan[i]
             t_end = rest[0] if rest else 600.0
             start = rest[1] if len(rest) > 1 else "random"
+            angle = rest[2] if len(rest) > 2 else None
+            turned = "" if angle is None else f" turned {angle:g} degrees"
             print(f"run {i + 1}/{len(scan)}: N = {N}, r = {r:g}, tc = {tc:g}, seed {seed}, "
-                  f"t = {t_end:g}, {a.walls} walls, {start} start", file=sys.stderr,
+                  f"t = {t_end:g}, {a.walls} walls, {start} start{turned}", file=sys.stderr,
                   flush=True)
-            return make(a.scan, r, tc, seed, N, t_end=t_end, walls=a.walls, start=start)
+            return make(a.scan, r, tc, seed, N, t_end=t_end, walls=a.walls, start=start,
+                        angle=angle)
 
         with ThreadPoolExecutor(max(a.jobs, 1)) as pool:
             paths += list(pool.map(one, range(len(scan))))

@@ -53,7 +53,8 @@ def cmd_make_scene(args) -> int:
              "gravity": args.gravity, "walls": args.walls, "t_end": args.t_end,
              "sample_interval": args.sample_interval, "seed": args.seed, "tc": args.tc,
              "checkpoint_interval": args.checkpoint_interval, "start": args.start,
-             "wave_amplitude": args.wave_amplitude, "column_interval": args.column_interval}
+             "wave_amplitude": args.wave_amplitude, "column_interval": args.column_interval,
+             "plug_angle": args.plug_angle}
     scene = load_scene(scene)  # named errors before anything runs
     with atomic_path(args.out) as tmp:
         tmp.write_text(yaml.safe_dump(scene, sort_keys=True))
@@ -124,6 +125,9 @@ def register_cli(sub) -> None:
                    "S-shaped plug")
     m.add_argument("--wave-amplitude", dest="wave_amplitude", type=float, default=None,
                    help="A of --start hydro-wave, in d (default H/10)")
+    m.add_argument("--plug-angle", dest="plug_angle", type=float, default=None,
+                   help="with --start hydro or hydro-wave: the plug's lattice turned by this "
+                        "many degrees from rows along x (-30 to 30; default 0)")
     m.add_argument("--column-interval", dest="column_interval", type=float, default=None,
                    help="time between the column sums of the wave tests recorded between "
                         "frames (default 0.125, at most --sample-interval)")

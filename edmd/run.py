@@ -6,9 +6,11 @@ Scene file keys (YAML): ``N``, ``f``, ``L_over_H``, ``r``, ``gravity``, ``walls`
 ``hydro-wave``: then ``run_scene(..., profile=...)`` gives the initial density, velocity and
 temperature profiles; ``hydro-wave`` displaces them across the channel by
 ``wave_amplitude`` sin(2 pi x / L), an S-shaped plug, key ``wave_amplitude`` in d, default
-H/10, only with that start), ``column_interval`` (time between the column sums of the wave
-tests in a channel, default :data:`plugflow.columns.COLUMN_INTERVAL` or ``sample_interval``
-if shorter; the key stays out of a scene that does not set it).
+H/10, only with that start), ``plug_angle`` (degrees, -30 to 30, with a profile start
+only: the placement's lattice, and so the plug's crystal, turned by that angle from rows
+along x, :func:`plugflow.placement.initial_state`), ``column_interval`` (time between the
+column sums of the wave tests in a channel, default :data:`plugflow.columns.COLUMN_INTERVAL`
+or ``sample_interval`` if shorter). Both keys stay out of a scene that does not set them.
 
 Output ``RUN.h5`` is H5MD 1.1 (MDAnalysis reads it with ``convert_units=False``):
 ``/particles/all/{position,velocity}`` (frames, N, 3) with z = 0, ``box/edges`` = (L, H, 1);
@@ -45,6 +47,7 @@ import yaml
 from plugflow import __version__
 from plugflow.columns import NCOL, column_interval, column_sums
 from plugflow.io import DiskFullError, disk_full_errno
+from plugflow.placement import MAX_PLUG_ANGLE
 from plugflow.scene import Scene, SceneError
 from plugflow.walls import names as wall_names
 
@@ -60,7 +63,7 @@ from .sim import (
 REQUIRED = ("N", "f", "L_over_H", "r", "gravity", "walls", "t_end", "sample_interval", "seed",
             "tc")
 OPTIONAL = {"checkpoint_interval": None, "start": "random", "wave_amplitude": None,
-            "column_interval": None}
+            "column_interval": None, "plug_angle": None}
 #: column sums recorded per sample (the time series of the wave tests)
 COLUMN_OBSERVABLES = ("columns_count", "columns_ysum", "columns_central")
 #: starts that need a hydro profile (``plugflow edmd run --profile``)
@@ -174,6 +177,22 @@ def _checked_scene(scene) -> dict:
             raise EDMDError("column_interval is for channels (walls = periodic has no "
                             "column sums)")
         out["column_interval"] = ci
+    angle = out.pop("plug_angle")  # kept only where set (other scenes stay as they were)
+    if angle is not None:
+        if out["start"] not in PROFILE_STARTS:
+            raise EDMDError(f"plug_angle = {angle!r} is for the profile starts (hydro, "
+                            f"hydro-wave) only (start = {out['start']!r})")
+        try:
+            angle = float(angle)
+        except (TypeError, ValueError):
+            raise EDMDError(f"plug_angle = {angle!r} must be a number (degrees)") from None
+        if not (math.isfinite(angle) and abs(angle) <= MAX_PLUG_ANGLE):
+            raise EDMDError(f"plug_angle = {angle} must be between -{MAX_PLUG_ANGLE:g} and "
+                            f"{MAX_PLUG_ANGLE:g} degrees (a triangular lattice repeats every "
+                            "60)")
+        if out["walls"] == "periodic":
+            raise EDMDError("plug_angle is for channels (walls = periodic has no plug)")
+        out["plug_angle"] = angle
     return out
 
 
@@ -362,7 +381,8 @@ def _start(scene, part, L, H, N, profile):
     """A new run: its simulation, and the trajectory file with frame 0 written."""
     sim = Simulation.random(N, L, H, scene["r"], scene["gravity"], scene["walls"],
                             scene["tc"], seed=scene["seed"], profile=profile,
-                            wave_amplitude=scene.get("wave_amplitude", 0.0))
+                            wave_amplitude=scene.get("wave_amplitude", 0.0),
+                            plug_angle=scene.get("plug_angle", 0.0))
     _create_h5md(part, scene, L, H, N)
     with h5py.File(part, "a") as h5:
         _write_frame(h5, sim, 0, sim.report_time)

@@ -99,17 +99,19 @@ class Simulation:
 
     @classmethod
     def random(cls, N, L, H, restitution, gravity=1.0, walls="rough", tc=0.0, seed=0,
-               temperature=1.0, profile=None, frame_interval=None, wave_amplitude=0.0):
+               temperature=1.0, profile=None, frame_interval=None, wave_amplitude=0.0,
+               plug_angle=0.0):
         """Random non-overlapping disks with Maxwell velocities at ``temperature``.
 
         ``profile``: optional (y, n, u, T) arrays in MD units; density sampled from n(y),
         velocities from u(y) and T(y) (to start near a hydrodynamic steady state).
         ``wave_amplitude``: that profile displaced by A sin(2 pi x / L) across the channel
-        (:func:`plugflow.placement.initial_state`).
+        (:func:`plugflow.placement.initial_state`). ``plug_angle``: the placement's lattice
+        turned by that many degrees from rows along x (with a profile).
         """
         try:
             pos, vel = initial_state(N, L, H, walls, np.random.default_rng(seed), temperature,
-                                     profile, wave_amplitude)
+                                     profile, wave_amplitude, plug_angle)
         except PlacementError as exc:
             raise EDMDError(str(exc)) from None
         return cls(pos, vel, L, H, restitution, gravity, walls, tc,

@@ -52,7 +52,42 @@ def _lattice(L, H, walls, a):
     return np.vstack(sites)
 
 
-def random_positions(N, L, H, walls, rng, weight=None, spacing=None):
+#: the largest plug angle a start takes, in degrees: a triangular lattice repeats itself every
+#: 60 degrees, so -30 to 30 are all its orientations (0: rows along x; +-30: rows across x)
+MAX_PLUG_ANGLE = 30.0
+
+
+def _rotated_lattice(L, H, walls, a, angle):
+    """Sites of a triangular lattice of spacing a, its rows at ``angle`` degrees to x, filling
+    the accessible region of a channel periodic in x (a row through the channel's centre line).
+
+    A rotated lattice is not periodic in L: where it meets its own image across x = 0 (the
+    seam), each site nearer than a to a site on the other side is dropped (the one at larger
+    x), so every distance, the periodic one across the seam included, is >= a; the seam is a
+    line of vacancies, one grain boundary, as a periodic crystal of that angle would not have.
+    """
+    from scipy.spatial import cKDTree
+
+    y0, y1 = accessible_y(H, walls)
+    th = math.radians(angle)
+    a1 = a * np.array([math.cos(th), math.sin(th)])
+    a2 = a * np.array([math.cos(th + math.pi / 3), math.sin(th + math.pi / 3)])
+    m = int(math.ceil(2 * math.hypot(L, y1 - y0) / a)) + 2  # covers the rectangle at any angle
+    i, j = np.meshgrid(np.arange(-m, m + 1), np.arange(-m, m + 1), indexing="ij")
+    sites = i.reshape(-1, 1) * a1 + j.reshape(-1, 1) * a2 + np.array([0.0, 0.5 * (y0 + y1)])
+    sites = sites[(sites[:, 0] >= 0) & (sites[:, 0] < L)
+                  & (sites[:, 1] >= y0) & (sites[:, 1] <= y1)]
+    # the seam's pairs: periodic in x, the y box wide enough never to wrap
+    box = [L, (y1 - y0) + 4 * a]
+    tree = cKDTree(np.column_stack([sites[:, 0], sites[:, 1] - y0]), boxsize=box)
+    pairs = tree.query_pairs(a * (1 - 1e-9), output_type="ndarray")
+    if len(pairs):
+        drop = np.where(sites[pairs[:, 0], 0] > sites[pairs[:, 1], 0], pairs[:, 0], pairs[:, 1])
+        sites = np.delete(sites, np.unique(drop), axis=0)
+    return sites
+
+
+def random_positions(N, L, H, walls, rng, weight=None, spacing=None, angle=0.0):
     """N non-overlapping disk centres, uniformly random or with density ~ ``weight(x, y)``.
 
     Random sequential addition jams near area fraction 0.55, so the disks are put on random
@@ -61,7 +96,8 @@ def random_positions(N, L, H, walls, rng, weight=None, spacing=None):
     to the lattice's close packing; the dynamics then melts the lattice. With ``weight`` the
     lattice is nearly close-packed and sites are drawn with probability ~ weight(y): the
     density follows weight(y) only as far as free sites allow, so in dense scenes the start is
-    closer to uniform than the profile.
+    closer to uniform than the profile. ``angle`` (degrees, with ``weight`` in a channel): the
+    lattice's rows at that angle to x (:func:`_rotated_lattice`) instead of along it.
     """
     if weight is not None:
         a = spacing or 1.02
@@ -74,7 +110,12 @@ def random_positions(N, L, H, walls, rng, weight=None, spacing=None):
             else:
                 hi = mid
         a = lo * (1 - 1e-9)
-    sites = _lattice(L, H, walls, a)
+    if angle:
+        if weight is None or wall(walls).placement == "periodic":
+            raise PlacementError("a lattice angle needs a density profile and walls in y")
+        sites = _rotated_lattice(L, H, walls, a, angle)
+    else:
+        sites = _lattice(L, H, walls, a)
     if len(sites) < N:
         raise PlacementError(f"{N} disks do not fit in the channel L = {L:.3f}, H = {H:.3f} "
                         f"({walls} walls): at most {len(sites)} at spacing {a:.3f}")
@@ -101,7 +142,8 @@ def random_positions(N, L, H, walls, rng, weight=None, spacing=None):
     return pos
 
 
-def initial_state(N, L, H, walls, rng, temperature=1.0, profile=None, wave_amplitude=0.0):
+def initial_state(N, L, H, walls, rng, temperature=1.0, profile=None, wave_amplitude=0.0,
+                  plug_angle=0.0):
     """Positions and velocities for a new run (shared by the EDMD and the LAMMPS inputs).
 
     Without ``profile``: uniform random placement (:func:`random_positions`) and Maxwell
@@ -110,7 +152,10 @@ def initial_state(N, L, H, walls, rng, temperature=1.0, profile=None, wave_ampli
     sqrt(T(y)) times normal noise. ``wave_amplitude`` A (with a profile): the profile displaced
     across the channel by A sin(2 pi x / L), i.e. n(y - A sin(2 pi x / L)) and so on, an
     S-shaped plug of one wavelength per channel length (the sinuous wave of the seed's Fig. 4);
-    beyond the profile's ends its end values hold.
+    beyond the profile's ends its end values hold. ``plug_angle`` (degrees, with a profile,
+    at most :data:`MAX_PLUG_ANGLE` either way): the placement's lattice, and so the crystal of
+    a dense plug, turned by that angle from rows along x (the seam where it meets its periodic
+    image is one grain boundary, :func:`_rotated_lattice`).
     """
     if profile is None:
         pos = random_positions(N, L, H, walls, rng)
@@ -120,11 +165,16 @@ def initial_state(N, L, H, walls, rng, temperature=1.0, profile=None, wave_ampli
     if not (math.isfinite(wave_amplitude) and wave_amplitude >= 0):
         raise PlacementError(f"wave amplitude {wave_amplitude} must be finite and >= 0")
 
+    if not (math.isfinite(plug_angle) and abs(plug_angle) <= MAX_PLUG_ANGLE):
+        raise PlacementError(f"plug angle {plug_angle} must be between -{MAX_PLUG_ANGLE:g} and "
+                             f"{MAX_PLUG_ANGLE:g} degrees (a triangular lattice repeats every 60)")
+
     def rel(x, y):  # y relative to the (displaced) profile
         return y - wave_amplitude * np.sin(2 * np.pi * x / L) if wave_amplitude else y
 
     pos = random_positions(N, L, H, walls, rng,
-                           weight=lambda x, y: np.interp(rel(x, y), py, pn))
+                           weight=lambda x, y: np.interp(rel(x, y), py, pn),
+                           angle=plug_angle)
     yr = rel(pos[:, 0], pos[:, 1])
     T = np.maximum(np.interp(yr, py, pT), 1e-12)
     vel = rng.standard_normal((N, 2)) * np.sqrt(T)[:, None]

@@ -394,3 +394,56 @@ def test_column_interval_is_checked_and_kept_only_where_set(cli, tmp_path):
             load_scene(dict(SCENE, column_interval=bad))
     with pytest.raises(EDMDError, match="for channels"):
         load_scene(dict(SCENE, walls="periodic", column_interval=0.5))
+
+
+@pytest.mark.parametrize("angle", [-25.0, 12.0, 30.0])
+def test_a_turned_plug_start_places_one_crystal_at_its_angle(angle):
+    """``plug_angle``: the profile's lattice turned from rows along x. The dense band's crystal
+    has that orientation, every distance (across the periodic seam too) stays >= d, and the
+    engine takes the state."""
+    from scipy.spatial import cKDTree
+
+    from analysis.order import psi6_local
+    from edmd.sim import Simulation
+    from plugflow.placement import _lattice, _rotated_lattice, accessible_y, initial_state
+
+    L, H, N = 60.0, 50.0, 2000
+    y = np.linspace(-H / 2, H / 2, 101)
+    profile = (y, np.where(np.abs(y) < H / 4, 0.85, 0.4), 0 * y, 1 + 0 * y)
+    pos, _ = initial_state(N, L, H, "rough", np.random.default_rng(1), profile=profile,
+                           plug_angle=angle)
+    y0, y1 = accessible_y(H, "rough")
+    assert pos[:, 0].min() >= 0 and pos[:, 0].max() < L
+    assert y0 <= pos[:, 1].min() and pos[:, 1].max() <= y1
+    tree = cKDTree(np.column_stack([pos[:, 0], pos[:, 1] - y0 + 1]), boxsize=[L, 2 * H])
+    # hard disks: none overlap, across the seam neither (where the turned lattice meets its
+    # periodic image; without the seam's mend disks there overlap at each of these angles)
+    assert tree.query(tree.data, k=2)[0][:, 1].min() >= 1.0
+    raw = _rotated_lattice(L, H, "rough", 1.02, angle)
+    assert len(raw) > 0.97 * len(_lattice(L, H, "rough", 1.02))  # the seam: one column at most
+    # the band |y| < H/4 is near close-packed sites of one lattice: its mean psi_6 has the
+    # lattice's phase, 6 times the angle (the jitter, 0.01 d, turns a bond by under 0.6 degree,
+    # so 0.5 degree on the mean of ~800 disks is wide), and modulus near 1 (one crystal; 0.95
+    # leaves the band's few vacancies and edges)
+    z = psi6_local(pos, L, H)[np.abs(pos[:, 1]) < 0.15 * H].mean()
+    turned = np.degrees(np.angle(z)) / 6
+    assert min(abs(turned - angle), abs(abs(turned - angle) - 60)) < 0.5
+    assert abs(z) > 0.95
+    sim = Simulation.random(N, L, H, 0.9, 1.0, "rough", 1e-4, seed=1, profile=profile,
+                            plug_angle=angle)
+    assert sim.run(duration=0.05) > 0
+
+
+def test_plug_angle_is_checked_and_belongs_to_the_profile_starts():
+    sc = load_scene(dict(SCENE, start="hydro", plug_angle=20))
+    assert sc["plug_angle"] == 20.0
+    assert load_scene(dict(SCENE, start="hydro-wave", plug_angle=-30))["plug_angle"] == -30.0
+    assert "plug_angle" not in load_scene(dict(SCENE, start="hydro"))  # others as they were
+    for bad, message in ((31.0, "between -30 and 30"), (float("nan"), "between"),
+                         ("steep", "must be a number")):
+        with pytest.raises(EDMDError, match=message):
+            load_scene(dict(SCENE, start="hydro", plug_angle=bad))
+    with pytest.raises(EDMDError, match="for the profile starts"):
+        load_scene(dict(SCENE, plug_angle=10.0))
+    with pytest.raises(EDMDError, match="for channels"):
+        load_scene(dict(SCENE, start="hydro", walls="periodic", plug_angle=10.0))
