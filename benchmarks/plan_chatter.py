@@ -112,10 +112,20 @@ SCAN_HYDRO_START = [(0.8, 1e-6, 1, N, 600.0, "hydro") for N in (2310, 3300)]
 #: contradicts the lead, one above 1.3 times (2.94) supports it
 SCAN_TURNED = ([(0.8, 1e-6, 1, 2310, 600.0, "hydro", a) for a in (10.0, 20.0, -20.0, 30.0)]
                + [(0.8, 1e-6, 1, 3300, 600.0, "hydro", 30.0)])
+#: a second seed (the placement's draw and the velocities) of the N = 2310 hydro starts at 0
+#: and 30 degrees (``--scan DIR --subset turned-seed2``): whether a start of one angle comes
+#: back to one level. Chosen after the turned starts had made 2.26-3.02 with no trend in the
+#: angle (docs/plan.md, "A plug placed at chosen angles"), before it ran, with its prediction:
+#: if the crystal's state sets the level, each within the windows' statistical error of the
+#: seed 1 run of its angle (about 5 %: 2.26 and 2.61); if the run's history does, as far from
+#: it as the turned starts are from one another (up to 1.3 times)
+SCAN_TURNED_SEED2 = [(0.8, 1e-6, 2, 2310, 600.0, "hydro"),
+                     (0.8, 1e-6, 2, 2310, 600.0, "hydro", 30.0)]
 #: the scans ``--subset`` runs instead of the table's (all between rough walls)
 SUBSETS = {"nodes-short": SCAN_NODES_SHORT, "between-short": SCAN_BETWEEN_SHORT,
            "r-between": SCAN_R_BETWEEN, "seed2-3300": SCAN_SEED2_3300,
-           "hydro-start": SCAN_HYDRO_START, "turned": SCAN_TURNED}
+           "hydro-start": SCAN_HYDRO_START, "turned": SCAN_TURNED,
+           "turned-seed2": SCAN_TURNED_SEED2}
 
 
 def make(root: Path, r: float, tc: float, seed: int, N: int, t_end: float = 600.0,
