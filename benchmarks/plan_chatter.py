@@ -121,11 +121,17 @@ SCAN_TURNED = ([(0.8, 1e-6, 1, 2310, 600.0, "hydro", a) for a in (10.0, 20.0, -2
 #: it as the turned starts are from one another (up to 1.3 times)
 SCAN_TURNED_SEED2 = [(0.8, 1e-6, 2, 2310, 600.0, "hydro"),
                      (0.8, 1e-6, 2, 2310, 600.0, "hydro", 30.0)]
+#: the hydro start (rows along x) of the r = 0.85, tc = 1e-6 entries' scenes at N = 2310 and
+#: 3300 (``--scan DIR --subset hydro-start-085``): whether a placed plug chatters below the
+#: table at another r, as the nine placed starts at r = 0.8 did (0.65-0.94 times the table).
+#: Chosen before it ran, with its prediction: 0.65-0.95 times the entries' 2.212 and 2.653,
+#: i.e. 1.44-2.10 and 1.72-2.52
+SCAN_HYDRO_START_085 = [(0.85, 1e-6, 1, N, 600.0, "hydro") for N in (2310, 3300)]
 #: the scans ``--subset`` runs instead of the table's (all between rough walls)
 SUBSETS = {"nodes-short": SCAN_NODES_SHORT, "between-short": SCAN_BETWEEN_SHORT,
            "r-between": SCAN_R_BETWEEN, "seed2-3300": SCAN_SEED2_3300,
            "hydro-start": SCAN_HYDRO_START, "turned": SCAN_TURNED,
-           "turned-seed2": SCAN_TURNED_SEED2}
+           "turned-seed2": SCAN_TURNED_SEED2, "hydro-start-085": SCAN_HYDRO_START_085}
 
 
 def make(root: Path, r: float, tc: float, seed: int, N: int, t_end: float = 600.0,

@@ -434,7 +434,15 @@ def test_a_turned_plug_start_places_one_crystal_at_its_angle(angle):
     assert sim.run(duration=0.05) > 0
 
 
-def test_plug_angle_is_checked_and_belongs_to_the_profile_starts():
+def test_plug_angle_is_checked_and_belongs_to_the_profile_starts(cli, tmp_path):
+    args = ("edmd", "make-scene", "--r", 0.9, "--f", 0.5, "--N", 300, "--L-over-H", 1.25,
+            "--t-end", 8, "--sample-interval", 1, "--seed", 4, "--tc", 1e-4)
+    q = cli(*args, "--start", "hydro", "--plug-angle", 15, "--out", tmp_path / "a.yaml")
+    assert q.returncode == 0 and yaml.safe_load((tmp_path / "a.yaml").read_text())[
+        "plug_angle"] == 15.0
+    q = cli(*args, "--plug-angle", 15, "--out", tmp_path / "b.yaml")  # a random start
+    assert q.returncode == 2 and "for the profile starts" in q.stderr
+    assert not (tmp_path / "b.yaml").exists()
     sc = load_scene(dict(SCENE, start="hydro", plug_angle=20))
     assert sc["plug_angle"] == 20.0
     assert load_scene(dict(SCENE, start="hydro-wave", plug_angle=-30))["plug_angle"] == -30.0
