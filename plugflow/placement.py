@@ -63,8 +63,9 @@ def _rotated_lattice(L, H, walls, a, angle):
 
     A rotated lattice is not periodic in L: where it meets its own image across x = 0 (the
     seam), each site nearer than a to a site on the other side is dropped (the one at larger
-    x), so every distance, the periodic one across the seam included, is >= a; the seam is a
-    line of vacancies, one grain boundary, as a periodic crystal of that angle would not have.
+    x), so every distance, the periodic one across the seam included, is >= a. The seam is
+    one line of vacancies, a defect of the start only (the turned plugs of docs/order.md, "The
+    plug's crystal turned", were single crystals from t = 30-90 on).
     """
     from scipy.spatial import cKDTree
 
@@ -164,7 +165,6 @@ def initial_state(N, L, H, walls, rng, temperature=1.0, profile=None, wave_ampli
     py, pn, pu, pT = (np.asarray(a, dtype=float) for a in profile)
     if not (math.isfinite(wave_amplitude) and wave_amplitude >= 0):
         raise PlacementError(f"wave amplitude {wave_amplitude} must be finite and >= 0")
-
     if not (math.isfinite(plug_angle) and abs(plug_angle) <= MAX_PLUG_ANGLE):
         raise PlacementError(f"plug angle {plug_angle} must be between -{MAX_PLUG_ANGLE:g} and "
                              f"{MAX_PLUG_ANGLE:g} degrees (a triangular lattice repeats every 60)")
