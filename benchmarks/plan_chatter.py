@@ -8,6 +8,7 @@ Usage:
   .venv/bin/python benchmarks/plan_chatter.py RUN.h5 [RUN.h5 ...] --rates 60  # rate against t
   .venv/bin/python benchmarks/plan_chatter.py RUN.h5 [RUN.h5 ...] --early  # factor against t_end
   .venv/bin/python benchmarks/plan_chatter.py RUN.h5 [RUN.h5 ...] --orientation  # plug crystal
+  .venv/bin/python benchmarks/plan_chatter.py RUN.h5 ... --orientation --plot F.png  # and a figure
 
 ``--scan`` makes the measurement's runs in DIR (skipping those already there; ``--jobs`` at
 once): the channels of f = 0.6, L/H = 1.25, rough walls, N = 1155, 2310, 3300 and 4620
@@ -194,7 +195,8 @@ def measure(path) -> dict:
             "rough_table": e["tc_chatter"] / bounce_back_lean(sc["r"], sc["walls"]),
             "pressure": p, "temperature": temp,
             "tc_elastic_fraction": summ["tc_elastic_fraction"],
-            "centre_share": float(per[lo:hi].sum() / max(per.sum(), 1e-300))}
+            "centre_share": float(per[lo:hi].sum() / max(per.sum(), 1e-300)),
+            "start": sc.get("start", "random"), "plug_angle": sc.get("plug_angle", 0.0)}
 
 
 #: the run lengths of analysis.plan.EDMD_CHATTER_EARLY
@@ -255,6 +257,44 @@ def plug_orientation(path) -> dict:
             "psi6_global": float(np.abs(z).mean())}
 
 
+def plot_orientation(rows: list, path) -> None:
+    """The measured factor over the table's against the plug crystal's |angle|, one panel per
+    (N, r): random starts as filled circles, placed (hydro) starts as open squares, each
+    placed start's arrow from its start angle to where its crystal settled. ``rows``: (the
+    run's :func:`measure`, its :func:`plug_orientation`, its start, its start angle)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    scenes = sorted({(m["N"], m["r"]) for m, *_ in rows})
+    fig, axs = plt.subplots(1, len(scenes), figsize=(3.6 * len(scenes), 3.4), sharey=True,
+                            squeeze=False)
+    for ax, (N, r) in zip(axs[0], scenes, strict=True):
+        for m, o, start, a0 in rows:
+            if (m["N"], m["r"]) != (N, r):
+                continue
+            y, x = m["factor"] / m["table"], abs(o["angle"])
+            if start == "random":
+                ax.plot(x, y, "o", color="C0", ms=7)
+            else:
+                ax.plot(x, y, "s", color="C3", mfc="white", ms=7)
+                if abs(abs(a0) - x) > 1.0:
+                    ax.annotate("", xy=(x, y), xytext=(abs(a0), y),
+                                arrowprops={"arrowstyle": "->", "color": "C3", "lw": 0.8})
+        ax.axhline(1.0, color="0.6", ls=":", lw=1)
+        ax.set_title(f"N = {N}, r = {r:g}", fontsize=10)
+        ax.set_xlabel("plug crystal's |angle| to the walls (deg)")
+        ax.set_xlim(-1, 31)
+    axs[0][0].set_ylabel("measured factor / table's")
+    axs[0][0].plot([], [], "o", color="C0", label="random start")
+    axs[0][0].plot([], [], "s", color="C3", mfc="white", label="placed crystal (arrow: start)")
+    axs[0][0].legend(fontsize=8, loc="upper left")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def window_rates(path, dt: float) -> list:
     """The run's pair collisions per unit time, in millions, over windows of ``dt`` from t = 0
     (from its recorded count, :func:`pair_collisions`)."""
@@ -280,6 +320,9 @@ def main(argv=None):
     ap.add_argument("--orientation", action="store_true",
                     help="print instead each run's measured and table factor beside its plug "
                     "crystal's orientation and order over the second half (plug_orientation)")
+    ap.add_argument("--plot", type=Path, metavar="PNG",
+                    help="with --orientation: also the factor against the angle as a figure "
+                    "(plot_orientation)")
     ap.add_argument("--early", action="store_true",
                     help="print instead, per (N, r, tc), the seeds' mean factor had the runs "
                     "ended at t = 100-600, over the mean at t = 600 (analysis.plan."
@@ -329,11 +372,15 @@ def main(argv=None):
         print("| N | r | tc | seed | measured factor | table | measured / table | plug angle (deg) "
               "| frames' spread | plug abs(<psi_6>) |")
         print("|---" * 10 + "|")
+        rows = []
         for p in paths:
             m, o = measure(p), plug_orientation(p)
             print(f"| {m['N']} | {m['r']:g} | {m['tc']:g} | {m['seed']} | {m['factor']:.3f} "
                   f"| {m['table']:.3f} | {m['factor'] / m['table']:.3f} | {o['angle']:+.1f} "
                   f"| {o['angle_spread']:.1f} | {o['psi6_global']:.3f} |", flush=True)
+            rows.append((m, o, m["start"], m["plug_angle"]))
+        if a.plot:
+            plot_orientation(rows, a.plot)
         return
     if a.rates:
         for p in paths:
