@@ -346,16 +346,6 @@ def chatter_factor(r: float, tc: float, plug_width: float = EDMD_CHATTER_PLUG[0]
     return float(np.exp(grid(x)))
 
 
-#: a run from a placed plug (a hydro start, or a plug of ``hysteresis.plug_from_r``: one crystal
-#: with rows along x, not the plug the flow forms from a random start) chatters less: its
-#: factor is the table's raised to this power. Fitted (ln of the measured factor against ln of
-#: the table's, through 0, each scene's runs averaged first) to the 11 placed starts at
-#: tc = 1e-6, r = 0.8 and 0.85, N = 2310 and 3300 (`benchmarks/plan_chatter.py --subset
-#: hydro-start | turned | turned-seed2 | hydro-start-085`, 2026-12-24), whose factors lay at
-#: 0.65-0.94 times the table's; per scene 0.86-1.09 times the fit (docs/plan.md, "A run
-#: started from the hydro profile"). A power, so that no chatter stays none (K = 1 at
-#: r >= 0.95)
-EDMD_PLACED_EXPONENT = 0.746
 #: the TC time of the EDMD runs where the config gives none (workflow/schemas: edmd.tc)
 EDMD_TC_DEFAULT = 1.0e-4
 #: from a random start (at rest) the collision rate grows as 1 - exp(-t / tau), tau = this
@@ -810,12 +800,6 @@ def cost_sigma(chatter: float, r: float = 1.0, walls: str = "rough") -> float:
     return math.sqrt(s0 ** 2 + (s * math.log(chatter)) ** 2 + bounce_back_scatter(r, walls) ** 2)
 
 
-def placed_exponent(start: str) -> float:
-    """The power on the chatter table's factor of a run from ``start``: 1 from a random start,
-    :data:`EDMD_PLACED_EXPONENT` from a placed plug (any other start)."""
-    return 1.0 if start == "random" else EDMD_PLACED_EXPONENT
-
-
 def chatter_band(chatter: float) -> tuple:
     """The range one run's chatter factor may take about the table's ``chatter``
     (:data:`EDMD_CHATTER_SCATTER`): (chatter / b, chatter b), ln b = max(a, s |ln chatter|)."""
@@ -828,8 +812,7 @@ def _edmd_run(sc, st: dict, rs: dict, edmd_cfg: dict, speed: float, start: str) 
     """One EDMD run's predicted cost (the module's docstring): its collisions from the state
     ``st`` over ``rs["t_end"]`` from ``start``, each at the state's cost per collision, plus
     its start-up, frames and column record; the TC guard's chatter (:func:`chatter_factor`,
-    from a placed plug to the power :func:`placed_exponent`, between bounce-back walls times
-    :func:`bounce_back_lean`) multiplies the pair collisions,
+    between bounce-back walls times :func:`bounce_back_lean`) multiplies the pair collisions,
     ``tc_chatter_range`` is the band of its seeds (:func:`chatter_band`),
     ``cpu_seconds_range`` the cost model's measured 95 % range (:func:`cost_sigma`), and
     ``note`` says where the table is left."""
@@ -839,7 +822,6 @@ def _edmd_run(sc, st: dict, rs: dict, edmd_cfg: dict, speed: float, start: str) 
     # factor at t = 600 (EDMD_CHATTER_EARLY)
     chatter = chatter_factor(sc.r, tc, plug,
                              rs["t_end"] if start == "random" else EDMD_CHATTER_T[-1])
-    chatter **= placed_exponent(start)
     chatter *= bounce_back_lean(sc.r, sc.walls)  # the table is of rough walls
     frames = rs["t_end"] / rs["frame_interval"]
     samples = rs["t_end"] / column_interval({"walls": sc.walls,

@@ -17,9 +17,8 @@ random start to t = 600 (:data:`SCAN`: r, tc, seed and N), each `plugflow edmd m
 and `plugflow edmd run`. Per run it prints the run's whole pair collisions over the plan's
 count of the same run without the chatter factor (`analysis.plan.plan` on the run's scene and
 settings, divided by its ``tc_chatter``): the measured factor, beside the plan's and the rough
-walls' table's of a random start (the two differ between bounce-back walls by
-`analysis.plan.bounce_back_lean`, whose data, `EDMD_BOUNCE_BACK_PLUGS`, are the measured over
-the rough table's, and from a placed plug by `analysis.plan.placed_exponent`); the wall
+walls' table's (the two differ between bounce-back walls by `analysis.plan.bounce_back_lean`,
+whose data, `EDMD_BOUNCE_BACK_PLUGS`, are the measured over the rough table's); the wall
 pressure and the temperature over the run's last half (the hydro state is the same at every
 tc: both should barely move), the fraction of collisions the TC guard made elastic, and the
 ratio of the MD's collisions per unit time in the central fifth of the channel (|y| < 0.1 H)
@@ -129,14 +128,16 @@ SCAN_TURNED_SEED2 = [(0.8, 1e-6, 2, 2310, 600.0, "hydro"),
 #: Chosen before it ran, with its prediction: 0.65-0.95 times the entries' 2.212 and 2.653,
 #: i.e. 1.44-2.10 and 1.72-2.52
 SCAN_HYDRO_START_085 = [(0.85, 1e-6, 1, N, 600.0, "hydro") for N in (2310, 3300)]
-#: the held-out check of analysis.plan.EDMD_PLACED_EXPONENT (fitted to the 11 placed starts at
-#: tc = 1e-6 before these ran; ``--scan DIR --subset placed-check``): the hydro start at scenes
-#: and TC times the fit did not see. Chosen before it ran, with the plan's factors with the
-#: power (and the table's without it): r = 0.825 at N = 2310 and 3300, tc = 1e-6: 2.035 and
-#: 2.364 (2.592, 3.169); r = 0.8, N = 2310 at tc = 1e-5 and 1e-4: 2.072 and 1.243 (2.655,
-#: 1.339); r = 0.85, N = 3300, tc = 1e-5: 1.304 (1.427); r = 0.8, N = 2800 (between the
-#: table's widths), tc = 3e-6: 2.488 (3.394). The power stays if all six lie within 1.5 of
-#: its factor and the rms of ln(measured / plan's) is below that without it; else it goes
+#: the held-out check of a power on the table's factor for placed plugs (0.746, fitted to the
+#: 11 placed starts at tc = 1e-6 before these ran; ``--scan DIR --subset placed-check``): the
+#: hydro start at scenes and TC times the fit did not see. Chosen before it ran, with the
+#: factors with the power (and the table's without it): r = 0.825 at N = 2310 and 3300,
+#: tc = 1e-6: 2.035 and 2.364 (2.592, 3.169); r = 0.8, N = 2310 at tc = 1e-5 and 1e-4: 2.072
+#: and 1.243 (2.655, 1.339); r = 0.85, N = 3300, tc = 1e-5: 1.304 (1.427); r = 0.8, N = 2800
+#: (between the table's widths), tc = 3e-6: 2.488 (3.394). The power was to stay if all six
+#: lay within 1.5 of its factor and the rms of ln(measured / plan's) was below that without
+#: it. It failed (r = 0.85, N = 3300, tc = 1e-5 made 2.086, 1.60 times the power's factor) and
+#: went (docs/plan.md, "A run started from the hydro profile")
 SCAN_PLACED_CHECK = [(0.825, 1e-6, 1, 2310, 600.0, "hydro"), (0.825, 1e-6, 1, 3300, 600.0, "hydro"),
                      (0.8, 1e-5, 1, 2310, 600.0, "hydro"), (0.8, 1e-4, 1, 2310, 600.0, "hydro"),
                      (0.85, 1e-5, 1, 3300, 600.0, "hydro"), (0.8, 3e-6, 1, 2800, 600.0, "hydro")]
@@ -181,7 +182,7 @@ def make(root: Path, r: float, tc: float, seed: int, N: int, t_end: float = 600.
 def measure(path) -> dict:
     import h5py
 
-    from analysis.plan import bounce_back_lean, placed_exponent, plan
+    from analysis.plan import bounce_back_lean, plan
 
     with h5py.File(path, "r") as h5:
         sc = json.loads(h5["parameters"].attrs["scene"])
@@ -205,8 +206,7 @@ def measure(path) -> dict:
             "N": sc["N"], "f": sc["f"], "t_end": sc["t_end"], "walls": sc["walls"],
             "collisions": summ["collisions"], "counted": hydro,
             "factor": summ["collisions"] / hydro, "table": e["tc_chatter"],
-            "rough_table": (e["tc_chatter"] / bounce_back_lean(sc["r"], sc["walls"]))
-            ** (1.0 / placed_exponent(sc.get("start", "random"))),
+            "rough_table": e["tc_chatter"] / bounce_back_lean(sc["r"], sc["walls"]),
             "pressure": p, "temperature": temp,
             "tc_elastic_fraction": summ["tc_elastic_fraction"],
             "centre_share": float(per[lo:hi].sum() / max(per.sum(), 1e-300)),
@@ -288,7 +288,7 @@ def plot_orientation(rows: list, path) -> None:
         for m, o, start, a0 in rows:
             if (m["N"], m["r"]) != (N, r):
                 continue
-            y, x = m["factor"] / m["rough_table"], abs(o["angle"])
+            y, x = m["factor"] / m["table"], abs(o["angle"])
             if start == "random":
                 ax.plot(x, y, "o", color="C0", ms=7)
             else:
@@ -390,8 +390,7 @@ def main(argv=None):
         for p in paths:
             m, o = measure(p), plug_orientation(p)
             print(f"| {m['N']} | {m['r']:g} | {m['tc']:g} | {m['seed']} | {m['factor']:.3f} "
-                  f"| {m['rough_table']:.3f} | {m['factor'] / m['rough_table']:.3f} "
-                  f"| {o['angle']:+.1f} "
+                  f"| {m['table']:.3f} | {m['factor'] / m['table']:.3f} | {o['angle']:+.1f} "
                   f"| {o['angle_spread']:.1f} | {o['psi6_global']:.3f} |", flush=True)
             rows.append((m, o, m["start"], m["plug_angle"]))
         if a.plot:

@@ -358,7 +358,6 @@ def test_a_short_run_from_rest_has_made_less_of_its_chatter():
         EDMD_CHATTER_R,
         EDMD_CHATTER_T,
         EDMD_CHATTER_TC,
-        EDMD_PLACED_EXPONENT,
         chatter_factor,
         plan,
     )
@@ -383,29 +382,7 @@ def test_a_short_run_from_rest_has_made_less_of_its_chatter():
                     )["scenes"][0]["edmd"]["tc_chatter"]
 
     assert edmd(150.0, "random") == pytest.approx(0.612 * edmd(600.0, "random"), rel=2e-3)
-    # from a placed plug: the factor at 600 whatever the length, to the placed power
-    assert edmd(150.0, "hydro") == pytest.approx(edmd(600.0, "random") ** EDMD_PLACED_EXPONENT,
-                                                 rel=1e-12)
-
-
-def test_a_placed_plug_chatters_as_the_table_to_its_power():
-    # EDMD_PLACED_EXPONENT: the 11 placed starts at tc = 1e-6 made 0.65-0.94 times the table's
-    # factor; a power keeps no chatter at none (r >= 0.95: K = 1) and leaves random starts be
-    from analysis.plan import EDMD_PLACED_EXPONENT, placed_exponent, plan
-
-    assert placed_exponent("random") == 1.0
-    assert placed_exponent("hydro") == EDMD_PLACED_EXPONENT
-    assert 0.5 < EDMD_PLACED_EXPONENT < 1.0  # less chatter than the table's, not none
-
-    def factor(r, start):
-        return plan({"scenes": [{"r": r, "f": 0.6, "N": 2310, "L_over_H": 1.25}],
-                     "walls": "rough", "engines": {"hydro": True, "edmd": True, "lammps": False},
-                     "edmd": {"tc": 1e-6, "t_end": 600.0, "start": start}}
-                    )["scenes"][0]["edmd"]["tc_chatter"]
-
-    # the r = 0.8 placed starts at N = 2310 made 2.26-3.02 (the table's 3.217)
-    assert 2.26 < factor(0.8, "hydro") < 3.02 < factor(0.8, "random")
-    assert factor(0.96, "hydro") == factor(0.96, "random") == 1.0
+    assert edmd(150.0, "hydro") == pytest.approx(edmd(600.0, "random"), rel=1e-12)
 
 
 @pytest.mark.slow
