@@ -141,12 +141,17 @@ SCAN_HYDRO_START_085 = [(0.85, 1e-6, 1, N, 600.0, "hydro") for N in (2310, 3300)
 SCAN_PLACED_CHECK = [(0.825, 1e-6, 1, 2310, 600.0, "hydro"), (0.825, 1e-6, 1, 3300, 600.0, "hydro"),
                      (0.8, 1e-5, 1, 2310, 600.0, "hydro"), (0.8, 1e-4, 1, 2310, 600.0, "hydro"),
                      (0.85, 1e-5, 1, 3300, 600.0, "hydro"), (0.8, 3e-6, 1, 2800, 600.0, "hydro")]
+#: a second seed of the two placed starts of SCAN_PLACED_CHECK that chattered above the table
+#: (``--scan DIR --subset placed-seed2``): whether a placed crystal's level comes back from
+#: another draw there as at N = 2310 (within 2 %). Chosen before it ran, with its prediction:
+#: within 5 % of seed 1 (3.344 and 2.086) if the placed crystal's state sets its level
+SCAN_PLACED_SEED2 = [(0.825, 1e-6, 2, 3300, 600.0, "hydro"), (0.85, 1e-5, 2, 3300, 600.0, "hydro")]
 #: the scans ``--subset`` runs instead of the table's (all between rough walls)
 SUBSETS = {"nodes-short": SCAN_NODES_SHORT, "between-short": SCAN_BETWEEN_SHORT,
            "r-between": SCAN_R_BETWEEN, "seed2-3300": SCAN_SEED2_3300,
            "hydro-start": SCAN_HYDRO_START, "turned": SCAN_TURNED,
            "turned-seed2": SCAN_TURNED_SEED2, "hydro-start-085": SCAN_HYDRO_START_085,
-           "placed-check": SCAN_PLACED_CHECK}
+           "placed-check": SCAN_PLACED_CHECK, "placed-seed2": SCAN_PLACED_SEED2}
 
 
 def make(root: Path, r: float, tc: float, seed: int, N: int, t_end: float = 600.0,
