@@ -9,6 +9,7 @@ Usage:
   .venv/bin/python benchmarks/plan_chatter.py RUN.h5 [RUN.h5 ...] --early  # factor against t_end
   .venv/bin/python benchmarks/plan_chatter.py RUN.h5 [RUN.h5 ...] --orientation  # plug crystal
   .venv/bin/python benchmarks/plan_chatter.py RUN.h5 ... --orientation --plot F.png  # and a figure
+  .venv/bin/python benchmarks/plan_chatter.py RUN.h5 ... --levels  # start, crystal, rate, CPU
 
 ``--scan`` makes the measurement's runs in DIR (skipping those already there; ``--jobs`` at
 once): the channels of f = 0.6, L/H = 1.25, rough walls, N = 1155, 2310, 3300 and 4620
@@ -314,6 +315,26 @@ def plot_orientation(rows: list, path) -> None:
     plt.close(fig)
 
 
+def level_row(path) -> str:
+    """One run's row of the ``--levels`` table: N, start, seed, start angle, the plug crystal's
+    angle and order over the second half (:func:`plug_orientation`), the measured factor, the
+    pair collisions per unit time (millions) over windows of 60 from t = 60, their mean and its
+    error as if the windows were independent, the wall pressure over the second half and the
+    run's CPU seconds (its summary)."""
+    import h5py
+
+    with h5py.File(path, "r") as h5:
+        sc = json.loads(h5["parameters"].attrs["scene"])
+        cpu = json.loads(h5["parameters"].attrs["summary"])["cpu_seconds"]
+    m, o = measure(path), plug_orientation(path)
+    w = np.array(window_rates(path, 60.0))[1:]
+    start = sc.get("start", "random")
+    a0 = "" if start == "random" else f"{sc.get('plug_angle', 0.0):+g}"
+    return (f"| {m['N']} | {start} | {m['seed']} | {a0} | {o['angle']:+.1f} "
+            f"| {o['psi6_global']:.3f} | {m['factor']:.3f} | {w.mean():.3f} +- "
+            f"{w.std(ddof=1) / np.sqrt(len(w)):.3f} | {m['pressure']:.2f} | {cpu:.0f} |")
+
+
 def window_rates(path, dt: float) -> list:
     """The run's pair collisions per unit time, in millions, over windows of ``dt`` from t = 0
     (from its recorded count, :func:`pair_collisions`)."""
@@ -339,6 +360,9 @@ def main(argv=None):
     ap.add_argument("--orientation", action="store_true",
                     help="print instead each run's measured and table factor beside its plug "
                     "crystal's orientation and order over the second half (plug_orientation)")
+    ap.add_argument("--levels", action="store_true",
+                    help="print instead each run's start, plug crystal, factor, collision rate "
+                    "and CPU seconds (level_row)")
     ap.add_argument("--plot", type=Path, metavar="PNG",
                     help="with --orientation: also the factor against the angle as a figure "
                     "(plot_orientation)")
@@ -386,6 +410,13 @@ def main(argv=None):
             mean = np.mean(ks, axis=0)
             print(f"| {N} | {r:g} | {tc:g} | {walls} | {len(ks)} | "
                   + " | ".join(f"{v / mean[-1]:.3f}" for v in mean) + " |")
+        return
+    if a.levels:
+        print("| N | start | seed | start angle | plug angle, 2nd half (deg) | abs(<psi_6>) "
+              "| measured factor | rate t = 60-600 (10^6 per unit time) | p | CPU s |")
+        print("|---" * 10 + "|")
+        for p in paths:
+            print(level_row(p), flush=True)
         return
     if a.orientation:
         print("| N | r | tc | seed | measured factor | table | measured / table | plug angle (deg) "
