@@ -216,7 +216,8 @@ def measure(path) -> dict:
             "pressure": p, "temperature": temp,
             "tc_elastic_fraction": summ["tc_elastic_fraction"],
             "centre_share": float(per[lo:hi].sum() / max(per.sum(), 1e-300)),
-            "start": sc.get("start", "random"), "plug_angle": sc.get("plug_angle", 0.0)}
+            "start": sc.get("start", "random"), "plug_angle": sc.get("plug_angle", 0.0),
+            "cpu_seconds": summ["cpu_seconds"]}
 
 
 #: the run lengths of analysis.plan.EDMD_CHATTER_EARLY
@@ -281,7 +282,7 @@ def plot_orientation(rows: list, path) -> None:
     """The measured factor over the table's against the plug crystal's |angle|, one panel per
     (N, r): random starts as filled circles, placed (hydro) starts as open squares, each
     placed start's arrow from its start angle to where its crystal settled. ``rows``: (the
-    run's :func:`measure`, its :func:`plug_orientation`, its start, its start angle)."""
+    run's :func:`measure`, its :func:`plug_orientation`)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -291,11 +292,11 @@ def plot_orientation(rows: list, path) -> None:
     fig, axs = plt.subplots(1, len(scenes), figsize=(3.6 * len(scenes), 3.4), sharey=True,
                             squeeze=False)
     for ax, (N, r) in zip(axs[0], scenes, strict=True):
-        for m, o, start, a0 in rows:
+        for m, o in rows:
             if (m["N"], m["r"]) != (N, r):
                 continue
-            y, x = m["factor"] / m["table"], abs(o["angle"])
-            if start == "random":
+            y, x, a0 = m["factor"] / m["table"], abs(o["angle"]), m["plug_angle"]
+            if m["start"] == "random":
                 ax.plot(x, y, "o", color="C0", ms=7)
             else:
                 ax.plot(x, y, "s", color="C3", mfc="white", ms=7)
@@ -321,18 +322,13 @@ def level_row(path) -> str:
     pair collisions per unit time (millions) over windows of 60 from t = 60, their mean and its
     error as if the windows were independent, the wall pressure over the second half and the
     run's CPU seconds (its summary)."""
-    import h5py
-
-    with h5py.File(path, "r") as h5:
-        sc = json.loads(h5["parameters"].attrs["scene"])
-        cpu = json.loads(h5["parameters"].attrs["summary"])["cpu_seconds"]
     m, o = measure(path), plug_orientation(path)
     w = np.array(window_rates(path, 60.0))[1:]
-    start = sc.get("start", "random")
-    a0 = "" if start == "random" else f"{sc.get('plug_angle', 0.0):+g}"
-    return (f"| {m['N']} | {start} | {m['seed']} | {a0} | {o['angle']:+.1f} "
+    a0 = "" if m["start"] == "random" else f"{m['plug_angle']:+g}"
+    return (f"| {m['N']} | {m['start']} | {m['seed']} | {a0} | {o['angle']:+.1f} "
             f"| {o['psi6_global']:.3f} | {m['factor']:.3f} | {w.mean():.3f} +- "
-            f"{w.std(ddof=1) / np.sqrt(len(w)):.3f} | {m['pressure']:.2f} | {cpu:.0f} |")
+            f"{w.std(ddof=1) / np.sqrt(len(w)):.3f} | {m['pressure']:.2f} "
+            f"| {m['cpu_seconds']:.0f} |")
 
 
 def window_rates(path, dt: float) -> list:
@@ -428,7 +424,7 @@ def main(argv=None):
             print(f"| {m['N']} | {m['r']:g} | {m['tc']:g} | {m['seed']} | {m['factor']:.3f} "
                   f"| {m['table']:.3f} | {m['factor'] / m['table']:.3f} | {o['angle']:+.1f} "
                   f"| {o['angle_spread']:.1f} | {o['psi6_global']:.3f} |", flush=True)
-            rows.append((m, o, m["start"], m["plug_angle"]))
+            rows.append((m, o))
         if a.plot:
             plot_orientation(rows, a.plot)
         return
